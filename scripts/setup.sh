@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian package rvinav needs, then builds Release into build/.
+# Usage: scripts/setup.sh [--no-install] [--jobs N]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+install=1
+jobs=2
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-install) install=0 ;;
+    --jobs) jobs="$2"; shift ;;
+    *) echo "setup.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+PACKAGES=(
+  build-essential cmake pkg-config ccache
+  libtorch-dev libopenblas0-openmp
+  libembree-dev librecast-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
+  liblmdb-dev liblink-grammar-dev link-grammar libgloo-dev zlib1g-dev libcairo2-dev libpng-dev libstb-dev
+  libgtest-dev libbenchmark-dev
+)
+
+if [ "$install" = 1 ]; then
+  missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    SUDO=""
+    [ "$(id -u)" = 0 ] || SUDO=sudo
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$jobs"
+echo "setup.sh: built build/rvinav"
