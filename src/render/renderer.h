@@ -60,9 +60,13 @@ class Renderer {
   // Returns the number of rays traced. Thread-safe.
   size_t trace_only(const Vec3& position, double heading, const CameraSpec& cam, int packet_width) const;
 
-  // Nearest hit along a world-space ray (habitat world, any direction length): distance in units of
-  // |dir|, or a negative number when nothing is hit before `t_max`. Used for pose checks.
-  double cast_ray(const Vec3& origin, const Vec3& dir, double t_max = 1e30) const;
+  // Nearest hit along a world-space ray (habitat world, any direction length) before `t_max` (in units
+  // of |dir|). Used for pose checks.
+  struct Hit {
+    double t = -1;      // distance in units of |dir|; negative: nothing hit
+    int triangle = -1;  // Scene triangle index, -1 when nothing is hit
+  };
+  Hit cast_ray(const Vec3& origin, const Vec3& dir, double t_max = 1e30) const;
 
  private:
   struct Impl;
