@@ -26,8 +26,8 @@ struct NavMeshSettings {
   double agent_max_slope_deg = 45;   // degrees
   double cell_size = 0.05;           // metres, horizontal voxel size
   double cell_height = 0.05;         // metres, vertical voxel size
-  double region_min_size = 20;       // cells^2, smaller isolated regions are dropped
-  double region_merge_size = 20;     // cells^2, smaller regions are merged into neighbours
+  double region_min_size = 20;       // cells, side of the smallest isolated region kept (area = size^2)
+  double region_merge_size = 20;     // cells, side of regions merged into neighbours (area = size^2)
   double edge_max_len = 12;          // metres, longest polygon edge along the mesh border
   double edge_max_error = 1.3;       // cells, how far a simplified border may deviate from the voxels
   int verts_per_poly = 6;            // [3, 6]
@@ -94,7 +94,9 @@ class NavMesh {
   // off the mesh or no such point was found.
   std::optional<Vec3> random_point_near(const Vec3& c, double radius, Rng& rng) const;
   // Habitat's tryStep: moves from `from` towards `to` along the surface, sliding along the boundary; the
-  // result is on the mesh with its height snapped. `from` off the mesh is snapped first.
+  // result is on the mesh with its height snapped, and is the reachable point nearest `to` (so at most
+  // 2 |to - from| from `from`, around a corner). collided: it did not reach `to` (horizontally, 0.1 mm).
+  // `from` off the mesh is snapped first (within 0.5 m; farther, `from` is returned, collided).
   MoveResult try_move(const Vec3& from, const Vec3& to) const;
   double navigable_area() const;  // m^2
   // Both points snap to the mesh and lie in the same connected component.

@@ -1,0 +1,92 @@
+#pragma once
+// NavMesh internals shared by the build, IO and query translation units. Detour types live only here and
+// in src/nav/*.cpp, never in public headers.
+#include <recastnavigation/DetourNavMesh.h>
+#include <recastnavigation/DetourNavMeshQuery.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "nav/nav_mesh.h"
+
+namespace rvinav {
+
+namespace nav_detail {
+
+constexpr unsigned short kWalkFlag = 0x01;  // every navigable polygon carries it
+constexpr int kMaxNodes = 8192;             // A* node pool per query (a house has a few hundred polygons)
+constexpr int kMaxPath = 4096;              // polygons in a corridor
+constexpr int kMaxStraight = 2048;          // corners in a straight path
+constexpr int kMaxVisited = 64;             // polygons one sliding move may cross
+
+struct NavMeshDeleter {
+  void operator()(dtNavMesh* m) const { dtFreeNavMesh(m); }
+};
+struct QueryDeleter {
+  void operator()(dtNavMeshQuery* q) const { dtFreeNavMeshQuery(q); }
+};
+
+// One Detour query plus its scratch buffers; borrowed by one thread at a time.
+struct QueryContext {
+  std::unique_ptr<dtNavMeshQuery, QueryDeleter> query;
+  std::vector<dtPolyRef> path = std::vector<dtPolyRef>(kMaxPath);
+  std::vector<float> straight = std::vector<float>(3 * kMaxStraight);
+  std::vector<dtPolyRef> visited = std::vector<dtPolyRef>(kMaxVisited);
+};
+
+// A detail-mesh triangle of a navigable polygon: the unit of area sampling.
+struct SampleTriangle {
+  float v[3][3];
+  int poly = 0;          // polygon index in the single tile
+  double area = 0;       // m^2 (3D)
+  float min_x, max_x, min_z, max_z;  // horizontal bounds, for radius queries
+};
+
+}  // namespace nav_detail
+
+struct NavMesh::Impl {
+  NavMeshSettings settings;
+  std::string scene_id;
+  uint64_t scene_hash = 0;
+  std::vector<unsigned char> tile_data;  // the Detour tile as saved (the mesh owns its own copy)
+  std::unique_ptr<dtNavMesh, nav_detail::NavMeshDeleter> mesh;
+  dtQueryFilter filter;
+  dtPolyRef poly_base = 0;            // ref of polygon 0 of the single tile
+  int num_polys = 0;
+  std::vector<int> poly_island;       // island id per polygon, -1 for non-walkable
+  int num_islands = 0;
+  std::vector<nav_detail::SampleTriangle> triangles;
+  std::vector<double> cumulative_area;  // prefix sums over triangles
+  double total_area = 0;
+  Aabb bounds;
+
+  mutable std::mutex pool_mutex;
+  mutable std::vector<std::unique_ptr<nav_detail::QueryContext>> pool;
+
+  // Takes ownership of Detour tile bytes, initialises the mesh and derives islands and sampling tables.
+  // Returns an empty string on success, else what went wrong (the caller names the file or scene).
+  std::string init(std::vector<unsigned char> data);
+
+  std::unique_ptr<nav_detail::QueryContext> acquire() const;
+  void release(std::unique_ptr<nav_detail::QueryContext> ctx) const;
+  int poly_index(dtPolyRef ref) const { return static_cast<int>(mesh->decodePolyIdPoly(ref)); }
+};
+
+// Borrows a query context for the duration of a call.
+class QueryLease {
+ public:
+  explicit QueryLease(const NavMesh::Impl& impl) : impl_(impl), ctx_(impl.acquire()) {}
+  ~QueryLease() { impl_.release(std::move(ctx_)); }
+  QueryLease(const QueryLease&) = delete;
+  QueryLease& operator=(const QueryLease&) = delete;
+  nav_detail::QueryContext& operator*() { return *ctx_; }
+  nav_detail::QueryContext* operator->() { return ctx_.get(); }
+
+ private:
+  const NavMesh::Impl& impl_;
+  std::unique_ptr<nav_detail::QueryContext> ctx_;
+};
+
+}  // namespace rvinav

@@ -1,0 +1,485 @@
+// NavMesh queries over the single Detour tile, and the .navmesh file format.
+#include "nav/nav_mesh.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "core/log.h"
+#include "core/threads.h"
+#include "nav/detail/nav_mesh_impl.h"
+
+namespace rvinav {
+
+using nav_detail::QueryContext;
+using nav_detail::SampleTriangle;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr char kMagic[8] = {'R', 'V', 'N', 'A', 'V', 'M', 'S', 'H'};
+constexpr uint32_t kFormatVersion = 1;
+// habitat's isNavigable accepts a mesh point up to this far above or below the query point.
+constexpr double kNavigableMaxYDelta = 0.5;
+
+void to_f(const Vec3& v, float* f) {
+  f[0] = static_cast<float>(v.x);
+  f[1] = static_cast<float>(v.y);
+  f[2] = static_cast<float>(v.z);
+}
+Vec3 to_v(const float* f) { return {f[0], f[1], f[2]}; }
+double horizontal_distance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+
+struct Nearest {
+  dtPolyRef ref = 0;
+  float pt[3] = {0, 0, 0};
+};
+
+// Nearest polygon within a box of the given half extents; ref 0 when none.
+Nearest find_nearest(const NavMesh::Impl& impl, QueryContext& ctx, const Vec3& p, double half_h, double half_v) {
+  Nearest n;
+  float c[3], ext[3] = {static_cast<float>(half_h), static_cast<float>(half_v), static_cast<float>(half_h)};
+  to_f(p, c);
+  dtStatus st = ctx.query->findNearestPoly(c, ext, &impl.filter, &n.ref, n.pt);
+  if (dtStatusFailed(st)) n.ref = 0;
+  return n;
+}
+
+// Snaps within max_horizontal metres horizontally (the box's corners would otherwise reach further).
+Nearest snap_point(const NavMesh::Impl& impl, QueryContext& ctx, const Vec3& p, double max_horizontal) {
+  Nearest n = find_nearest(impl, ctx, p, max_horizontal, impl.settings.agent_height);
+  if (n.ref && horizontal_distance(p, to_v(n.pt)) > max_horizontal + 1e-6) n.ref = 0;
+  return n;
+}
+
+constexpr double kSnapRadius = 0.5;  // metres: how far off the mesh a query endpoint may be
+constexpr double kArrivedTolerance = 1e-4;  // metres: float rounding of Detour positions
+
+// Length of the straight path from a snapped start to a snapped goal; writes the corners when asked.
+double path_length(const NavMesh::Impl& impl, QueryContext& ctx, const Nearest& a, const Nearest& b,
+                   std::vector<Vec3>* corners) {
+  int npath = 0;
+  dtStatus st = ctx.query->findPath(a.ref, b.ref, a.pt, b.pt, &impl.filter, ctx.path.data(), &npath,
+                                    nav_detail::kMaxPath);
+  if (dtStatusFailed(st) || npath == 0) return kInf;
+  // A partial corridor ends elsewhere: the goal is on another island.
+  if (ctx.path[npath - 1] != b.ref) return kInf;
+  float end[3];
+  std::memcpy(end, b.pt, sizeof(end));
+  int nstraight = 0;
+  st = ctx.query->findStraightPath(a.pt, end, ctx.path.data(), npath, ctx.straight.data(), nullptr, nullptr,
+                                   &nstraight, nav_detail::kMaxStraight, 0);
+  if (dtStatusFailed(st) || nstraight == 0) return kInf;
+  double len = 0;
+  for (int i = 1; i < nstraight; ++i) len += distance(to_v(&ctx.straight[3 * i - 3]), to_v(&ctx.straight[3 * i]));
+  if (corners) {
+    corners->clear();
+    for (int i = 0; i < nstraight; ++i) corners->push_back(to_v(&ctx.straight[3 * i]));
+  }
+  return len;
+}
+
+Vec3 sample_triangle(const SampleTriangle& t, Rng& rng) {
+  // Uniform over the triangle: sqrt warps the first barycentric coordinate.
+  double r1 = std::sqrt(rng.uniform()), r2 = rng.uniform();
+  double a = 1 - r1, b = r1 * (1 - r2), c = r1 * r2;
+  Vec3 p0 = to_v(t.v[0]), p1 = to_v(t.v[1]), p2 = to_v(t.v[2]);
+  return p0 * a + p1 * b + p2 * c;
+}
+
+// Little-endian fixed-width integers in the file header.
+void put_u64(std::string& s, uint64_t v) {
+  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+uint64_t get_u64(const std::string& s, size_t at) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
+  return v;
+}
+uint64_t fnv1a(const char* p, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------------
+// Impl
+
+std::string NavMesh::Impl::init(std::vector<unsigned char> data) {
+  if (data.empty()) return "empty Detour tile";
+  tile_data = std::move(data);
+  // Detour takes ownership of (and may patch) the buffer it is given, so it gets its own copy.
+  auto* owned = static_cast<unsigned char*>(dtAlloc(tile_data.size(), DT_ALLOC_PERM));
+  if (!owned) return "out of memory";
+  std::memcpy(owned, tile_data.data(), tile_data.size());
+  mesh.reset(dtAllocNavMesh());
+  if (!mesh) {
+    dtFree(owned);
+    return "out of memory";
+  }
+  dtStatus st = mesh->init(owned, static_cast<int>(tile_data.size()), DT_TILE_FREE_DATA);
+  if (dtStatusFailed(st)) {
+    dtFree(owned);
+    mesh.reset();
+    return "Detour rejected the tile data (corrupt or from another Detour version)";
+  }
+  filter.setIncludeFlags(nav_detail::kWalkFlag);
+  filter.setExcludeFlags(0);
+
+  const dtNavMesh& m = *mesh;
+  const dtMeshTile* tile = m.getTile(0);
+  if (!tile || !tile->header) return "navmesh has no tile";
+  poly_base = m.getPolyRefBase(tile);
+  num_polys = tile->header->polyCount;
+
+  // Islands: union-find over polygon links.
+  std::vector<int> parent(num_polys);
+  for (int i = 0; i < num_polys; ++i) parent[i] = i;
+  auto find = [&parent](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto walkable = [&](int i) {
+    const dtPoly& p = tile->polys[i];
+    return p.getType() == DT_POLYTYPE_GROUND && (p.flags & nav_detail::kWalkFlag);
+  };
+  for (int i = 0; i < num_polys; ++i) {
+    if (!walkable(i)) continue;
+    for (unsigned int l = tile->polys[i].firstLink; l != DT_NULL_LINK; l = tile->links[l].next) {
+      int j = static_cast<int>(m.decodePolyIdPoly(tile->links[l].ref));
+      if (j < 0 || j >= num_polys || !walkable(j)) continue;
+      int a = find(i), b = find(j);
+      if (a != b) parent[a] = b;
+    }
+  }
+  poly_island.assign(num_polys, -1);
+  std::vector<int> root_id(num_polys, -1);
+  num_islands = 0;
+  for (int i = 0; i < num_polys; ++i) {
+    if (!walkable(i)) continue;
+    int r = find(i);
+    if (root_id[r] < 0) root_id[r] = num_islands++;
+    poly_island[i] = root_id[r];
+  }
+
+  // Detail triangles for area sampling.
+  triangles.clear();
+  cumulative_area.clear();
+  total_area = 0;
+  bounds = Aabb{};
+  for (int i = 0; i < num_polys; ++i) {
+    if (!walkable(i)) continue;
+    const dtPoly& p = tile->polys[i];
+    const dtPolyDetail& pd = tile->detailMeshes[i];
+    for (int j = 0; j < pd.triCount; ++j) {
+      const unsigned char* t = &tile->detailTris[(pd.triBase + j) * 4];
+      SampleTriangle st_;
+      st_.poly = i;
+      for (int k = 0; k < 3; ++k) {
+        const float* v = t[k] < p.vertCount ? &tile->verts[p.verts[t[k]] * 3]
+                                            : &tile->detailVerts[(pd.vertBase + t[k] - p.vertCount) * 3];
+        std::memcpy(st_.v[k], v, 3 * sizeof(float));
+        bounds.extend(to_v(v));
+      }
+      Vec3 a = to_v(st_.v[0]), b = to_v(st_.v[1]), c = to_v(st_.v[2]);
+      st_.area = 0.5 * (b - a).cross(c - a).norm();
+      st_.min_x = std::min({st_.v[0][0], st_.v[1][0], st_.v[2][0]});
+      st_.max_x = std::max({st_.v[0][0], st_.v[1][0], st_.v[2][0]});
+      st_.min_z = std::min({st_.v[0][2], st_.v[1][2], st_.v[2][2]});
+      st_.max_z = std::max({st_.v[0][2], st_.v[1][2], st_.v[2][2]});
+      if (st_.area <= 0) continue;
+      total_area += st_.area;
+      triangles.push_back(st_);
+      cumulative_area.push_back(total_area);
+    }
+  }
+  if (triangles.empty()) return "nothing walkable: the navmesh has no polygon area";
+  return "";
+}
+
+std::unique_ptr<QueryContext> NavMesh::Impl::acquire() const {
+  {
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    if (!pool.empty()) {
+      auto ctx = std::move(pool.back());
+      pool.pop_back();
+      return ctx;
+    }
+  }
+  auto ctx = std::make_unique<QueryContext>();
+  ctx->query.reset(dtAllocNavMeshQuery());
+  if (!ctx->query || dtStatusFailed(ctx->query->init(mesh.get(), nav_detail::kMaxNodes)))
+    throw Error("navmesh: cannot allocate a Detour query (out of memory)");
+  return ctx;
+}
+
+void NavMesh::Impl::release(std::unique_ptr<QueryContext> ctx) const {
+  std::lock_guard<std::mutex> lock(pool_mutex);
+  pool.push_back(std::move(ctx));
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// NavMesh
+
+NavMesh::NavMesh(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+NavMesh::~NavMesh() = default;
+
+const NavMeshSettings& NavMesh::settings() const { return impl_->settings; }
+const std::string& NavMesh::scene_id() const { return impl_->scene_id; }
+uint64_t NavMesh::scene_hash() const { return impl_->scene_hash; }
+Aabb NavMesh::bounds() const { return impl_->bounds; }
+double NavMesh::navigable_area() const { return impl_->total_area; }
+int NavMesh::num_islands() const { return impl_->num_islands; }
+int NavMesh::num_polygons() const { return impl_->num_polys; }
+
+std::optional<Vec3> NavMesh::snap(const Vec3& p, double max_horizontal) const {
+  QueryLease q(*impl_);
+  Nearest n = snap_point(*impl_, *q, p, max_horizontal);
+  if (!n.ref) return std::nullopt;
+  return to_v(n.pt);
+}
+
+bool NavMesh::is_navigable(const Vec3& p, double tolerance) const {
+  QueryLease q(*impl_);
+  Nearest n = find_nearest(*impl_, *q, p, std::max(tolerance, 1e-3), kNavigableMaxYDelta);
+  if (!n.ref) return false;
+  Vec3 m = to_v(n.pt);
+  return horizontal_distance(p, m) <= tolerance + 1e-6 && std::abs(p.y - m.y) <= kNavigableMaxYDelta;
+}
+
+double NavMesh::geodesic_distance(const Vec3& a, const Vec3& b) const {
+  QueryLease q(*impl_);
+  Nearest na = snap_point(*impl_, *q, a, kSnapRadius), nb = snap_point(*impl_, *q, b, kSnapRadius);
+  if (!na.ref || !nb.ref) return kInf;
+  return path_length(*impl_, *q, na, nb, nullptr);
+}
+
+double NavMesh::geodesic_distance(const Vec3& a, const std::vector<Vec3>& goals) const {
+  QueryLease q(*impl_);
+  Nearest na = snap_point(*impl_, *q, a, kSnapRadius);
+  if (!na.ref) return kInf;
+  double best = kInf;
+  for (const Vec3& g : goals) {
+    Nearest nb = snap_point(*impl_, *q, g, kSnapRadius);
+    if (!nb.ref) continue;
+    // The path is never shorter than the straight line, so farther goals cannot win.
+    if (distance(to_v(na.pt), to_v(nb.pt)) >= best) continue;
+    best = std::min(best, path_length(*impl_, *q, na, nb, nullptr));
+  }
+  return best;
+}
+
+std::optional<std::vector<Vec3>> NavMesh::shortest_path(const Vec3& a, const Vec3& b) const {
+  QueryLease q(*impl_);
+  Nearest na = snap_point(*impl_, *q, a, kSnapRadius), nb = snap_point(*impl_, *q, b, kSnapRadius);
+  if (!na.ref || !nb.ref) return std::nullopt;
+  std::vector<Vec3> corners;
+  if (!std::isfinite(path_length(*impl_, *q, na, nb, &corners))) return std::nullopt;
+  return corners;
+}
+
+Vec3 NavMesh::random_point(Rng& rng) const {
+  const Impl& m = *impl_;
+  double r = rng.uniform() * m.total_area;
+  size_t i = static_cast<size_t>(std::upper_bound(m.cumulative_area.begin(), m.cumulative_area.end(), r) -
+                                 m.cumulative_area.begin());
+  if (i >= m.triangles.size()) i = m.triangles.size() - 1;
+  return sample_triangle(m.triangles[i], rng);
+}
+
+std::optional<Vec3> NavMesh::random_point_near(const Vec3& c, double radius, Rng& rng) const {
+  const Impl& m = *impl_;
+  Nearest nc;
+  {
+    QueryLease q(m);
+    nc = snap_point(m, *q, c, kSnapRadius);
+  }
+  if (!nc.ref || radius <= 0) return std::nullopt;
+  const int island = m.poly_island[m.poly_index(nc.ref)];
+  std::vector<size_t> candidates;
+  std::vector<double> weights;
+  for (size_t i = 0; i < m.triangles.size(); ++i) {
+    const SampleTriangle& t = m.triangles[i];
+    if (m.poly_island[t.poly] != island) continue;
+    if (t.max_x < c.x - radius || t.min_x > c.x + radius || t.max_z < c.z - radius || t.min_z > c.z + radius)
+      continue;
+    candidates.push_back(i);
+    weights.push_back(t.area);
+  }
+  if (candidates.empty()) return std::nullopt;
+  // Rejection sampling from the triangles overlapping the disc's bounding square is uniform over the disc.
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const SampleTriangle& t = m.triangles[candidates[rng.weighted(weights)]];
+    Vec3 p = sample_triangle(t, rng);
+    if (horizontal_distance(p, c) <= radius) return p;
+  }
+  return std::nullopt;
+}
+
+MoveResult NavMesh::try_move(const Vec3& from, const Vec3& to) const {
+  const Impl& m = *impl_;
+  QueryLease q(m);
+  Nearest start = snap_point(m, *q, from, kSnapRadius);
+  if (!start.ref) return {from, true};
+  float end[3], result[3];
+  to_f(to, end);
+  int nvisited = 0;
+  dtStatus st = q->query->moveAlongSurface(start.ref, start.pt, end, &m.filter, result, q->visited.data(),
+                                           &nvisited, nav_detail::kMaxVisited);
+  if (dtStatusFailed(st) || nvisited == 0) return {to_v(start.pt), true};
+  float h = result[1];
+  if (dtStatusSucceed(q->query->getPolyHeight(q->visited[nvisited - 1], result, &h))) result[1] = h;
+  Vec3 r = to_v(result);
+  // Detour returns the reachable point nearest the target, which may lie around an obstacle corner and
+  // so be no shorter than the requested move; habitat-sim's "shortened by more than 1e-5" test misses
+  // that case, so a collision here is any move that did not arrive (horizontally; height follows the floor).
+  bool collided = horizontal_distance(r, to) > kArrivedTolerance;
+  return {r, collided};
+}
+
+bool NavMesh::same_island(const Vec3& a, const Vec3& b) const {
+  const Impl& m = *impl_;
+  QueryLease q(m);
+  Nearest na = snap_point(m, *q, a, kSnapRadius), nb = snap_point(m, *q, b, kSnapRadius);
+  if (!na.ref || !nb.ref) return false;
+  return m.poly_island[m.poly_index(na.ref)] == m.poly_island[m.poly_index(nb.ref)];
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Files: magic, u64 header length, JSON header, u64 tile length, Detour tile, u64 FNV-1a of all before.
+
+void NavMesh::save(const std::string& path) const {
+  const Impl& m = *impl_;
+  Json header{{"format", "rvinav.navmesh"},
+              {"format_version", kFormatVersion},
+              {"scene_id", m.scene_id},
+              {"scene_hash", std::to_string(m.scene_hash)},
+              {"settings", m.settings}};
+  std::string h = header.dump();
+  std::string bytes(kMagic, sizeof(kMagic));
+  put_u64(bytes, h.size());
+  bytes += h;
+  put_u64(bytes, m.tile_data.size());
+  bytes.append(reinterpret_cast<const char*>(m.tile_data.data()), m.tile_data.size());
+  put_u64(bytes, fnv1a(bytes.data(), bytes.size()));
+  write_file_atomic(path, bytes);
+}
+
+NavMesh NavMesh::load(const std::string& path, const std::optional<NavMeshSettings>& expected,
+                      const std::string& expected_scene_id) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "", "cannot open navmesh file");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto corrupt = [&](const std::string& why) { fail(path, "", "", "corrupt navmesh: " + why); };
+  if (bytes.size() < sizeof(kMagic) + 24 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
+    fail(path, "", "", "not an rvinav navmesh file (bad magic)");
+  size_t at = sizeof(kMagic);
+  uint64_t hlen = get_u64(bytes, at);
+  at += 8;
+  if (hlen > bytes.size() - at - 16) corrupt("truncated header");
+  std::string htext = bytes.substr(at, hlen);
+  at += hlen;
+  uint64_t tlen = get_u64(bytes, at);
+  at += 8;
+  if (tlen != bytes.size() - at - 8) corrupt("truncated or padded tile data");
+  if (fnv1a(bytes.data(), bytes.size() - 8) != get_u64(bytes, bytes.size() - 8)) corrupt("checksum mismatch");
+
+  Json header;
+  try {
+    header = Json::parse(htext);
+  } catch (const nlohmann::json::exception& e) {
+    corrupt(std::string("header is not JSON: ") + e.what());
+  }
+  auto impl = std::make_shared<Impl>();
+  try {
+    if (header.value("format", "") != "rvinav.navmesh") fail(path, "header", "format", "not rvinav.navmesh");
+    uint32_t version = header.at("format_version").get<uint32_t>();
+    if (version != kFormatVersion)
+      fail(path, "header", "format_version",
+           "file has version " + std::to_string(version) + ", this build reads " + std::to_string(kFormatVersion));
+    impl->settings = header.at("settings").get<NavMeshSettings>();
+    impl->scene_id = header.at("scene_id").get<std::string>();
+    impl->scene_hash = std::stoull(header.at("scene_hash").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    corrupt(std::string("bad header: ") + e.what());
+  } catch (const std::logic_error&) {  // std::stoull
+    corrupt("bad header: scene_hash");
+  }
+  if (expected && *expected != impl->settings) {
+    Json want = *expected, have = impl->settings;
+    std::string field;
+    for (auto it = want.begin(); it != want.end(); ++it)
+      if (!have.contains(it.key()) || have[it.key()] != it.value()) {
+        field = it.key();
+        break;
+      }
+    fail(path, "settings", field,
+         "navmesh was built with " + (have.contains(field) ? have[field].dump() : std::string("?")) +
+             ", expected " + want[field].dump() + " (rebuild the navmesh)");
+  }
+  if (!expected_scene_id.empty() && expected_scene_id != impl->scene_id)
+    fail(path, "header", "scene_id", "navmesh is for scene '" + impl->scene_id + "', expected '" + expected_scene_id + "'");
+  std::vector<unsigned char> tile(bytes.begin() + static_cast<std::ptrdiff_t>(at),
+                                  bytes.begin() + static_cast<std::ptrdiff_t>(at + tlen));
+  std::string problem = impl->init(std::move(tile));
+  if (!problem.empty()) corrupt(problem);
+  return NavMesh(std::move(impl));
+}
+
+NavMesh NavMesh::load_or_build(const std::string& path, const Scene& scene, const NavMeshSettings& s) {
+  if (std::filesystem::exists(path)) {
+    try {
+      NavMesh m = load(path, s, scene.id);
+      if (m.scene_hash() == scene_geometry_hash(scene)) return m;
+      spdlog::warn("{}: navmesh is stale (scene geometry changed); rebuilding", path);
+    } catch (const Error& e) {
+      spdlog::warn("{}; rebuilding", e.what());
+    }
+  }
+  NavMesh m = build(scene, s);
+  m.save(path);
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+
+GeodesicBench bench_geodesic(const NavMesh& mesh, int queries, uint64_t seed, int threads) {
+  GeodesicBench r;
+  if (queries <= 0) return r;
+  Rng rng = Rng::derive(seed, "bench_geodesic");
+  std::vector<Vec3> a(queries), b(queries);
+  for (int i = 0; i < queries; ++i) {
+    a[i] = mesh.random_point(rng);
+    b[i] = mesh.random_point(rng);
+  }
+  std::vector<double> d(queries);
+  auto t0 = std::chrono::steady_clock::now();
+  parallel_for(static_cast<size_t>(queries), [&](size_t i) { d[i] = mesh.geodesic_distance(a[i], b[i]); },
+               threads > 0 ? threads : 1);
+  auto t1 = std::chrono::steady_clock::now();
+  r.queries = queries;
+  r.seconds = std::chrono::duration<double>(t1 - t0).count();
+  r.queries_per_second = r.seconds > 0 ? queries / r.seconds : 0;
+  double sum = 0;
+  for (double x : d)
+    if (std::isfinite(x)) {
+      ++r.reachable;
+      sum += x;
+    }
+  r.mean_distance = r.reachable ? sum / r.reachable : 0;
+  return r;
+}
+
+}  // namespace rvinav
