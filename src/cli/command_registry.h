@@ -24,6 +24,10 @@ struct CommandRegistrar {
   CommandRegistrar(int order, Registration fn);
 };
 
+// The subcommand `name` of `parent`, created when no earlier registrar made it (several files add
+// sub-subcommands to one parent, e.g. `bench sim` and `bench policy`).
+CLI::App* find_or_add_subcommand(CLI::App& parent, const std::string& name, const std::string& description);
+
 // Applied in `order` so that `rvinav --help` lists subcommands in a stable, meaningful order.
 void register_all(CLI::App& app);
 

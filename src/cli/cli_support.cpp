@@ -1,0 +1,43 @@
+#include "cli/cli_support.h"
+
+#include <filesystem>
+
+#include "cli/command_registry.h"
+#include "core/error.h"
+
+namespace rvinav::cli {
+
+Config resolved_config() {
+  const GlobalOptions& g = global_options();
+  Config c = g.config_file.empty() ? Config() : Config::load(g.config_file);
+  c.apply_overrides(g.overrides);
+  return c;
+}
+
+TaskKind parse_task(const std::string& name) {
+  if (name == "vln") return TaskKind::kVln;
+  if (name == "objectnav") return TaskKind::kObjectNav;
+  fail("--task", "", "", "unknown task '" + name + "' (expected vln or objectnav)");
+}
+
+std::string default_dataset_dir(const std::string& data, TaskKind task) {
+  return (std::filesystem::path(data) / "datasets" / (task == TaskKind::kVln ? "r2r_synth" : "objectnav_synth"))
+      .string();
+}
+
+SimConfig sim_config_for(TaskKind task) {
+  SimConfig s;
+  if (task == TaskKind::kObjectNav) s.num_views = 1;
+  Config c = resolved_config();
+  if (c.has("sim")) {
+    Json merged = s;
+    merged.merge_patch(c.at("sim"));
+    s = merged.get<SimConfig>();
+  }
+  s.validate("config sim");
+  return s;
+}
+
+std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind) { return make_reference_agent(name); }
+
+}  // namespace rvinav::cli

@@ -1,0 +1,75 @@
+// `rvinav eval`: evaluates an agent on a split and writes VLN-CE's result files.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/command_registry.h"
+#include "cli/cli_support.h"
+#include "core/json_io.h"
+#include "task/evaluator.h"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace rvinav;
+
+struct EvalArgs {
+  std::string agent = "expert";
+  std::string task = "vln";
+  std::string split = "val_unseen";
+  std::string data = "data";
+  std::string dataset;  // default: <data>/datasets/r2r_synth or objectnav_synth
+  std::string run;      // default: the agent name
+  std::string tag = "0";
+  int episodes = -1;
+  int batch = 16;
+  uint64_t seed = 0;
+};
+
+void run_eval(const EvalArgs& a) {
+  TaskKind task = cli::parse_task(a.task);
+  std::string dataset = !a.dataset.empty() ? a.dataset : cli::default_dataset_dir(a.data, task);
+  std::string episodes_path = (fs::path(dataset) / a.split / (a.split + ".json.gz")).string();
+  std::vector<EvalEpisode> episodes;
+  if (task == TaskKind::kVln) {
+    std::string gt_path = (fs::path(dataset) / a.split / (a.split + "_gt.json.gz")).string();
+    VlnEpisodeSet set = load_vln_episodes(episodes_path);
+    GroundTruthSet gt = fs::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
+    episodes = eval_episodes(set, gt);
+  } else {
+    episodes = eval_episodes(load_objectnav_episodes(episodes_path));
+  }
+  SimConfig sim_cfg = cli::sim_config_for(task);
+  Simulator sim(sim_cfg);
+  std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task);
+  EvalConfig cfg;
+  cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
+  cfg.batch_size = a.batch;
+  cfg.max_episodes = a.episodes;
+  cfg.seed = a.seed;
+  EvalResult r = evaluate(*agent, episodes, sim, cfg);
+  std::string dir = (fs::path(a.data) / "results" / (a.run.empty() ? agent->name() : a.run)).string();
+  write_eval_outputs(r, dir, a.tag, a.split, task);
+  Json resolved = {{"command", "eval"}, {"agent", a.agent}, {"task", a.task}, {"split", a.split},
+                   {"episodes_file", episodes_path}, {"num_episodes", r.episodes.size()}, {"seed", a.seed},
+                   {"batch", a.batch}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
+  write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
+  std::printf("%s", metrics_markdown_table({{agent->name(), r.aggregate}}, task).c_str());
+  std::printf("%zu episodes in %.1f s; results in %s\n", r.episodes.size(), r.seconds, dir.c_str());
+}
+
+const cli::CommandRegistrar reg(60, [](CLI::App& app) {
+  auto* cmd = app.add_subcommand("eval", "evaluate an agent on a split (VLN-CE metrics and result files)");
+  auto a = std::make_shared<EvalArgs>();
+  cmd->add_option("--agent", a->agent, "random | forward | expert | ckpt:PATH");
+  cmd->add_option("--task", a->task, "vln | objectnav");
+  cmd->add_option("--split", a->split, "train | val_seen | val_unseen | test");
+  cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, results/)");
+  cmd->add_option("--dataset", a->dataset, "dataset folder holding <split>/<split>.json.gz");
+  cmd->add_option("--run", a->run, "results go to <data>/results/<run> (default: the agent name)");
+  cmd->add_option("--tag", a->tag, "checkpoint tag N in stats_ckpt_<N>_<split>.json");
+  cmd->add_option("--episodes", a->episodes, "evaluate only the first N episodes");
+  cmd->add_option("--batch", a->batch, "episodes in flight")->check(CLI::Range(1, 4096));
+  cmd->add_option("--seed", a->seed, "evaluation seed (randomness is per (seed, episode_id))");
+  cmd->callback([a] { run_eval(*a); });
+});
+
+}  // namespace

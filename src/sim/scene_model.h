@@ -1,0 +1,48 @@
+#pragma once
+// SceneModel: everything about one scene that never changes during simulation (the MuJoCo "model" half):
+// the scene, its navmesh, its renderer and the expert over it. Loaded once and shared read-only by every
+// agent in that scene; all methods are thread-safe.
+#include <memory>
+#include <string>
+
+#include "nav/geodesic_follower.h"
+#include "nav/nav_mesh.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "sim/sim_config.h"
+
+namespace rvinav {
+
+class SceneModel {
+ public:
+  // Loads <dir>/<id>.glb + .scene.json and the navmesh beside it (<id>.navmesh), building and saving the
+  // navmesh when it is missing or stale. Errors name the file.
+  static std::shared_ptr<const SceneModel> load(const std::string& glb_path, const SimConfig& cfg);
+  // From a scene built in memory (tests, generators); the navmesh is built, not saved.
+  static std::shared_ptr<const SceneModel> from_scene(Scene scene, const SimConfig& cfg);
+
+  SceneModel(const SceneModel&) = delete;
+  SceneModel& operator=(const SceneModel&) = delete;
+
+  const Scene& scene() const { return *scene_; }
+  const NavMesh& navmesh() const { return *navmesh_; }
+  const Renderer& renderer() const { return *renderer_; }
+  const GeodesicFollower& expert() const { return *expert_; }
+  const std::string& id() const { return scene_->id; }
+  const std::string& source() const { return source_; }  // the .glb path, or "<memory>"
+
+ private:
+  SceneModel() = default;
+  void init(std::unique_ptr<Scene> scene, NavMesh mesh, const SimConfig& cfg, std::string source);
+  // unique_ptr keeps the scene's address stable: the renderer holds a reference to it.
+  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<NavMesh> navmesh_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<GeodesicFollower> expert_;
+  std::string source_;
+};
+
+// "data/scene_datasets/synth/synth_000001/synth_000001.glb" -> same path with ".navmesh".
+std::string navmesh_path_for(const std::string& glb_path);
+
+}  // namespace rvinav

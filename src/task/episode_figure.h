@@ -1,0 +1,33 @@
+#pragma once
+// Top-down episode pictures (`rvinav show`): the floor plan with rooms labelled and objects as coloured
+// footprints, the reference path, the agent's path, start, goal and success radius, and the instruction as
+// a caption. Drawn with cairo so text and anti-aliasing are real.
+#include <string>
+#include <vector>
+
+#include "core/geometry.h"
+#include "scene/scene.h"
+
+namespace rvinav {
+
+struct EpisodeFigure {
+  std::string title;                 // e.g. "episode 12 · synth_000003 · success"
+  std::string caption;               // the instruction, wrapped under the map
+  Vec3 start;                        // habitat world
+  double start_heading = 0;          // planar radians
+  std::vector<Vec3> goals;           // VLN: one goal; ObjectNav: the view points
+  double success_radius = 3.0;       // metres, drawn around goals[0] for VLN
+  bool goals_are_view_points = false;
+  std::vector<Vec3> reference;       // the expert / reference path
+  std::vector<Vec3> agent_path;      // empty: no agent drawn
+  std::string agent_label = "agent";
+};
+
+// Writes a PNG at `pixels_per_metre` (atomic). Throws Error when the file cannot be written.
+void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std::string& png_path,
+                         double pixels_per_metre = 40);
+
+// Just the floor plan (rooms, walls, objects, labels), for galleries.
+void draw_floor_plan(const Scene& scene, const std::string& png_path, double pixels_per_metre = 40);
+
+}  // namespace rvinav

@@ -1,0 +1,232 @@
+#include "task/evaluator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/threads.h"
+
+namespace rvinav {
+
+std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt) {
+  std::vector<EvalEpisode> out;
+  out.reserve(set.episodes.size());
+  for (const auto& ep : set.episodes) {
+    EvalEpisode e;
+    e.episode_id = ep.episode_id;
+    e.task = TaskKind::kVln;
+    e.scene_id = ep.scene_id;
+    e.start_position = ep.start_position;
+    e.start_heading = heading_from_quat(ep.start_rotation);
+    if (ep.goals.empty()) fail("", "episode " + ep.episode_id, "goals", "no goal");
+    e.goals = {ep.goals.front().position};
+    e.success_distance = ep.success_distance();
+    auto it = gt.find(ep.episode_id);
+    if (it != gt.end()) {
+      e.reference = it->second.locations;
+      e.expert_steps = static_cast<int>(it->second.actions.size());
+    } else {
+      e.reference = ep.reference_path;  // sparse, as R2R's; nDTW against it is coarser
+    }
+    e.instruction_text = ep.instruction.instruction_text;
+    e.instruction_tokens = ep.instruction.instruction_tokens;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
+  std::vector<EvalEpisode> out;
+  for (const auto& ep : set.episodes) {
+    EvalEpisode e;
+    e.episode_id = ep.episode_id;
+    e.task = TaskKind::kObjectNav;
+    e.scene_id = ep.scene_id;
+    e.start_position = ep.start_position;
+    e.start_heading = heading_from_quat(ep.start_rotation);
+    e.goals = set.view_points_for(ep);
+    e.success_distance = kObjectNavSuccessDistance;
+    e.instruction_text = "Please navigate to " + ep.object_category + " and stay within 1 m of it.";
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::string SceneCache::path_of(const std::string& scene_id) const {
+  return (std::filesystem::path(dir_) / scene_id).string();
+}
+
+std::shared_ptr<const SceneModel> SceneCache::get(const std::string& scene_id) {
+  auto it = models_.find(scene_id);
+  if (it != models_.end()) return it->second;
+  auto model = SceneModel::load(path_of(scene_id), cfg_);
+  models_[scene_id] = model;
+  return model;
+}
+
+void SceneCache::release(const std::string& scene_id) { models_.erase(scene_id); }
+
+namespace {
+
+struct Slot {
+  bool active = false;
+  size_t episode = 0;  // index into the input
+  std::shared_ptr<const SceneModel> scene;
+  AgentState state;
+  Observation obs;
+  Rng rng{0};
+  std::vector<PredictionStep> trace;
+};
+
+}  // namespace
+
+EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const Simulator& sim, const EvalConfig& cfg) {
+  auto start_time = std::chrono::steady_clock::now();
+  size_t n = input.size();
+  if (cfg.max_episodes >= 0) n = std::min(n, static_cast<size_t>(cfg.max_episodes));
+  // Run episodes grouped by scene so that few scene models are in memory at once; results keep input order.
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return input[a].scene_id < input[b].scene_id; });
+  std::map<std::string, int> remaining;  // episodes not yet finished per scene
+  for (size_t i : order) remaining[input[i].scene_id]++;
+
+  EvalResult result;
+  result.agent = agent.name();
+  result.episodes.resize(n);
+  SceneCache cache(cfg.scenes_dir, sim.config());
+  size_t batch = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(cfg.batch_size), agent.max_batch()));
+  std::vector<Slot> slots(batch);
+  size_t next = 0;
+  int threads = cfg.threads > 0 ? cfg.threads : num_threads();
+  std::unique_ptr<Progress> progress;
+  if (cfg.progress) progress = std::make_unique<Progress>("eval " + agent.name(), static_cast<int64_t>(n), "ep");
+
+  auto finish = [&](Slot& s) {
+    const EvalEpisode& ep = input[s.episode];
+    EpisodeOutcome out;
+    out.episode_id = ep.episode_id;
+    out.task = ep.task;
+    out.path = s.state.path;
+    out.stop_called = s.state.stopped;
+    out.steps = s.state.steps;
+    out.success_distance = ep.success_distance;
+    out.reference = ep.reference;
+    const NavMesh& mesh = s.scene->navmesh();
+    const std::vector<Vec3>& goals = ep.goals;
+    result.episodes[s.episode] =
+        compute_metrics(out, [&](const Vec3& p) { return mesh.geodesic_distance(p, goals); });
+    result.predictions[ep.episode_id] = std::move(s.trace);
+    s.trace.clear();
+    s.active = false;
+    if (--remaining[ep.scene_id] == 0) cache.release(ep.scene_id);
+    s.scene.reset();
+    if (progress) progress->tick();
+  };
+
+  for (;;) {
+    // Refill free slots with the next episodes.
+    for (auto& s : slots) {
+      if (s.active || next >= n) continue;
+      s.episode = order[next++];
+      const EvalEpisode& ep = input[s.episode];
+      s.scene = cache.get(ep.scene_id);
+      s.state = sim.reset(*s.scene, ep.start_position, ep.start_heading, "episode " + ep.episode_id);
+      s.rng = Rng::derive(cfg.seed, "eval", hash_string(ep.episode_id));
+      s.trace = {PredictionStep{s.state.position, s.state.heading, false}};
+      s.active = true;
+      agent.reset(static_cast<size_t>(&s - slots.data()), ep);
+    }
+    std::vector<size_t> active;
+    for (size_t i = 0; i < slots.size(); ++i)
+      if (slots[i].active) active.push_back(i);
+    if (active.empty()) break;
+
+    if (agent.needs_observations()) {
+      parallel_for(active.size(), [&](size_t k) { sim.observe(slots[active[k]].state, slots[active[k]].obs, 1); },
+                   threads);
+    }
+    std::vector<AgentStep> steps(active.size());
+    for (size_t k = 0; k < active.size(); ++k) {
+      Slot& s = slots[active[k]];
+      steps[k] = AgentStep{active[k], &s.state, agent.needs_observations() ? &s.obs : nullptr, &input[s.episode],
+                           &s.rng};
+    }
+    std::vector<int> actions;
+    agent.act(steps, actions);
+    if (actions.size() != active.size())
+      fail("agent " + agent.name(), "", "actions", "returned " + std::to_string(actions.size()) + " actions for " +
+                                                       std::to_string(active.size()) + " episodes");
+    parallel_for(active.size(), [&](size_t k) { sim.step(slots[active[k]].state, actions[k]); }, threads);
+    for (size_t k = 0; k < active.size(); ++k) {
+      Slot& s = slots[active[k]];
+      s.trace.push_back(PredictionStep{s.state.position, s.state.heading, s.state.stopped});
+      if (s.state.done) finish(s);
+    }
+  }
+  if (progress) progress->finish();
+  result.aggregate = aggregate_metrics(result.episodes);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return result;
+}
+
+std::string metrics_markdown_table(const std::vector<std::pair<std::string, AggregateMetrics>>& rows, TaskKind task) {
+  struct Col {
+    const char* name;
+    std::optional<double> MetricValues::*field;
+    bool percent;
+  };
+  std::vector<Col> cols;
+  if (task == TaskKind::kVln) {
+    cols = {{"NE (m)", &MetricValues::distance_to_goal, false}, {"SR", &MetricValues::success, true},
+            {"OSR", &MetricValues::oracle_success, true},       {"SPL", &MetricValues::spl, true},
+            {"nDTW", &MetricValues::ndtw, true},                {"sDTW", &MetricValues::sdtw, true},
+            {"TL (m)", &MetricValues::path_length, false},      {"steps", &MetricValues::steps_taken, false}};
+  } else {
+    cols = {{"SR", &MetricValues::success, true},          {"SPL", &MetricValues::spl, true},
+            {"DTS (m)", &MetricValues::distance_to_success, false}, {"TL (m)", &MetricValues::path_length, false},
+            {"steps", &MetricValues::steps_taken, false}};
+  }
+  std::string out = "| agent | episodes |";
+  for (const auto& c : cols) out += std::string(" ") + c.name + " |";
+  out += "\n|---|---|";
+  for (size_t i = 0; i < cols.size(); ++i) out += "---|";
+  out += "\n";
+  char buf[64];
+  for (const auto& [name, agg] : rows) {
+    out += "| " + name + " | " + std::to_string(agg.num_episodes) + " |";
+    for (const auto& c : cols) {
+      const auto& v = agg.*(c.field);
+      if (!v) {
+        out += " n/a |";
+        continue;
+      }
+      std::snprintf(buf, sizeof(buf), c.percent ? " %.1f |" : " %.2f |", c.percent ? 100 * *v : *v);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void write_eval_outputs(const EvalResult& r, const std::string& dir, const std::string& tag, const std::string& split,
+                        TaskKind task) {
+  namespace fs = std::filesystem;
+  write_stats((fs::path(dir) / ("stats_ckpt_" + tag + "_" + split + ".json")).string(), r.aggregate);
+  write_episode_stats((fs::path(dir) / ("stats_ep_ckpt_" + tag + "_" + split + ".json")).string(), r.episodes);
+  write_predictions((fs::path(dir) / ("predictions_" + split + ".json")).string(), r.predictions);
+  std::string md = "# " + r.agent + " on " + split + "\n\n" + metrics_markdown_table({{r.agent, r.aggregate}}, task);
+  if (!r.aggregate.failed.empty()) {
+    md += "\nEpisodes whose metrics could not be computed (counted as failures):\n\n";
+    for (const auto& f : r.aggregate.failed) md += "- " + f.episode_id + ": " + f.reason + "\n";
+  }
+  write_file_atomic((fs::path(dir) / ("results_" + split + ".md")).string(), md);
+}
+
+}  // namespace rvinav

@@ -1,0 +1,64 @@
+#pragma once
+// The evaluation loop: runs an Agent over a list of episodes with up to max_batch() episodes in flight,
+// observations rendered and steps applied across threads, and scores each episode with the metrics of
+// DESIGN §5. Randomness comes from (seed, episode_id) only, so the same seed gives the same numbers for
+// any batch size (and, for trained policies, the same thread count).
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/simulator.h"
+#include "task/agent.h"
+#include "task/episode.h"
+#include "task/metrics.h"
+#include "task/objectnav_episode.h"
+
+namespace rvinav {
+
+struct EvalConfig {
+  std::string scenes_dir = "data/scene_datasets";  // scene_id paths are relative to this
+  int batch_size = 16;    // episodes in flight (capped by the agent's max_batch)
+  int max_episodes = -1;  // evaluate the first N episodes (file order) when >= 0
+  uint64_t seed = 0;
+  int threads = 0;        // 0: num_threads()
+  bool progress = true;
+};
+
+struct EvalResult {
+  std::string agent;
+  std::vector<EpisodeMetrics> episodes;  // in input order
+  AggregateMetrics aggregate;
+  Predictions predictions;
+  double seconds = 0;
+};
+
+// Episodes of a VLN-CE file with their _gt expert paths (the dense reference for nDTW).
+std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt);
+std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set);
+
+EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& episodes, const Simulator& sim,
+                    const EvalConfig& cfg);
+
+// Writes, into `dir`: stats_ckpt_<tag>_<split>.json, stats_ep_ckpt_<tag>_<split>.json,
+// predictions_<split>.json and results_<split>.md (a Markdown table), all atomically.
+void write_eval_outputs(const EvalResult& r, const std::string& dir, const std::string& tag, const std::string& split,
+                        TaskKind task);
+// One Markdown table row set (header + a row per result) over the metrics of `task`.
+std::string metrics_markdown_table(const std::vector<std::pair<std::string, AggregateMetrics>>& rows, TaskKind task);
+
+// Loads scene models on demand, keyed by scene_id; thread-safe.
+class SceneCache {
+ public:
+  SceneCache(std::string scenes_dir, SimConfig cfg) : dir_(std::move(scenes_dir)), cfg_(std::move(cfg)) {}
+  std::shared_ptr<const SceneModel> get(const std::string& scene_id);
+  void release(const std::string& scene_id);
+  std::string path_of(const std::string& scene_id) const;
+
+ private:
+  std::string dir_;
+  SimConfig cfg_;
+  std::map<std::string, std::shared_ptr<const SceneModel>> models_;
+};
+
+}  // namespace rvinav
