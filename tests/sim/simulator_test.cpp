@@ -6,54 +6,18 @@
 
 #include "core/error.h"
 #include "scene/mpcat40.h"
+#include "test_scenes.h"
 
 using namespace rvinav;
 
 namespace {
 
-// A 6 m x 4 m room (planar x in [0, 6], y in [0, 4]) with 0.1 m walls, a floor and a ceiling, plus a box
-// (a table) in the middle of the right half.
-Scene room_scene() {
-  Scene s;
-  s.id = "sim_room";
-  s.materials.push_back(Material{"gray", {0.5f, 0.5f, 0.5f}, Pattern::kPlain, 0.5f});
-  auto box = [&](const char* name, int cat, Vec2 lo, Vec2 hi, double y0, double y1, int inst = -1) {
-    Surface surf;
-    surf.name = name;
-    surf.category = cat;
-    surf.instance_id = inst;
-    // planar y -> habitat -z
-    s.add_box(surf, Aabb{{lo.x, y0, -hi.y}, {hi.x, y1, -lo.y}});
-  };
-  box("floor", kMpcatFloor, {-0.1, -0.1}, {6.1, 4.1}, -0.1, 0.0);
-  box("ceiling", kMpcatCeiling, {-0.1, -0.1}, {6.1, 4.1}, 2.6, 2.7);
-  box("wall_s", kMpcatWall, {-0.1, -0.1}, {6.1, 0.0}, 0.0, 2.6);
-  box("wall_n", kMpcatWall, {-0.1, 4.0}, {6.1, 4.1}, 0.0, 2.6);
-  box("wall_w", kMpcatWall, {-0.1, -0.1}, {0.0, 4.1}, 0.0, 2.6);
-  box("wall_e", kMpcatWall, {6.0, -0.1}, {6.1, 4.1}, 0.0, 2.6);
-  box("table", kMpcatTable, {4.0, 1.5}, {5.0, 2.5}, 0.0, 0.8, 1);
-  Room r;
-  r.id = 0;
-  r.type = "living room";
-  r.polygon = {{0, 0}, {6, 0}, {6, 4}, {0, 4}};
-  s.rooms.push_back(r);
-  Object o;
-  o.instance_id = 1;
-  o.category = kMpcatTable;
-  o.name = "table";
-  o.colour = "gray";
-  o.room_id = 0;
-  o.bbox = Aabb{{4.0, 0.0, -2.5}, {5.0, 0.8, -1.5}};
-  s.objects.push_back(o);
-  return s;
-}
+using test::at;
 
 const SceneModel& model() {
-  static auto m = SceneModel::from_scene(room_scene(), SimConfig{});
+  static auto m = SceneModel::from_scene(test::one_room_scene(), SimConfig{});
   return *m;
 }
-
-Vec3 at(double x, double y) { return planar_to_habitat({x, y}, 0.0); }
 
 }  // namespace
 
