@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -419,6 +420,14 @@ TEST(NavMesh, BenchGeodesicReportsThroughput) {
   EXPECT_EQ(r.reachable, 200);  // one island
   EXPECT_GT(r.queries_per_second, 0);
   EXPECT_GT(r.mean_distance, 1.0);
+  // Throughput on the 20 x 20 m house, printed for the record (never asserted).
+  NavMesh big = NavMesh::build(test::big_house());
+  for (int threads : {1, 2}) {
+    GeodesicBench b = bench_geodesic(big, 20000, 2, threads);
+    EXPECT_EQ(b.reachable, b.queries);
+    std::printf("[ bench    ] geodesic 20x20 m house (%d polygons), %d thread(s): %.0f queries/s, mean %.2f m\n",
+                big.num_polygons(), threads, b.queries_per_second, b.mean_distance);
+  }
 }
 
 TEST(NavMesh, BigHouseBuildsAsOneIsland) {
