@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "nav_test_scenes.h"
 
 namespace rvinav {
@@ -123,6 +124,27 @@ TEST(GeodesicFollower, LabelsFromPerturbedStatesStillReach) {
     EXPECT_EQ(p.locations.size(), static_cast<size_t>(p.forward_steps) + 1);
     EXPECT_EQ(reversals(p.actions), 0);
   }
+}
+
+TEST(GeodesicFollower, ConcurrentLabelsMatchSerialLabels) {
+  const NavMesh& m = house_mesh();
+  GeodesicFollower f(m);
+  Rng rng(8);
+  const size_t n = 1000;
+  std::vector<Vec3> p(n), g(n);
+  std::vector<double> h(n);
+  for (size_t i = 0; i < n; ++i) {
+    p[i] = m.random_point(rng);
+    g[i] = m.random_point(rng);
+    h[i] = rng.uniform(-kPi, kPi);
+  }
+  std::vector<int> serial(n), parallel(n);
+  for (size_t i = 0; i < n; ++i) serial[i] = f.next_action(p[i], h[i], g[i]);
+  parallel_for(n, [&](size_t i) { parallel[i] = f.next_action(p[i], h[i], g[i]); }, 4);
+  EXPECT_EQ(serial, parallel);
+  int counts[4] = {0, 0, 0, 0};
+  for (int a : serial) ++counts[a];
+  for (int c : counts) EXPECT_GT(c, 0);  // every action occurs
 }
 
 TEST(GeodesicFollower, StopsAtGoalAndTurnsTowardsIt) {

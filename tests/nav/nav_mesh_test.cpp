@@ -92,6 +92,22 @@ TEST(NavMesh, WithoutCategoryFilterTableTopsBecomeIslands) {
   EXPECT_GE(m.num_islands(), house_mesh().num_islands());
 }
 
+TEST(NavMesh, RugsAndLowThresholdsAreWalkableFurnitureIsNot) {
+  Scene s = test::open_floor();
+  s.add_box(test::surface("rug", 39), Aabb{{-3, 0, -3}, {-1, 0.01, -1}});        // 1 cm rug
+  s.add_box(test::surface("threshold", 4), Aabb{{0.5, 0, -4.9}, {0.7, 0.1, 4.9}});  // 10 cm strip
+  s.add_box(test::surface("bed", 11), Aabb{{1.5, 0, 1.5}, {3.5, 0.5, 3.5}});        // 0.5 m: too high
+  NavMesh m = NavMesh::build(s);
+  EXPECT_EQ(m.num_islands(), 1);
+  EXPECT_TRUE(m.is_navigable({-2, 0.01, -2}));
+  EXPECT_TRUE(m.is_navigable({0.6, 0.1, 0}));
+  EXPECT_FALSE(m.is_navigable({2.5, 0.5, 2.5}));
+  EXPECT_FALSE(m.is_navigable({2.5, 0.0, 2.5}));
+  // Stepping over the threshold: the straight line stays almost straight.
+  Vec3 a = on_mesh(m, -1, 0), b = on_mesh(m, 2, 0);
+  EXPECT_NEAR(m.geodesic_distance(a, b), 3.0, 0.1);
+}
+
 TEST(NavMesh, SnapFindsNearestPointWithinRadius) {
   const NavMesh& m = house_mesh();
   auto p = m.snap({0.02, 0, 2.0}, 0.5);  // inside the wall margin, close to the mesh edge
