@@ -119,6 +119,22 @@ NavMesh NavMesh::build(const Scene& scene, const NavMeshSettings& s) {
   const std::string where_scene = "scene " + (scene.id.empty() ? std::string("<unnamed>") : scene.id);
   auto failed = [&](const std::string& stage) -> void { fail(where_scene, "", "navmesh", "Recast " + stage + " failed"); };
   if (scene.num_triangles() == 0) fail(where_scene, "", "navmesh", "nothing walkable: the scene has no triangles");
+  const size_t nt = scene.num_triangles();
+
+  // Recast trusts its input: a bad index or a NaN would crash it or poison the heightfield bounds.
+  if (scene.indices.size() % 3 != 0) fail(where_scene, "", "indices", "count is not a multiple of 3");
+  if (scene.triangle_surface.size() != nt) fail(where_scene, "", "triangle_surface", "one entry per triangle expected");
+  for (size_t i = 0; i < scene.indices.size(); ++i)
+    if (scene.indices[i] >= scene.vertices.size())
+      fail(where_scene, "index " + std::to_string(i), "indices", "vertex " + std::to_string(scene.indices[i]) + " out of range");
+  for (size_t t = 0; t < nt; ++t)
+    if (scene.triangle_surface[t] >= scene.surfaces.size())
+      fail(where_scene, "triangle " + std::to_string(t), "triangle_surface", "surface index out of range");
+  for (size_t i = 0; i < scene.vertices.size(); ++i) {
+    const Vec3& v = scene.vertices[i];
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+      fail(where_scene, "vertex " + std::to_string(i), "vertices", "not finite");
+  }
 
   // Recast wants float vertices and int indices.
   std::vector<float> verts(scene.vertices.size() * 3);
@@ -127,7 +143,6 @@ NavMesh NavMesh::build(const Scene& scene, const NavMeshSettings& s) {
     verts[3 * i + 1] = static_cast<float>(scene.vertices[i].y);
     verts[3 * i + 2] = static_cast<float>(scene.vertices[i].z);
   }
-  const size_t nt = scene.num_triangles();
 
   // Walkable = upward-facing within the slope limit AND of a walkable category (floors, stairs), so that
   // bed and table tops are obstacles instead of islands. Floors count whatever their winding.

@@ -34,6 +34,15 @@ const NavMesh& wall_mesh() {
   return m;
 }
 
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 Vec3 on_mesh(const NavMesh& m, double x, double z) {
   auto p = m.snap({x, 0, z}, 0.05);
   EXPECT_TRUE(p.has_value()) << "(" << x << ", " << z << ") is not on the navmesh";
@@ -68,6 +77,18 @@ TEST(NavMesh, NothingWalkableThrowsNamingTheScene) {
   Scene empty;
   empty.id = "empty";
   EXPECT_THROW(NavMesh::build(empty), Error);
+  Scene bad = test::open_floor();
+  bad.indices[5] = 100000;
+  std::string e = error_of([&] { NavMesh::build(bad); });
+  EXPECT_NE(e.find("indices"), std::string::npos) << e;
+  bad = test::open_floor();
+  bad.vertices[3].y = std::nan("");
+  e = error_of([&] { NavMesh::build(bad); });
+  EXPECT_NE(e.find("vertex 3"), std::string::npos) << e;
+  NavMeshSettings zero_cells;
+  zero_cells.cell_size = 0;
+  e = error_of([&] { NavMesh::build(test::open_floor(), zero_cells); });
+  EXPECT_NE(e.find("cell_size"), std::string::npos) << e;
 }
 
 TEST(NavMesh, FurnitureTopsAreObstaclesNotIslands) {
@@ -311,15 +332,6 @@ TEST(NavMesh, SaveLoadGivesIdenticalAnswers) {
     EXPECT_EQ(x.collided, y.collided);
     EXPECT_EQ(m.snap(b + Vec3{0.3, 0, 0}), l.snap(b + Vec3{0.3, 0, 0}));
   }
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(NavMesh, MissingOrCorruptFileNamesTheFile) {
