@@ -12,7 +12,13 @@ void add_planar_box(Scene& s, const char* name, int category, Vec2 lo, Vec2 hi, 
   surf.category = category;
   surf.instance_id = instance;
   surf.room_id = room;
+  size_t first = s.vertices.size();
   s.add_box(surf, Aabb{{lo.x, y0, -hi.y}, {hi.x, y1, -lo.y}});  // planar y -> habitat -z
+  // The .glb stores float32 positions; rounding here keeps save -> load exact.
+  for (size_t i = first; i < s.vertices.size(); ++i) {
+    Vec3& v = s.vertices[i];
+    v = {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+  }
 }
 
 namespace {
