@@ -9,7 +9,8 @@ namespace rvinav::test {
 // R2R / VLN-CE files fail, not skip, when it is missing.
 std::filesystem::path shared_dir();
 
-// A fresh empty folder under the system temp dir, unique to this test, removed at process exit.
+// A fresh empty folder under the system temp dir, unique to this test, removed at process exit (kept when
+// RVINAV_KEEP_SCRATCH is set).
 std::filesystem::path scratch_dir(const std::string& name);
 
 // Path of the built rvinav binary, for tests that drive the CLI.
