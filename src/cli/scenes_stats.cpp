@@ -43,7 +43,7 @@ void run_stats(const StatsArgs& a) {
   if (!a.json_out.empty()) write_json(a.json_out, to_json(all), 2);
 }
 
-const cli::CommandRegistrar reg(11, [](CLI::App& app) {
+const cli::CommandRegistrar reg(101, [](CLI::App& app) {
   auto* scenes = cli::find_or_add_subcommand(app, "scenes", "generate and inspect procedural houses");
   auto* cmd = scenes->add_subcommand("stats", "realism statistics of a scene set (area, paths, furnishing)");
   auto a = std::make_shared<StatsArgs>();
