@@ -172,10 +172,14 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, size_t b, size
     if (t == "s" && word(i - 1) == "'") { g = Tag::kAux; continue; }
     const Tag prev = k > 0 ? tag[k - 1] : Tag::kPunct;
     const bool after_det = prev == Tag::kDet || prev == Tag::kOrd || prev == Tag::kAdj || prev == Tag::kNum ||
-                           prev == Tag::kMod || prev == Tag::kRel || (k >= 2 && w[i - 1] == "s" && w[i - 2] == "'");
+                           prev == Tag::kMod || (k >= 2 && w[i - 1] == "s" && w[i - 2] == "'");
     const WordClass wc = lex.word_class(t);
     if (t == "front" && word(i - 1) == "in") { g = Tag::kPrep; continue; }  // "in front of"
-    if (lex.relational(t) && after_det && t != "back") { g = Tag::kRel; continue; }
+    // "the far end", "end of hall": relational nouns after a modifier or before "of"
+    if (lex.relational(t) && t != "back" && (after_det || prev == Tag::kRel || word(i + 1) == "of")) {
+      g = Tag::kRel;
+      continue;
+    }
     if (lex.orientation(t)) {
       if (t == "right") {
         // "right next to", "right in front of", "right there": the adverb "immediately"

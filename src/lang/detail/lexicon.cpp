@@ -103,7 +103,7 @@ const char* kPrepositions =
     "to into in on at by near past through toward towards from of up down across along around behind "
     "beside besides between under over onto off inside outside with without beyond before after until till "
     "via within against opposite above below underneath beneath next upon unto thru throughout amid among "
-    "alongside like than out about per except beside near-by nearby for as";
+    "alongside like than out about per except beside near-by nearby for as infront";
 const char* kConjunctions = "and or but then so once when while if because whereupon nor yet whilst";
 const char* kPronouns =
     "you it i we they he she them him me us yourself itself there here which who whom what where whoever "

@@ -33,8 +33,10 @@ std::mutex& dict_mutex() {
 
 Pos pos_of_subscript(const char* lg_word) {
   // "couch.n", "walking.v", "gray.a", "love-seat[!].n", "bedrom[?].n"
+  // Linkage words mark the subscript with '.', dictionary entries with the internal mark '\3'.
   std::string w(lg_word);
-  const auto dot = w.rfind('.');
+  auto dot = w.rfind('\3');
+  if (dot == std::string::npos) dot = w.rfind('.');
   if (dot == std::string::npos || dot + 1 >= w.size()) return Pos::kUnknown;
   switch (w[dot + 1]) {
     case 'n': case 's': case 'p': case 'y': return Pos::kNoun;
@@ -129,8 +131,13 @@ std::vector<Pos> LinkParser::dictionary_pos(const std::string& word) const {
 }
 
 bool LinkParser::known(const std::string& word) const {
+  // An exact dictionary entry; dictionary_word_is_known also accepts words its regex guessers match
+  // ("stiairs"), which would hide misspellings from the lexicon's correction.
   std::lock_guard<std::mutex> lock(dict_mutex());
-  return dictionary_word_is_known(impl_->dict, word.c_str());
+  Dict_node* list = dictionary_lookup_list(impl_->dict, word.c_str());
+  const bool found = list != nullptr;
+  if (list) free_lookup_list(impl_->dict, list);
+  return found;
 }
 
 }  // namespace rvinav::lang_detail
