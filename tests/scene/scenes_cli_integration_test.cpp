@@ -1,0 +1,58 @@
+// Drives `rvinav scenes generate` end to end.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/json_io.h"
+#include "scene/house_generator.h"
+#include "scene/scene_io.h"
+#include "test_support.h"
+
+using namespace rvinav;
+
+namespace {
+int run(const std::string& args, std::string* output = nullptr) {
+  std::string cmd = test::rvinav_binary() + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (p && fgets(buf, sizeof(buf), p)) out += buf;
+  int rc = p ? pclose(p) : -1;
+  if (output) *output = out;
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+}  // namespace
+
+TEST(ScenesCli, GenerateWritesOneFolderPerSceneMatchingTheLibrary) {
+  auto dir = test::scratch_dir("cli_generate");
+  std::string out;
+  ASSERT_EQ(run("--threads 2 --set house.max_rooms=6 scenes generate --out " + dir.string() + " --count 3 --seed 4", &out), 0)
+      << out;
+  for (const char* id : {"synth_000000", "synth_000001", "synth_000002"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / id / (std::string(id) + ".glb"))) << id;
+    EXPECT_TRUE(std::filesystem::exists(dir / id / (std::string(id) + ".scene.json"))) << id;
+  }
+  Json cfg = read_json((dir / "scenes_generate.config.json").string());
+  EXPECT_EQ(cfg["house"]["seed"].get<uint64_t>(), 4u);
+  EXPECT_EQ(cfg["house"]["max_rooms"].get<int>(), 6);
+
+  // Scene 1 is the library's house 1 for the same config: independent of --count and of threads.
+  HouseGeneratorConfig c;
+  c.seed = 4;
+  c.max_rooms = 6;
+  std::string lib = save_scene(HouseGenerator(c).generate(1), (dir / "lib").string());
+  EXPECT_EQ(read_file(lib), read_file((dir / "synth_000001" / "synth_000001.glb").string()));
+  Scene s = load_scene((dir / "synth_000001" / "synth_000001.glb").string());
+  EXPECT_LE(s.rooms.size(), 6u);
+}
+
+TEST(ScenesCli, UnknownGeneratorKeyFailsWithExitCode2) {
+  auto dir = test::scratch_dir("cli_badkey");
+  std::string out;
+  EXPECT_EQ(run("--set house.max_romos=3 scenes generate --out " + dir.string() + " --count 1", &out), 2);
+  EXPECT_NE(out.find("max_romos: unknown key"), std::string::npos) << out;
+  EXPECT_EQ(run("--set house.max_rooms=12 scenes generate --out " + dir.string() + " --count 1", &out), 2);
+  EXPECT_NE(out.find("max_rooms"), std::string::npos) << out;
+}
