@@ -1,10 +1,16 @@
 #include "render/renderer.h"
 
 #include <embree3/rtcore.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <new>
 
@@ -24,15 +30,21 @@ constexpr float kSkyR = 0.55f, kSkyG = 0.62f, kSkyB = 0.72f;  // colour where a 
 
 // Flattened per-triangle shading record, read once per pixel (one cache line).
 struct alignas(64) TriShade {
-  float a[4];           // pattern coordinate u = a . p + a[3], in pattern periods
-  float b[4];           // v = b . p + b[3]
-  float n[3];           // unit geometric normal
+  float a[3];                 // pattern texture coordinate u = a . p, in texels
+  float b[3];                 // v = b . p, in texels
+  float n[3];                 // unit geometric normal
   float sun_front, sun_back;  // directional term for the two sides
-  float albedo[3];
-  int32_t instance;
-  uint8_t category;
-  uint8_t pattern;
+  const float* texture;       // kTexSize^2 pattern factors times kLevelScale, shared per Pattern
+  const uint32_t* colours;    // per-material intensity -> packed gamma-encoded RGB (kLevels entries)
 };
+static_assert(sizeof(TriShade) == 64, "one cache line per shading record");
+
+// Patterns are baked once into periodic textures of one pattern period, so that shading is one texel load
+// whatever the pattern; a material's albedo and gamma are baked into a per-material colour table.
+constexpr int kTexSize = 64;          // texels per pattern period (power of two)
+constexpr int kLevels = 512;          // intensity levels of the colour tables
+constexpr float kMaxIntensity = 2.0f; // intensity mapped to the last level
+constexpr float kLevelScale = (kLevels - 1) / kMaxIntensity;
 
 inline int fast_floor(float x) {
   int i = static_cast<int>(x);
@@ -47,40 +59,44 @@ inline uint32_t hash2(int a, int b) {
   return h;
 }
 inline float rand01(uint32_t h) { return static_cast<float>(h & 0xffffu) * (1.0f / 65535.0f); }
-inline float tri_wave(float x) { return std::fabs(2.0f * (x - static_cast<float>(fast_floor(x))) - 1.0f); }
+inline float tri_wave(float x) { return std::fabs(2.0f * (x - std::floor(x)) - 1.0f); }
+inline int wrap(int i, int n) { return ((i % n) + n) % n; }
 
-// Multiplicative texture factor of a material pattern at pattern coordinates (u, v) (periods).
-inline float pattern_factor(uint8_t pattern, float u, float v) {
-  switch (static_cast<Pattern>(pattern)) {
+// Multiplicative texture factor of a pattern at (u, v) in [0, 1)^2 (one period); integer cell indices wrap
+// so that the texture tiles seamlessly.
+float pattern_factor(Pattern pattern, float u, float v) {
+  switch (pattern) {
     case Pattern::kWoodPlanks: {
-      // Planks a quarter period wide along v, one period long along u, staggered per row.
+      // Four planks across v, each one period long along u, staggered per row.
       float rowf = v * 4.0f;
-      int row = fast_floor(rowf);
+      int row = static_cast<int>(std::floor(rowf));
       float fr = rowf - static_cast<float>(row);
-      float uu = u + rand01(hash2(row, 17));
-      int seg = fast_floor(uu);
+      float uu = u + 0.25f * static_cast<float>(row % 4) + 0.1f * rand01(hash2(row, 17));
+      int seg = static_cast<int>(std::floor(uu));
       float fu = uu - static_cast<float>(seg);
-      uint32_t id = hash2(row, seg);
-      if (fr < 0.06f || fu < 0.012f) return 0.55f;
-      return (0.80f + 0.32f * rand01(id)) * (0.92f + 0.08f * tri_wave(fr * 3.0f + rand01(id >> 7)));
+      uint32_t id = hash2(wrap(row, 4), wrap(seg, 1) + 3 * row);
+      if (fr < 0.07f || fu < 0.015f) return 0.55f;
+      return (0.80f + 0.32f * rand01(id)) * (0.9f + 0.1f * tri_wave(fr * 2.0f + uu * 0.3f + rand01(id >> 7)));
     }
     case Pattern::kTiles: {
-      int iu = fast_floor(u), iv = fast_floor(v);
-      float fu = u - static_cast<float>(iu), fv = v - static_cast<float>(iv);
+      // 2 x 2 tiles per period with grout lines.
+      float su = u * 2.0f, sv = v * 2.0f;
+      int iu = static_cast<int>(std::floor(su)), iv = static_cast<int>(std::floor(sv));
+      float fu = su - static_cast<float>(iu), fv = sv - static_cast<float>(iv);
       if (fu < 0.05f || fv < 0.05f) return 0.62f;
-      return 0.94f + 0.12f * rand01(hash2(iu, iv));
+      return 0.93f + 0.14f * rand01(hash2(iu, iv + 11));
     }
     case Pattern::kCarpet: {
-      float fine = rand01(hash2(fast_floor(u * 25.0f), fast_floor(v * 25.0f)));
-      float coarse = rand01(hash2(fast_floor(u * 2.0f) + 7919, fast_floor(v * 2.0f)));
+      float fine = rand01(hash2(wrap(static_cast<int>(u * 32.0f), 32), wrap(static_cast<int>(v * 32.0f), 32)));
+      float coarse = rand01(hash2(wrap(static_cast<int>(u * 4.0f), 4) + 7919, wrap(static_cast<int>(v * 4.0f), 4)));
       return (0.84f + 0.28f * fine) * (0.93f + 0.1f * coarse);
     }
     case Pattern::kStripes:
-      return (u - static_cast<float>(fast_floor(u))) < 0.5f ? 1.05f : 0.68f;
+      return u < 0.5f ? 1.05f : 0.68f;
     case Pattern::kFabric: {
-      int iu = fast_floor(u * 40.0f), iv = fast_floor(v * 40.0f);
+      int iu = static_cast<int>(u * 32.0f), iv = static_cast<int>(v * 32.0f);
       float weave = ((iu + iv) & 1) ? 0.9f : 1.02f;
-      return weave * (0.94f + 0.1f * rand01(hash2(fast_floor(u * 4.0f), fast_floor(v * 4.0f))));
+      return weave * (0.94f + 0.1f * rand01(hash2(wrap(static_cast<int>(u * 4.0f), 4), wrap(static_cast<int>(v * 4.0f), 4))));
     }
     case Pattern::kPlain:
     default:
@@ -224,15 +240,145 @@ void embree_error(void*, RTCError code, const char* str) {
   spdlog::error("embree error {}: {}", static_cast<int>(code), str ? str : "");
 }
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define RVINAV_HAVE_AVX512_KERNEL 1
+// Shading of a 16-ray packet that hit one shading record (the common case inside a face): the same math
+// as the scalar loop in render_packets, 16 lanes at a time. Compiled for AVX-512 only; called only when
+// the CPU has it (checked once in the constructor).
+__attribute__((target("avx512f"))) inline __m512i texel_coord16(const float* a, __m512 px, __m512 py, __m512 pz) {
+  __m512 v = _mm512_mul_ps(_mm512_set1_ps(a[0]), px);
+  v = _mm512_fmadd_ps(_mm512_set1_ps(a[1]), py, v);
+  v = _mm512_fmadd_ps(_mm512_set1_ps(a[2]), pz, v);
+  __m512i i = _mm512_cvtps_epi32(_mm512_roundscale_ps(v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+  return _mm512_and_si512(i, _mm512_set1_epi32(kTexSize - 1));
+}
+
+// Colours of the lanes of a 16-ray packet for one shading record: the same math as the scalar loop in
+// render_packets, 16 lanes at a time.
+__attribute__((target("avx512f"))) inline __m512i shade16(const TriShade& ts, __m512 z, __m512 dx, __m512 dy,
+                                                           __m512 dz, __m512 inv_len, const CamPose& cp) {
+  const __m512 px = _mm512_fmadd_ps(z, dx, _mm512_set1_ps(cp.ox));
+  const __m512 py = _mm512_fmadd_ps(z, dy, _mm512_set1_ps(cp.oy));
+  const __m512 pz = _mm512_fmadd_ps(z, dz, _mm512_set1_ps(cp.oz));
+  const __m512i u = texel_coord16(ts.a, px, py, pz), v = texel_coord16(ts.b, px, py, pz);
+  static_assert(kTexSize == 64, "texel index uses a shift by 6");
+  const __m512i texel = _mm512_add_epi32(_mm512_slli_epi32(v, 6), u);
+  const __m512 tex = _mm512_i32gather_ps(texel, ts.texture, 4);
+  __m512 ndd = _mm512_mul_ps(_mm512_set1_ps(ts.n[0]), dx);
+  ndd = _mm512_fmadd_ps(_mm512_set1_ps(ts.n[1]), dy, ndd);
+  ndd = _mm512_fmadd_ps(_mm512_set1_ps(ts.n[2]), dz, ndd);
+  const __m512 head = _mm512_mul_ps(_mm512_abs_ps(ndd), inv_len);
+  const __mmask16 front = _mm512_cmp_ps_mask(ndd, _mm512_setzero_ps(), _CMP_LT_OQ);
+  const __m512 sun = _mm512_mask_blend_ps(front, _mm512_set1_ps(ts.sun_back), _mm512_set1_ps(ts.sun_front));
+  __m512 light = _mm512_fmadd_ps(_mm512_set1_ps(kHeadlight), head, _mm512_set1_ps(kAmbient));
+  light = _mm512_fmadd_ps(_mm512_set1_ps(kSun), sun, light);
+  light = _mm512_div_ps(light, _mm512_fmadd_ps(_mm512_set1_ps(kFalloff), z, _mm512_set1_ps(1.0f)));
+  __m512i q = _mm512_cvttps_epi32(_mm512_mul_ps(light, tex));
+  q = _mm512_min_epi32(q, _mm512_set1_epi32(kLevels - 1));
+  return _mm512_i32gather_epi32(q, ts.colours, 4);
+}
+
+struct PacketTables {
+  const TriShade* shades;
+  const uint32_t* shade_of;  // triangle -> shading record
+  const int32_t* category;   // shading record -> mpcat40
+  const int32_t* instance;   // shading record -> instance id
+  uint32_t sky;              // shading record of missing rays
+};
+
+struct PacketImages {
+  uint8_t* rgb;
+  float* depth;
+  uint8_t* sem;
+  int32_t* inst;
+};
+
+// A full 4 x 4 tile after rtcIntersect16: shading and image writes, all in AVX-512 registers. Lanes that
+// share a shading record are shaded together (one pass per distinct record, usually one).
+__attribute__((target("avx512f"))) void tile16_avx512(const RTCRayHit16& rh, const CamPose& cp, const PacketTables& tb,
+                                                       const float* inv_len, const int32_t* pixel, float dmin,
+                                                       float dmax, const PacketImages& im) {
+  const __m512i geom = _mm512_load_si512(rh.hit.geomID);
+  const __mmask16 hit = _mm512_cmpneq_epi32_mask(geom, _mm512_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
+  const __m512i prim = _mm512_load_si512(rh.hit.primID);
+  const __m512i shade = _mm512_mask_i32gather_epi32(_mm512_set1_epi32(static_cast<int>(tb.sky)), hit, prim, tb.shade_of, 4);
+  const __m512 z = _mm512_maskz_mov_ps(hit, _mm512_load_ps(rh.ray.tfar));  // unit forward component: z-depth
+  size_t pix[4];
+  for (int r = 0; r < 4; ++r) pix[r] = static_cast<size_t>(pixel[4 * r]);
+  if (im.rgb) {
+    const __m512 dx = _mm512_load_ps(rh.ray.dir_x), dy = _mm512_load_ps(rh.ray.dir_y), dz = _mm512_load_ps(rh.ray.dir_z);
+    const __m512 il = _mm512_load_ps(inv_len);
+    alignas(64) uint32_t lanes[16];
+    _mm512_store_si512(lanes, shade);
+    __m512i col = _mm512_setzero_si512();
+    __mmask16 todo = 0xffff;
+    while (todo) {
+      const uint32_t s = lanes[__builtin_ctz(todo)];
+      const __mmask16 m = _mm512_mask_cmpeq_epi32_mask(todo, shade, _mm512_set1_epi32(static_cast<int>(s)));
+      col = _mm512_mask_mov_epi32(col, m, shade16(tb.shades[s], z, dx, dy, dz, il, cp));
+      todo = static_cast<__mmask16>(todo & ~m);
+    }
+    // Each 128-bit lane holds one tile row of 4 packed colours: squeeze 4 x 4 bytes to 4 x 3.
+    const __m128i squeeze = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+    const __m128i r0 = _mm_shuffle_epi8(_mm512_extracti32x4_epi32(col, 0), squeeze);
+    const __m128i r1 = _mm_shuffle_epi8(_mm512_extracti32x4_epi32(col, 1), squeeze);
+    const __m128i r2 = _mm_shuffle_epi8(_mm512_extracti32x4_epi32(col, 2), squeeze);
+    const __m128i r3 = _mm_shuffle_epi8(_mm512_extracti32x4_epi32(col, 3), squeeze);
+    auto put = [&](uint8_t* dst, __m128i row) __attribute__((target("avx512f"))) {
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(dst), row);
+      const uint32_t hi = static_cast<uint32_t>(_mm_extract_epi32(row, 2));
+      std::memcpy(dst + 8, &hi, 4);
+    };
+    put(im.rgb + 3 * pix[0], r0);
+    put(im.rgb + 3 * pix[1], r1);
+    put(im.rgb + 3 * pix[2], r2);
+    put(im.rgb + 3 * pix[3], r3);
+  }
+  if (im.depth) {
+    const __m512 clipped = _mm512_min_ps(_mm512_set1_ps(dmax), _mm512_max_ps(_mm512_set1_ps(dmin), z));
+    const __m512 d = _mm512_mask_blend_ps(hit, _mm512_set1_ps(dmax), clipped);
+    _mm_storeu_ps(im.depth + pix[0], _mm512_extractf32x4_ps(d, 0));
+    _mm_storeu_ps(im.depth + pix[1], _mm512_extractf32x4_ps(d, 1));
+    _mm_storeu_ps(im.depth + pix[2], _mm512_extractf32x4_ps(d, 2));
+    _mm_storeu_ps(im.depth + pix[3], _mm512_extractf32x4_ps(d, 3));
+  }
+  if (im.sem) {
+    const __m128i bytes = _mm512_cvtepi32_epi8(_mm512_i32gather_epi32(shade, tb.category, 4));
+    const uint32_t w0 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 0)), w1 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 1));
+    const uint32_t w2 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 2)), w3 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 3));
+    std::memcpy(im.sem + pix[0], &w0, 4);
+    std::memcpy(im.sem + pix[1], &w1, 4);
+    std::memcpy(im.sem + pix[2], &w2, 4);
+    std::memcpy(im.sem + pix[3], &w3, 4);
+  }
+  if (im.inst) {
+    const __m512i ids = _mm512_i32gather_epi32(shade, tb.instance, 4);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[0]), _mm512_extracti32x4_epi32(ids, 0));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[1]), _mm512_extracti32x4_epi32(ids, 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[2]), _mm512_extracti32x4_epi32(ids, 2));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[3]), _mm512_extracti32x4_epi32(ids, 3));
+  }
+}
+#else
+struct PacketTables {};
+struct PacketImages {};
+#endif
+
 }  // namespace
 
 struct Renderer::Impl {
   const Scene& scene;
   RTCDevice device = nullptr;
   RTCScene rtc_scene = nullptr;
-  std::vector<TriShade> tris;
+  // Shading records deduplicated over triangles that share a surface and a plane (the two triangles of
+  // a quad), so that a packet inside one face is "uniform" and takes the SIMD path.
+  std::vector<TriShade> shades;
+  std::vector<int32_t> shade_category, shade_instance;  // per shading record
+  std::vector<uint32_t> tri_shade;  // num_triangles + 1: the last entry is the "sky" seen by missing rays
+  std::vector<float> textures;      // kTexSize^2 per Pattern value
+  bool avx512 = false;
+  std::vector<uint32_t> colours;  // kLevels per material (+ 1 table for the sky)
   int native_packet = 8;
-  uint8_t gamma_lut[1025];
   mutable std::mutex table_mu;
   mutable std::vector<std::unique_ptr<RayTable>> tables;
 
@@ -271,47 +417,91 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
   float* depth = f.depth ? out.depth.data.data() : nullptr;
   uint8_t* sem = f.semantic ? out.semantic.data.data() : nullptr;
   int32_t* inst = f.instance ? out.instance.data.data() : nullptr;
-  const TriShade* tri_table = tris.data();
-  const uint8_t sky[3] = {gamma_lut[static_cast<int>(kSkyR * 1024)], gamma_lut[static_cast<int>(kSkyG * 1024)],
-                          gamma_lut[static_cast<int>(kSkyB * 1024)]};
+  const TriShade* tri_table = shades.data();
+  const uint32_t* shade_of = tri_shade.data();
+  const uint32_t sky_tri = tri_shade.back();
+  const int32_t* cat_of = shade_category.data();
+  const int32_t* inst_of = shade_instance.data();
+#ifdef RVINAV_HAVE_AVX512_KERNEL
+  const PacketTables tables{tri_table, shade_of, cat_of, inst_of, sky_tri};
+  const PacketImages images{rgb, depth, sem, inst};
+#endif
   RH rh;
+  // Per-packet results are staged in local arrays and written out at the end: byte stores into the
+  // images may alias anything, so interleaving them with the shading math would force reloads.
+  alignas(64) uint32_t col[P];
+  alignas(64) float dep[P];
+  alignas(64) uint32_t tri[P];
   for (int p = 0; p < t.num_packets; ++p) {
     const size_t base = static_cast<size_t>(p) * P;
     fill_packet(rh, cp, &t.dx[base], &t.dy[base], P);
     Packet<P>::intersect(&t.valid[base], rtc_scene, &ctx, &rh);
-    for (int i = 0; i < P; ++i) {
-      const int pix = t.pixel[base + i];
-      if (pix < 0) continue;
-      if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-        if (depth) depth[pix] = dmax;
-        if (sem) sem[pix] = 0;
-        if (inst) inst[pix] = -1;
-        if (rgb) {
-          rgb[3 * pix] = sky[0];
-          rgb[3 * pix + 1] = sky[1];
-          rgb[3 * pix + 2] = sky[2];
-        }
+#ifdef RVINAV_HAVE_AVX512_KERNEL
+    if constexpr (P == 16) {
+      if (avx512 && t.pixel[base + P - 1] >= 0) {
+        tile16_avx512(rh, cp, tables, &t.inv_len[base], &t.pixel[base], dmin, dmax, images);
         continue;
       }
-      const TriShade& ts = tri_table[rh.hit.primID[i]];
-      const float z = rh.ray.tfar[i];  // direction has unit forward component: tfar is z-depth
-      if (depth) depth[pix] = std::min(dmax, std::max(dmin, z));
-      if (sem) sem[pix] = ts.category;
-      if (inst) inst[pix] = ts.instance;
-      if (rgb) {
+    }
+#endif
+    for (int i = 0; i < P; ++i) {
+      const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+      tri[i] = hit ? shade_of[rh.hit.primID[i]] : sky_tri;
+      dep[i] = hit ? rh.ray.tfar[i] : 0.f;  // unit forward component: tfar is the z-depth
+    }
+    if (rgb) {
+      for (int i = 0; i < P; ++i) {
+        const TriShade& ts = tri_table[tri[i]];
+        const float z = dep[i];
         const float dxw = rh.ray.dir_x[i], dyw = rh.ray.dir_y[i], dzw = rh.ray.dir_z[i];
         const float px = cp.ox + z * dxw, py = cp.oy + z * dyw, pz = cp.oz + z * dzw;
-        const float u = ts.a[0] * px + ts.a[1] * py + ts.a[2] * pz + ts.a[3];
-        const float v = ts.b[0] * px + ts.b[1] * py + ts.b[2] * pz + ts.b[3];
+        const int u = fast_floor(ts.a[0] * px + ts.a[1] * py + ts.a[2] * pz) & (kTexSize - 1);
+        const int v = fast_floor(ts.b[0] * px + ts.b[1] * py + ts.b[2] * pz) & (kTexSize - 1);
         const float ndd = ts.n[0] * dxw + ts.n[1] * dyw + ts.n[2] * dzw;
         const float head = std::fabs(ndd) * t.inv_len[base + i];
         const float sun = ndd < 0.f ? ts.sun_front : ts.sun_back;
-        const float light = (kAmbient + kHeadlight * head + kSun * sun) * pattern_factor(ts.pattern, u, v) /
-                            (1.0f + kFalloff * z) * 1024.0f;
-        for (int c = 0; c < 3; ++c) {
-          int q = static_cast<int>(ts.albedo[c] * light);
-          rgb[3 * pix + c] = gamma_lut[q > 1024 ? 1024 : q];
+        const float light = (kAmbient + kHeadlight * head + kSun * sun) / (1.0f + kFalloff * z);
+        const int q = static_cast<int>(light * ts.texture[v * kTexSize + u]);
+        col[i] = ts.colours[q < kLevels - 1 ? q : kLevels - 1];
+      }
+    }
+    if ((P == 16 || P == 8) && t.pixel[base + P - 1] >= 0) {
+      // Full tile: each tile row is a run of 4 contiguous pixels in every image, written as packed words
+      // built in registers (staging them through memory would stall store-to-load forwarding).
+      for (int r = 0; r < P / 4; ++r) {
+        const size_t pix = static_cast<size_t>(t.pixel[base + r * 4]);
+        const int i = r * 4;
+        if (depth)
+          for (int k = 0; k < 4; ++k)
+            depth[pix + k] = tri[i + k] == sky_tri ? dmax : std::min(dmax, std::max(dmin, dep[i + k]));
+        if (sem) {
+          const uint32_t word = uint32_t{cat_of[tri[i]]} | uint32_t{cat_of[tri[i + 1]]} << 8 |
+                                uint32_t{cat_of[tri[i + 2]]} << 16 | uint32_t{cat_of[tri[i + 3]]} << 24;
+          std::memcpy(sem + pix, &word, 4);
         }
+        if (inst)
+          for (int k = 0; k < 4; ++k) inst[pix + k] = inst_of[tri[i + k]];
+        if (rgb) {
+          const uint64_t c0 = col[i], c1 = col[i + 1], c2 = col[i + 2], c3 = col[i + 3];
+          const uint64_t lo = c0 | c1 << 24 | c2 << 48;
+          const uint32_t hi = static_cast<uint32_t>(c2 >> 16) | static_cast<uint32_t>(c3 << 8);
+          std::memcpy(rgb + 3 * pix, &lo, 8);
+          std::memcpy(rgb + 3 * pix + 8, &hi, 4);
+        }
+      }
+      continue;
+    }
+    for (int i = 0; i < P; ++i) {
+      const int pix = t.pixel[base + i];
+      if (pix < 0) continue;
+      const TriShade& ts = tri_table[tri[i]];
+      if (depth) depth[pix] = tri[i] == sky_tri ? dmax : std::min(dmax, std::max(dmin, dep[i]));
+      if (sem) sem[pix] = static_cast<uint8_t>(cat_of[tri[i]]);
+      if (inst) inst[pix] = inst_of[tri[i]];
+      if (rgb) {
+        rgb[3 * pix] = static_cast<uint8_t>(col[i]);
+        rgb[3 * pix + 1] = static_cast<uint8_t>(col[i] >> 8);
+        rgb[3 * pix + 2] = static_cast<uint8_t>(col[i] >> 16);
       }
     }
   }
@@ -371,40 +561,74 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     if (scene.indices[i] >= scene.vertices.size())
       fail(src, "triangle " + std::to_string(i / 3), "indices", "vertex index out of range");
 
-  // Gamma 2.2 encode of linear intensity in [0, 1] (index / 1024).
-  for (int i = 0; i <= 1024; ++i)
-    m.gamma_lut[i] = static_cast<uint8_t>(std::lround(255.0 * std::pow(i / 1024.0, 1.0 / 2.2)));
+  // Pattern textures, one per Pattern value.
+  constexpr int kNumPatterns = 6;
+  m.textures.resize(static_cast<size_t>(kNumPatterns) * kTexSize * kTexSize);
+  for (int pat = 0; pat < kNumPatterns; ++pat)
+    for (int y = 0; y < kTexSize; ++y)
+      for (int x = 0; x < kTexSize; ++x) {
+        float fac = pattern_factor(static_cast<Pattern>(pat), (x + 0.5f) / kTexSize, (y + 0.5f) / kTexSize);
+        m.textures[(static_cast<size_t>(pat) * kTexSize + y) * kTexSize + x] = fac * kLevelScale;
+      }
+  // Colour tables: level q is intensity q / (kLevels - 1) * kMaxIntensity times the albedo, gamma 2.2.
+  const size_t nmat = std::max<size_t>(1, scene.materials.size());
+  m.colours.resize((nmat + 1) * kLevels);
+  auto encode = [](double linear) {
+    return static_cast<uint32_t>(std::lround(255.0 * std::pow(std::clamp(linear, 0.0, 1.0), 1.0 / 2.2)));
+  };
+  for (size_t mi = 0; mi < nmat; ++mi) {
+    std::array<float, 3> albedo = scene.materials.empty() ? std::array<float, 3>{0.7f, 0.7f, 0.7f} : scene.materials[mi].albedo;
+    for (int q = 0; q < kLevels; ++q) {
+      double in = static_cast<double>(q) / (kLevels - 1) * kMaxIntensity;
+      m.colours[mi * kLevels + q] = encode(albedo[0] * in) | encode(albedo[1] * in) << 8 | encode(albedo[2] * in) << 16;
+    }
+  }
+  const uint32_t sky = encode(kSkyR) | encode(kSkyG) << 8 | encode(kSkyB) << 16;
+  std::fill(m.colours.begin() + static_cast<std::ptrdiff_t>(nmat * kLevels), m.colours.end(), sky);
 
   const Vec3 sun_dir = Vec3{0.35, 0.85, 0.40}.normalized();
-  m.tris.resize(ntri);
+  m.tri_shade.resize(ntri + 1);
+  std::map<std::array<int64_t, 4>, uint32_t> shade_ids;  // (surface, normal in 1e-5 steps) -> shade
   for (size_t t = 0; t < ntri; ++t) {
     uint32_t si = scene.triangle_surface[t];
     if (si >= scene.surfaces.size()) fail(src, "triangle " + std::to_string(t), "triangle_surface", "surface index out of range");
     const Surface& surf = scene.surfaces[si];
     Material mat;
-    mat.albedo = {0.7f, 0.7f, 0.7f};
     if (!scene.materials.empty()) {
       if (surf.material < 0 || static_cast<size_t>(surf.material) >= scene.materials.size())
         fail(src, "surface " + surf.name, "material", "index out of range");
       mat = scene.materials[surf.material];
     }
+    const int pattern = static_cast<int>(mat.pattern);
+    if (pattern < 0 || pattern >= kNumPatterns) fail(src, "material " + mat.name, "pattern", "unknown pattern");
     if (surf.category < 0 || surf.category >= 256) fail(src, "surface " + surf.name, "category", "out of range");
     const Vec3& a = scene.vertices[scene.indices[3 * t]];
     const Vec3& b = scene.vertices[scene.indices[3 * t + 1]];
     const Vec3& c = scene.vertices[scene.indices[3 * t + 2]];
     Vec3 n = (b - a).cross(c - a).normalized();
     if (n.norm() == 0) n = {0, 1, 0};
-    TriShade& ts = m.tris[t];
-    for (int k = 0; k < 3; ++k) ts.n[k] = static_cast<float>(k == 0 ? n.x : k == 1 ? n.y : n.z);
+    std::array<int64_t, 4> key{si, std::llround(n.x * 1e5), std::llround(n.y * 1e5), std::llround(n.z * 1e5)};
+    auto found = shade_ids.find(key);
+    if (found != shade_ids.end()) {
+      m.tri_shade[t] = found->second;
+      continue;
+    }
+    m.tri_shade[t] = static_cast<uint32_t>(m.shades.size());
+    shade_ids.emplace(key, m.tri_shade[t]);
+    m.shades.emplace_back();
+    TriShade& ts = m.shades.back();
+    ts.n[0] = static_cast<float>(n.x);
+    ts.n[1] = static_cast<float>(n.y);
+    ts.n[2] = static_cast<float>(n.z);
     double ns = n.dot(sun_dir);
     ts.sun_front = static_cast<float>(std::max(0.0, ns));
     ts.sun_back = static_cast<float>(std::max(0.0, -ns));
-    for (int k = 0; k < 3; ++k) ts.albedo[k] = std::clamp(mat.albedo[k], 0.f, 1.f);
-    ts.category = static_cast<uint8_t>(surf.category);
-    ts.instance = surf.instance_id;
-    ts.pattern = static_cast<uint8_t>(mat.pattern);
-    // Pattern plane: the two world axes most parallel to the surface, in pattern periods.
-    double inv = 1.0 / std::max(1e-3f, mat.pattern_scale);
+    m.shade_category.push_back(surf.category);
+    m.shade_instance.push_back(surf.instance_id);
+    ts.texture = &m.textures[static_cast<size_t>(pattern) * kTexSize * kTexSize];
+    ts.colours = &m.colours[(scene.materials.empty() ? 0 : static_cast<size_t>(surf.material)) * kLevels];
+    // Pattern plane: the two world axes most parallel to the surface, in texels.
+    double inv = kTexSize / std::max(1e-3, static_cast<double>(mat.pattern_scale));
     double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
     Vec3 ua, va;
     if (ay >= ax && ay >= az) {
@@ -420,12 +644,18 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     ts.a[0] = static_cast<float>(ua.x * inv);
     ts.a[1] = static_cast<float>(ua.y * inv);
     ts.a[2] = static_cast<float>(ua.z * inv);
-    ts.a[3] = 0.f;
     ts.b[0] = static_cast<float>(va.x * inv);
     ts.b[1] = static_cast<float>(va.y * inv);
     ts.b[2] = static_cast<float>(va.z * inv);
-    ts.b[3] = 0.f;
   }
+  // The sky entry: no normal, plain texture, the constant sky colour table, void / no instance.
+  m.tri_shade[ntri] = static_cast<uint32_t>(m.shades.size());
+  m.shades.emplace_back();
+  TriShade& sky_ts = m.shades.back();
+  sky_ts.texture = &m.textures[0];
+  sky_ts.colours = &m.colours[nmat * kLevels];
+  m.shade_category.push_back(0);
+  m.shade_instance.push_back(-1);
 
   const std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0";
   m.device = rtcNewDevice(config.c_str());
@@ -434,6 +664,9 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
   if (rtcGetDeviceProperty(m.device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) m.native_packet = 16;
   else if (rtcGetDeviceProperty(m.device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) m.native_packet = 8;
   else m.native_packet = 4;
+#ifdef RVINAV_HAVE_AVX512_KERNEL
+  m.avx512 = __builtin_cpu_supports("avx512f");
+#endif
 
   m.rtc_scene = rtcNewScene(m.device);
   rtcSetSceneFlags(m.rtc_scene, RTC_SCENE_FLAG_NONE);
