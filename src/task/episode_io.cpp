@@ -10,15 +10,6 @@ namespace {
 
 using detail::JsonChecker;
 
-std::string id_string(const JsonChecker& c, const Json& v, const std::string& field) {
-  if (v.is_string()) {
-    if (v.get_ref<const std::string&>().empty()) c.fail(field, "must not be empty");
-    return v.get<std::string>();
-  }
-  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
-  c.fail(field, "expected an integer or a string, got " + detail::json_type_name(v));
-}
-
 // An id as the source record had it (a string id stays a string), else VLN-CE's integer form.
 Json id_value(const std::string& id, const Json& source, const char* key) {
   if (source.is_object()) {
@@ -77,8 +68,8 @@ std::vector<SubInstruction> read_sub_instructions(const JsonChecker& c, const Js
 VlnEpisode read_episode(const Json& e, const JsonChecker& c, size_t vocab_size) {
   VlnEpisode ep;
   c.expect_object(e, "");
-  ep.episode_id = id_string(c, c.require(e, "episode_id", "episode_id"), "episode_id");
-  ep.trajectory_id = id_string(c, c.require(e, "trajectory_id", "trajectory_id"), "trajectory_id");
+  ep.episode_id = c.id(c.require(e, "episode_id", "episode_id"), "episode_id");
+  ep.trajectory_id = c.id(c.require(e, "trajectory_id", "trajectory_id"), "trajectory_id");
   ep.scene_id = c.string(c.require(e, "scene_id", "scene_id"), "scene_id");
   if (ep.scene_id.empty()) c.fail("scene_id", "must not be empty");
   ep.start_position = c.vec3(c.require(e, "start_position", "start_position"), "start_position");

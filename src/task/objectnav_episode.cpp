@@ -11,15 +11,6 @@ namespace {
 
 using detail::JsonChecker;
 
-std::string id_string(const JsonChecker& c, const Json& v, const std::string& field) {
-  if (v.is_string()) {
-    if (v.get_ref<const std::string&>().empty()) c.fail(field, "must not be empty");
-    return v.get<std::string>();
-  }
-  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
-  c.fail(field, "expected a string or an integer, got " + detail::json_type_name(v));
-}
-
 std::optional<std::string> optional_string(const JsonChecker& c, const Json& obj, const char* key,
                                            const std::string& field) {
   const Json* v = c.optional(obj, key);
@@ -149,7 +140,7 @@ ObjectNavEpisodeSet objectnav_episodes_from_json(const Json& j, const std::strin
     JsonChecker c(file, detail::episode_record_name(e, i));
     c.expect_object(e, "");
     ObjectNavEpisode ep;
-    ep.episode_id = id_string(c, c.require(e, "episode_id", "episode_id"), "episode_id");
+    ep.episode_id = c.id(c.require(e, "episode_id", "episode_id"), "episode_id");
     if (!seen.insert(ep.episode_id).second) c.fail("episode_id", "duplicate episode id");
     ep.scene_id = c.string(c.require(e, "scene_id", "scene_id"), "scene_id");
     if (ep.scene_id.empty()) c.fail("scene_id", "must not be empty");

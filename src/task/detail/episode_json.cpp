@@ -140,6 +140,15 @@ std::string JsonChecker::string(const Json& v, const std::string& field) const {
   return v.get<std::string>();
 }
 
+std::string JsonChecker::id(const Json& v, const std::string& field) const {
+  if (v.is_string()) {
+    if (v.get_ref<const std::string&>().empty()) fail(field, "must not be empty");
+    return v.get<std::string>();
+  }
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  fail(field, "expected an integer or a string, got " + json_type_name(v));
+}
+
 Vec3 JsonChecker::vec3(const Json& v, const std::string& field) const {
   if (!v.is_array() || v.size() != 3)
     fail(field, "expected 3 numbers [x, y, z], got " +

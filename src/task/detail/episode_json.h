@@ -35,6 +35,8 @@ class JsonChecker {
   int64_t integer(const Json& v, const std::string& field) const;  // a JSON integer (not 3.0)
   bool boolean(const Json& v, const std::string& field) const;
   std::string string(const Json& v, const std::string& field) const;
+  // An episode / trajectory id: a non-empty string, or an integer (returned in decimal).
+  std::string id(const Json& v, const std::string& field) const;
   Vec3 vec3(const Json& v, const std::string& field) const;   // exactly 3 finite numbers
   Quat quat(const Json& v, const std::string& field) const;   // exactly 4 finite numbers (x, y, z, w), norm ~1
   std::vector<Vec3> vec3_list(const Json& v, const std::string& field, bool allow_empty) const;
