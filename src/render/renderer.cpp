@@ -34,17 +34,15 @@ struct alignas(64) TriShade {
   float b[3];                 // v = b . p, in texels
   float n[3];                 // unit geometric normal
   float sun_front, sun_back;  // directional term for the two sides
-  const float* texture;       // kTexSize^2 pattern factors times kLevelScale, shared per Pattern
-  const uint32_t* colours;    // per-material intensity -> packed gamma-encoded RGB (kLevels entries)
+  int32_t texture;            // offset of the pattern's kTexSize^2 factors in the texture array
+  float gain[3];              // 255 * sqrt(albedo): output channel = gain * sqrt(intensity) (gamma 2)
 };
 static_assert(sizeof(TriShade) == 64, "one cache line per shading record");
 
 // Patterns are baked once into periodic textures of one pattern period, so that shading is one texel load
-// whatever the pattern; a material's albedo and gamma are baked into a per-material colour table.
+// whatever the pattern. Output encoding is gamma 2 (a square root), so that sqrt(albedo) is baked per
+// shading record and a pixel costs one square root.
 constexpr int kTexSize = 64;          // texels per pattern period (power of two)
-constexpr int kLevels = 512;          // intensity levels of the colour tables
-constexpr float kMaxIntensity = 2.0f; // intensity mapped to the last level
-constexpr float kLevelScale = (kLevels - 1) / kMaxIntensity;
 
 inline int fast_floor(float x) {
   int i = static_cast<int>(x);
@@ -255,15 +253,16 @@ __attribute__((target("avx512f"))) inline __m512i texel_coord16(const float* a, 
 
 // Colours of the lanes of a 16-ray packet for one shading record: the same math as the scalar loop in
 // render_packets, 16 lanes at a time.
-__attribute__((target("avx512f"))) inline __m512i shade16(const TriShade& ts, __m512 z, __m512 dx, __m512 dy,
-                                                           __m512 dz, __m512 inv_len, const CamPose& cp) {
+__attribute__((target("avx512f"))) inline __m512i shade16(const TriShade& ts, const float* texture, __m512 z,
+                                                           __m512 dx, __m512 dy, __m512 dz, __m512 inv_len,
+                                                           const CamPose& cp) {
   const __m512 px = _mm512_fmadd_ps(z, dx, _mm512_set1_ps(cp.ox));
   const __m512 py = _mm512_fmadd_ps(z, dy, _mm512_set1_ps(cp.oy));
   const __m512 pz = _mm512_fmadd_ps(z, dz, _mm512_set1_ps(cp.oz));
   const __m512i u = texel_coord16(ts.a, px, py, pz), v = texel_coord16(ts.b, px, py, pz);
   static_assert(kTexSize == 64, "texel index uses a shift by 6");
   const __m512i texel = _mm512_add_epi32(_mm512_slli_epi32(v, 6), u);
-  const __m512 tex = _mm512_i32gather_ps(texel, ts.texture, 4);
+  const __m512 tex = _mm512_i32gather_ps(texel, texture + ts.texture, 4);
   __m512 ndd = _mm512_mul_ps(_mm512_set1_ps(ts.n[0]), dx);
   ndd = _mm512_fmadd_ps(_mm512_set1_ps(ts.n[1]), dy, ndd);
   ndd = _mm512_fmadd_ps(_mm512_set1_ps(ts.n[2]), dz, ndd);
@@ -273,14 +272,17 @@ __attribute__((target("avx512f"))) inline __m512i shade16(const TriShade& ts, __
   __m512 light = _mm512_fmadd_ps(_mm512_set1_ps(kHeadlight), head, _mm512_set1_ps(kAmbient));
   light = _mm512_fmadd_ps(_mm512_set1_ps(kSun), sun, light);
   light = _mm512_div_ps(light, _mm512_fmadd_ps(_mm512_set1_ps(kFalloff), z, _mm512_set1_ps(1.0f)));
-  __m512i q = _mm512_cvttps_epi32(_mm512_mul_ps(light, tex));
-  q = _mm512_min_epi32(q, _mm512_set1_epi32(kLevels - 1));
-  return _mm512_i32gather_epi32(q, ts.colours, 4);
+  const __m512 root = _mm512_sqrt_ps(_mm512_mul_ps(light, tex));
+  const __m512 lim = _mm512_set1_ps(255.f), half = _mm512_set1_ps(0.5f);
+  const __m512i r = _mm512_cvttps_epi32(_mm512_min_ps(lim, _mm512_fmadd_ps(root, _mm512_set1_ps(ts.gain[0]), half)));
+  const __m512i g = _mm512_cvttps_epi32(_mm512_min_ps(lim, _mm512_fmadd_ps(root, _mm512_set1_ps(ts.gain[1]), half)));
+  const __m512i b = _mm512_cvttps_epi32(_mm512_min_ps(lim, _mm512_fmadd_ps(root, _mm512_set1_ps(ts.gain[2]), half)));
+  return _mm512_or_si512(r, _mm512_or_si512(_mm512_slli_epi32(g, 8), _mm512_slli_epi32(b, 16)));
 }
 
 struct PacketTables {
   const TriShade* shades;
-  const uint32_t* shade_of;  // triangle -> shading record
+  const float* texture;
   const int32_t* category;   // shading record -> mpcat40
   const int32_t* instance;   // shading record -> instance id
   uint32_t sky;              // shading record of missing rays
@@ -300,24 +302,25 @@ __attribute__((target("avx512f"))) void tile16_avx512(const RTCRayHit16& rh, con
                                                        float dmax, const PacketImages& im) {
   const __m512i geom = _mm512_load_si512(rh.hit.geomID);
   const __mmask16 hit = _mm512_cmpneq_epi32_mask(geom, _mm512_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
-  const __m512i prim = _mm512_load_si512(rh.hit.primID);
-  const __m512i shade = _mm512_mask_i32gather_epi32(_mm512_set1_epi32(static_cast<int>(tb.sky)), hit, prim, tb.shade_of, 4);
+  const __m512i shade = _mm512_mask_blend_epi32(hit, _mm512_set1_epi32(static_cast<int>(tb.sky)), geom);
   const __m512 z = _mm512_maskz_mov_ps(hit, _mm512_load_ps(rh.ray.tfar));  // unit forward component: z-depth
   size_t pix[4];
   for (int r = 0; r < 4; ++r) pix[r] = static_cast<size_t>(pixel[4 * r]);
+  const __m512 dx = _mm512_load_ps(rh.ray.dir_x), dy = _mm512_load_ps(rh.ray.dir_y), dz = _mm512_load_ps(rh.ray.dir_z);
+  const __m512 il = _mm512_load_ps(inv_len);
+  alignas(64) uint32_t lanes[16];
+  _mm512_store_si512(lanes, shade);
+  __m512i col = _mm512_setzero_si512(), cat = _mm512_setzero_si512(), ids = _mm512_setzero_si512();
+  __mmask16 todo = 0xffff;
+  while (todo) {
+    const uint32_t s = lanes[__builtin_ctz(todo)];
+    const __mmask16 m = _mm512_mask_cmpeq_epi32_mask(todo, shade, _mm512_set1_epi32(static_cast<int>(s)));
+    if (im.rgb) col = _mm512_mask_mov_epi32(col, m, shade16(tb.shades[s], tb.texture, z, dx, dy, dz, il, cp));
+    cat = _mm512_mask_mov_epi32(cat, m, _mm512_set1_epi32(tb.category[s]));
+    ids = _mm512_mask_mov_epi32(ids, m, _mm512_set1_epi32(tb.instance[s]));
+    todo = static_cast<__mmask16>(todo & ~m);
+  }
   if (im.rgb) {
-    const __m512 dx = _mm512_load_ps(rh.ray.dir_x), dy = _mm512_load_ps(rh.ray.dir_y), dz = _mm512_load_ps(rh.ray.dir_z);
-    const __m512 il = _mm512_load_ps(inv_len);
-    alignas(64) uint32_t lanes[16];
-    _mm512_store_si512(lanes, shade);
-    __m512i col = _mm512_setzero_si512();
-    __mmask16 todo = 0xffff;
-    while (todo) {
-      const uint32_t s = lanes[__builtin_ctz(todo)];
-      const __mmask16 m = _mm512_mask_cmpeq_epi32_mask(todo, shade, _mm512_set1_epi32(static_cast<int>(s)));
-      col = _mm512_mask_mov_epi32(col, m, shade16(tb.shades[s], z, dx, dy, dz, il, cp));
-      todo = static_cast<__mmask16>(todo & ~m);
-    }
     // Each 128-bit lane holds one tile row of 4 packed colours: squeeze 4 x 4 bytes to 4 x 3.
     const __m128i squeeze = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
     const __m128i r0 = _mm_shuffle_epi8(_mm512_extracti32x4_epi32(col, 0), squeeze);
@@ -343,7 +346,7 @@ __attribute__((target("avx512f"))) void tile16_avx512(const RTCRayHit16& rh, con
     _mm_storeu_ps(im.depth + pix[3], _mm512_extractf32x4_ps(d, 3));
   }
   if (im.sem) {
-    const __m128i bytes = _mm512_cvtepi32_epi8(_mm512_i32gather_epi32(shade, tb.category, 4));
+    const __m128i bytes = _mm512_cvtepi32_epi8(cat);
     const uint32_t w0 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 0)), w1 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 1));
     const uint32_t w2 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 2)), w3 = static_cast<uint32_t>(_mm_extract_epi32(bytes, 3));
     std::memcpy(im.sem + pix[0], &w0, 4);
@@ -352,7 +355,6 @@ __attribute__((target("avx512f"))) void tile16_avx512(const RTCRayHit16& rh, con
     std::memcpy(im.sem + pix[3], &w3, 4);
   }
   if (im.inst) {
-    const __m512i ids = _mm512_i32gather_epi32(shade, tb.instance, 4);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[0]), _mm512_extracti32x4_epi32(ids, 0));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[1]), _mm512_extracti32x4_epi32(ids, 1));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[2]), _mm512_extracti32x4_epi32(ids, 2));
@@ -374,10 +376,11 @@ struct Renderer::Impl {
   // a quad), so that a packet inside one face is "uniform" and takes the SIMD path.
   std::vector<TriShade> shades;
   std::vector<int32_t> shade_category, shade_instance;  // per shading record
-  std::vector<uint32_t> tri_shade;  // num_triangles + 1: the last entry is the "sky" seen by missing rays
+  uint32_t sky_shade = 0;           // the last record: what missing rays see
+  // One Embree geometry per shading record, so that geomID is the record; primID indexes its triangles.
+  std::vector<std::vector<uint32_t>> shade_triangles;
   std::vector<float> textures;      // kTexSize^2 per Pattern value
   bool avx512 = false;
-  std::vector<uint32_t> colours;  // kLevels per material (+ 1 table for the sky)
   int native_packet = 8;
   mutable std::mutex table_mu;
   mutable std::vector<std::unique_ptr<RayTable>> tables;
@@ -418,12 +421,12 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
   uint8_t* sem = f.semantic ? out.semantic.data.data() : nullptr;
   int32_t* inst = f.instance ? out.instance.data.data() : nullptr;
   const TriShade* tri_table = shades.data();
-  const uint32_t* shade_of = tri_shade.data();
-  const uint32_t sky_tri = tri_shade.back();
+  const uint32_t sky_tri = sky_shade;
+  const float* texture = textures.data();
   const int32_t* cat_of = shade_category.data();
   const int32_t* inst_of = shade_instance.data();
 #ifdef RVINAV_HAVE_AVX512_KERNEL
-  const PacketTables tables{tri_table, shade_of, cat_of, inst_of, sky_tri};
+  const PacketTables tables{tri_table, texture, cat_of, inst_of, sky_tri};
   const PacketImages images{rgb, depth, sem, inst};
 #endif
   RH rh;
@@ -446,7 +449,7 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
 #endif
     for (int i = 0; i < P; ++i) {
       const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-      tri[i] = hit ? shade_of[rh.hit.primID[i]] : sky_tri;
+      tri[i] = hit ? rh.hit.geomID[i] : sky_tri;
       dep[i] = hit ? rh.ray.tfar[i] : 0.f;  // unit forward component: tfar is the z-depth
     }
     if (rgb) {
@@ -461,8 +464,11 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
         const float head = std::fabs(ndd) * t.inv_len[base + i];
         const float sun = ndd < 0.f ? ts.sun_front : ts.sun_back;
         const float light = (kAmbient + kHeadlight * head + kSun * sun) / (1.0f + kFalloff * z);
-        const int q = static_cast<int>(light * ts.texture[v * kTexSize + u]);
-        col[i] = ts.colours[q < kLevels - 1 ? q : kLevels - 1];
+        const float root = std::sqrt(light * texture[ts.texture + v * kTexSize + u]);
+        uint32_t c = 0;
+        for (int ch = 0; ch < 3; ++ch)
+          c |= static_cast<uint32_t>(std::min(255.f, root * ts.gain[ch] + 0.5f)) << (8 * ch);
+        col[i] = c;
       }
     }
     if ((P == 16 || P == 8) && t.pixel[base + P - 1] >= 0) {
@@ -568,26 +574,9 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     for (int y = 0; y < kTexSize; ++y)
       for (int x = 0; x < kTexSize; ++x) {
         float fac = pattern_factor(static_cast<Pattern>(pat), (x + 0.5f) / kTexSize, (y + 0.5f) / kTexSize);
-        m.textures[(static_cast<size_t>(pat) * kTexSize + y) * kTexSize + x] = fac * kLevelScale;
+        m.textures[(static_cast<size_t>(pat) * kTexSize + y) * kTexSize + x] = fac;
       }
-  // Colour tables: level q is intensity q / (kLevels - 1) * kMaxIntensity times the albedo, gamma 2.2.
-  const size_t nmat = std::max<size_t>(1, scene.materials.size());
-  m.colours.resize((nmat + 1) * kLevels);
-  auto encode = [](double linear) {
-    return static_cast<uint32_t>(std::lround(255.0 * std::pow(std::clamp(linear, 0.0, 1.0), 1.0 / 2.2)));
-  };
-  for (size_t mi = 0; mi < nmat; ++mi) {
-    std::array<float, 3> albedo = scene.materials.empty() ? std::array<float, 3>{0.7f, 0.7f, 0.7f} : scene.materials[mi].albedo;
-    for (int q = 0; q < kLevels; ++q) {
-      double in = static_cast<double>(q) / (kLevels - 1) * kMaxIntensity;
-      m.colours[mi * kLevels + q] = encode(albedo[0] * in) | encode(albedo[1] * in) << 8 | encode(albedo[2] * in) << 16;
-    }
-  }
-  const uint32_t sky = encode(kSkyR) | encode(kSkyG) << 8 | encode(kSkyB) << 16;
-  std::fill(m.colours.begin() + static_cast<std::ptrdiff_t>(nmat * kLevels), m.colours.end(), sky);
-
   const Vec3 sun_dir = Vec3{0.35, 0.85, 0.40}.normalized();
-  m.tri_shade.resize(ntri + 1);
   std::map<std::array<int64_t, 4>, uint32_t> shade_ids;  // (surface, normal in 1e-5 steps) -> shade
   for (size_t t = 0; t < ntri; ++t) {
     uint32_t si = scene.triangle_surface[t];
@@ -610,11 +599,11 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     std::array<int64_t, 4> key{si, std::llround(n.x * 1e5), std::llround(n.y * 1e5), std::llround(n.z * 1e5)};
     auto found = shade_ids.find(key);
     if (found != shade_ids.end()) {
-      m.tri_shade[t] = found->second;
+      m.shade_triangles[found->second].push_back(static_cast<uint32_t>(t));
       continue;
     }
-    m.tri_shade[t] = static_cast<uint32_t>(m.shades.size());
-    shade_ids.emplace(key, m.tri_shade[t]);
+    shade_ids.emplace(key, static_cast<uint32_t>(m.shades.size()));
+    m.shade_triangles.push_back({static_cast<uint32_t>(t)});
     m.shades.emplace_back();
     TriShade& ts = m.shades.back();
     ts.n[0] = static_cast<float>(n.x);
@@ -625,8 +614,9 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     ts.sun_back = static_cast<float>(std::max(0.0, -ns));
     m.shade_category.push_back(surf.category);
     m.shade_instance.push_back(surf.instance_id);
-    ts.texture = &m.textures[static_cast<size_t>(pattern) * kTexSize * kTexSize];
-    ts.colours = &m.colours[(scene.materials.empty() ? 0 : static_cast<size_t>(surf.material)) * kLevels];
+    ts.texture = pattern * kTexSize * kTexSize;
+    std::array<float, 3> albedo = scene.materials.empty() ? std::array<float, 3>{0.7f, 0.7f, 0.7f} : mat.albedo;
+    for (int k = 0; k < 3; ++k) ts.gain[k] = static_cast<float>(255.0 * std::sqrt(std::clamp(albedo[k], 0.f, 1.f)));
     // Pattern plane: the two world axes most parallel to the surface, in texels.
     double inv = kTexSize / std::max(1e-3, static_cast<double>(mat.pattern_scale));
     double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
@@ -649,11 +639,13 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     ts.b[2] = static_cast<float>(va.z * inv);
   }
   // The sky entry: no normal, plain texture, the constant sky colour table, void / no instance.
-  m.tri_shade[ntri] = static_cast<uint32_t>(m.shades.size());
+  m.sky_shade = static_cast<uint32_t>(m.shades.size());
   m.shades.emplace_back();
   TriShade& sky_ts = m.shades.back();
-  sky_ts.texture = &m.textures[0];
-  sky_ts.colours = &m.colours[nmat * kLevels];
+  // Missing rays shade with zero normal and depth: intensity kAmbient, plain texture (factor 1).
+  sky_ts.texture = static_cast<int>(Pattern::kPlain) * kTexSize * kTexSize;
+  const float sky[3] = {kSkyR, kSkyG, kSkyB};
+  for (int k = 0; k < 3; ++k) sky_ts.gain[k] = static_cast<float>(255.0 * std::sqrt(sky[k] / kAmbient));
   m.shade_category.push_back(0);
   m.shade_instance.push_back(-1);
 
@@ -672,21 +664,30 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
   rtcSetSceneFlags(m.rtc_scene, RTC_SCENE_FLAG_NONE);
   rtcSetSceneBuildQuality(m.rtc_scene, RTC_BUILD_QUALITY_HIGH);
   if (ntri > 0) {
-    RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), scene.vertices.size()));
+    // One shared vertex buffer (Embree reads 16 bytes past the last vertex: padded by one float).
+    RTCBuffer vbuf = rtcNewBuffer(m.device, (3 * scene.vertices.size() + 1) * sizeof(float));
+    auto* vb = static_cast<float*>(rtcGetBufferData(vbuf));
     for (size_t i = 0; i < scene.vertices.size(); ++i) {
       vb[3 * i] = static_cast<float>(scene.vertices[i].x);
       vb[3 * i + 1] = static_cast<float>(scene.vertices[i].y);
       vb[3 * i + 2] = static_cast<float>(scene.vertices[i].z);
     }
-    auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(uint32_t), ntri));
-    std::copy(scene.indices.begin(), scene.indices.end(), ib);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(m.rtc_scene, geom);
-    rtcReleaseGeometry(geom);
+    vb[3 * scene.vertices.size()] = 0.f;
+    for (size_t sh = 0; sh < m.shade_triangles.size(); ++sh) {
+      const auto& tris = m.shade_triangles[sh];
+      RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+      rtcSetGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vbuf, 0, 3 * sizeof(float),
+                           scene.vertices.size());
+      auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                3 * sizeof(uint32_t), tris.size()));
+      for (size_t k = 0; k < tris.size(); ++k)
+        for (int c = 0; c < 3; ++c) ib[3 * k + c] = scene.indices[3 * static_cast<size_t>(tris[k]) + c];
+      rtcCommitGeometry(geom);
+      rtcAttachGeometryByID(m.rtc_scene, geom, static_cast<unsigned>(sh));
+      rtcReleaseGeometry(geom);
+    }
+    rtcReleaseBuffer(vbuf);
   }
   rtcCommitScene(m.rtc_scene);
   RTCError err = rtcGetDeviceError(m.device);
@@ -767,7 +768,7 @@ Renderer::Hit Renderer::cast_ray(const Vec3& origin, const Vec3& dir, double t_m
   Hit hit;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     hit.t = rh.ray.tfar;
-    hit.triangle = static_cast<int>(rh.hit.primID);
+    hit.triangle = static_cast<int>(impl_->shade_triangles[rh.hit.geomID][rh.hit.primID]);
   }
   return hit;
 }
