@@ -37,10 +37,7 @@ void to_f(const Vec3& v, float* f) {
 Vec3 to_v(const float* f) { return {f[0], f[1], f[2]}; }
 double horizontal_distance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
 
-struct Nearest {
-  dtPolyRef ref = 0;
-  float pt[3] = {0, 0, 0};
-};
+using Nearest = nav_detail::Snapped;
 
 // Nearest polygon within a box of the given half extents; ref 0 when none.
 Nearest find_nearest(const NavMesh::Impl& impl, QueryContext& ctx, const Vec3& p, double half_h, double half_v) {
@@ -267,16 +264,48 @@ double NavMesh::geodesic_distance(const Vec3& a, const Vec3& b) const {
 }
 
 double NavMesh::geodesic_distance(const Vec3& a, const std::vector<Vec3>& goals) const {
+  if (goals.empty()) return kInf;
+  if (goals.size() == 1) return geodesic_distance(a, goals[0]);
   QueryLease q(*impl_);
   Nearest na = snap_point(*impl_, *q, a, kSnapRadius);
   if (!na.ref) return kInf;
+  const Vec3 sa = to_v(na.pt);
+  if (q->goals != goals) {
+    q->goals = goals;
+    q->goal_snaps.resize(goals.size());
+    for (size_t i = 0; i < goals.size(); ++i) q->goal_snaps[i] = snap_point(*impl_, *q, goals[i], kSnapRadius);
+  }
+  // Nearest goals first: a path is never shorter than the straight line between its snapped ends, so
+  // once that reaches the best path the remaining goals cannot win (ObjectNav sets hold hundreds of view
+  // points, of which a few need a path search).
+  std::vector<std::pair<double, size_t>> order;
+  order.reserve(goals.size());
+  for (size_t i = 0; i < goals.size(); ++i)
+    if (q->goal_snaps[i].ref) order.emplace_back(distance(sa, to_v(q->goal_snaps[i].pt)), i);
+  std::sort(order.begin(), order.end());
+  // Within one convex polygon the geodesic between two goals is their straight line, so a goal g2 in the
+  // polygon of an evaluated goal g1 is at least d(g1) - |g1 g2| away: dense view points mostly skip search.
+  struct Evaluated {
+    dtPolyRef ref;
+    Vec3 p;
+    double d;
+  };
+  std::vector<Evaluated> done;
   double best = kInf;
-  for (const Vec3& g : goals) {
-    Nearest nb = snap_point(*impl_, *q, g, kSnapRadius);
-    if (!nb.ref) continue;
-    // The path is never shorter than the straight line, so farther goals cannot win.
-    if (distance(to_v(na.pt), to_v(nb.pt)) >= best) continue;
-    best = std::min(best, path_length(*impl_, *q, na, nb, nullptr));
+  for (const auto& [straight, i] : order) {
+    if (straight >= best) break;
+    const Nearest& g = q->goal_snaps[i];
+    const Vec3 gp = to_v(g.pt);
+    bool dominated = false;
+    for (const Evaluated& e : done)
+      if (e.ref == g.ref && e.d - distance(e.p, gp) >= best) {
+        dominated = true;
+        break;
+      }
+    if (dominated) continue;
+    double d = path_length(*impl_, *q, na, g, nullptr);
+    if (std::isfinite(d)) done.push_back({g.ref, gp, d});
+    best = std::min(best, d);
   }
   return best;
 }

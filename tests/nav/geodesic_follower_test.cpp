@@ -170,6 +170,35 @@ TEST(GeodesicFollower, StopsAtGoalAndTurnsTowardsIt) {
   EXPECT_LE(distance(r.final_position, g), 0.3);
 }
 
+TEST(GeodesicFollower, ObjectNavViewPointsWithHabitatSuccessRadius) {
+  // ObjectNav: goals are the navigable points of a 0.1 m grid within 1 m of the object's box, success is
+  // STOP within 0.1 m (geodesic) of the nearest one. The dense goal set makes 0.1 m reachable.
+  const NavMesh& m = house_mesh();
+  std::vector<Vec3> views;
+  const Aabb table{{5.5, 0, 2.5}, {6.7, 0.75, 3.3}};
+  for (double x = table.lo.x - 1; x <= table.hi.x + 1 + 1e-9; x += 0.1)
+    for (double z = table.lo.z - 1; z <= table.hi.z + 1 + 1e-9; z += 0.1) {
+      auto p = m.snap({x, 0, z}, 0.01);
+      if (p && m.is_navigable(*p)) views.push_back(*p);
+    }
+  ASSERT_GT(views.size(), 100u);
+  FollowerConfig c;
+  c.stop_radius = 0.1;
+  GeodesicFollower f(m, c);
+  Rng rng(12);
+  int n = 0, reached = 0;
+  while (n < 60) {
+    Vec3 a = m.random_point(rng);
+    if (!std::isfinite(m.geodesic_distance(a, views)) || a.x > 8) continue;
+    ++n;
+    ExpertPath p = f.rollout(a, rng.uniform(-kPi, kPi), views);
+    reached += p.reached;
+    EXPECT_EQ(p.actions.back(), kStop);
+    if (p.reached) EXPECT_LE(m.geodesic_distance(p.final_position, views), 0.1);
+  }
+  EXPECT_EQ(reached, n);
+}
+
 TEST(GeodesicFollower, UnreachableGoalStopsImmediately) {
   const NavMesh& m = house_mesh();
   GeodesicFollower f(m);

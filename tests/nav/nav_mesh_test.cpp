@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "core/error.h"
 #include "core/threads.h"
@@ -218,6 +219,33 @@ TEST(NavMesh, UnreachableGoalIsInfinity) {
   EXPECT_NEAR(m.geodesic_distance(a, std::vector<Vec3>{closet, g1, g2}), m.geodesic_distance(a, g2), 1e-9);
   EXPECT_TRUE(std::isinf(m.geodesic_distance(a, std::vector<Vec3>{closet})));
   EXPECT_TRUE(std::isinf(m.geodesic_distance(a, std::vector<Vec3>{})));
+}
+
+TEST(NavMesh, MultiGoalDistanceEqualsMinOverGoals) {
+  const NavMesh& m = house_mesh();
+  Rng rng(17);
+  // Dense view points around the table in room B (as ObjectNav goals), plus a few scattered goals.
+  std::vector<Vec3> goals;
+  for (double x = 4.5; x <= 7.7; x += 0.1)
+    for (double z = 1.5; z <= 3.9; z += 0.1)
+      if (auto p = m.snap({x, 0, z}, 0.01)) goals.push_back(*p);
+  for (int i = 0; i < 5; ++i) goals.push_back(m.random_point(rng));
+  ASSERT_GT(goals.size(), 200u);
+  int mismatches = 0;
+  for (int t = 0; t < 40; ++t) {
+    Vec3 a = m.random_point(rng);
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Vec3& g : goals) brute = std::min(brute, m.geodesic_distance(a, g));
+    double fast = m.geodesic_distance(a, goals);
+    if (std::isinf(brute)) {
+      EXPECT_TRUE(std::isinf(fast));
+      continue;
+    }
+    EXPECT_GE(fast, brute - 1e-9);  // never below the true min: it is one of the goals' distances
+    mismatches += fast > brute + 1e-6;
+    EXPECT_NEAR(fast, brute, 0.05);
+  }
+  EXPECT_EQ(mismatches, 0);  // pruning could only differ where Detour's own distances break the triangle inequality
 }
 
 TEST(NavMesh, SlidingNeverLeavesTheNavmesh) {

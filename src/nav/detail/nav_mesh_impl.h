@@ -28,8 +28,18 @@ struct QueryDeleter {
   void operator()(dtNavMeshQuery* q) const { dtFreeNavMeshQuery(q); }
 };
 
+// A point snapped to the mesh: its polygon (0 = none) and the nearest mesh point.
+struct Snapped {
+  dtPolyRef ref = 0;
+  float pt[3] = {0, 0, 0};
+};
+
 // One Detour query plus its scratch buffers; borrowed by one thread at a time.
 struct QueryContext {
+  // The snapped goal set of the last multi-goal query: the expert asks about the same few hundred
+  // ObjectNav view points many times per step, and snapping them dominates otherwise.
+  std::vector<Vec3> goals;
+  std::vector<Snapped> goal_snaps;
   std::unique_ptr<dtNavMeshQuery, QueryDeleter> query;
   std::vector<dtPolyRef> path = std::vector<dtPolyRef>(kMaxPath);
   std::vector<float> straight = std::vector<float>(3 * kMaxStraight);
