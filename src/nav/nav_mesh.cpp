@@ -79,6 +79,8 @@ double path_length(const NavMesh::Impl& impl, QueryContext& ctx, const Nearest& 
   if (corners) {
     corners->clear();
     for (int i = 0; i < nstraight; ++i) corners->push_back(to_v(&ctx.straight[3 * i]));
+    // Detour merges an end equal to the start; callers rely on both ends being present.
+    if (corners->size() == 1) corners->push_back(to_v(b.pt));
   }
   return len;
 }

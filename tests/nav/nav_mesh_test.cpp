@@ -166,6 +166,11 @@ TEST(NavMesh, GeodesicAtLeastEuclideanAndEqualsPathLength) {
     EXPECT_GE(d, distance(a, b) - 1e-4);
   }
   EXPECT_GT(reachable, 200);
+  Vec3 c = on_mesh(m, 2, 3);
+  EXPECT_EQ(m.geodesic_distance(c, c), 0.0);
+  auto same = m.shortest_path(c, c);
+  ASSERT_TRUE(same);
+  EXPECT_EQ(same->size(), 2u);
 }
 
 TEST(NavMesh, DetourAroundWallIsLongerThanEuclidean) {
