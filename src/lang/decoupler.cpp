@@ -1,5 +1,6 @@
 #include "lang/decoupler.h"
 
+#include <cstdint>
 #include <unordered_map>
 
 #include "lang/detail/lexicon.h"
@@ -84,7 +85,9 @@ struct Decoupler::Impl {
     return dict_pos.emplace(w, std::move(p)).first->second;
   }
 
-  void sentence(const std::vector<std::string>& w, size_t b, size_t e, std::vector<Component>& out, bool& linked);
+  Decoupled run(const std::vector<std::string>& tokens, const std::vector<bool>& comma);
+  void sentence(const std::vector<std::string>& w, const std::vector<bool>& comma, size_t b, size_t e,
+                std::vector<Component>& out, bool& linked);
 };
 
 Decoupler::Decoupler(DecouplerOptions opts) : impl_(std::make_unique<Impl>()) {
@@ -100,14 +103,39 @@ Decoupler::~Decoupler() = default;
 Decoupler::Decoupler(Decoupler&&) noexcept = default;
 Decoupler& Decoupler::operator=(Decoupler&&) noexcept = default;
 
-Decoupled Decoupler::decouple(const std::string& instruction) { return decouple_tokens(tokenize(instruction)); }
+Decoupled Decoupler::decouple(const std::string& instruction) {
+  // The tokenizer deletes commas, but they guide link-grammar; find the tokens a comma follows by
+  // tokenising the comma-separated parts (skipped when a comma glued two words, "left,then").
+  std::vector<std::string> tokens = tokenize(instruction);
+  std::vector<bool> comma(tokens.size(), false);
+  if (instruction.find(',') != std::string::npos) {
+    std::vector<std::string> joined;
+    std::vector<bool> flags;
+    size_t start = 0;
+    while (start <= instruction.size()) {
+      size_t end = instruction.find(',', start);
+      if (end == std::string::npos) end = instruction.size();
+      auto part = tokenize(instruction.substr(start, end - start));
+      joined.insert(joined.end(), part.begin(), part.end());
+      flags.resize(joined.size(), false);
+      if (end < instruction.size() && !joined.empty()) flags.back() = true;
+      start = end + 1;
+    }
+    if (joined == tokens) comma = flags;
+  }
+  return impl_->run(tokens, comma);
+}
 
 Decoupled Decoupler::decouple_tokens(const std::vector<std::string>& tokens) {
+  return impl_->run(tokens, std::vector<bool>(tokens.size(), false));
+}
+
+Decoupled Decoupler::Impl::run(const std::vector<std::string>& tokens, const std::vector<bool>& comma) {
   Decoupled d;
   d.tokens = tokens;
   d.components.assign(tokens.size(), Component::kOther);
   std::vector<std::string> w(tokens.size());
-  for (size_t i = 0; i < tokens.size(); ++i) w[i] = impl_->normalise(tokens[i]);
+  for (size_t i = 0; i < tokens.size(); ++i) w[i] = normalise(tokens[i]);
   auto is_end = [](const std::string& t) {
     return !is_word_token(t) && (t.find('.') != std::string::npos || t.find('!') != std::string::npos ||
                                  t.find(';') != std::string::npos);
@@ -119,7 +147,7 @@ Decoupled Decoupler::decouple_tokens(const std::vector<std::string>& tokens) {
       for (size_t k = b; k < i; ++k) has_word = has_word || is_word_token(tokens[k]);
       if (has_word) {
         bool linked = false;
-        impl_->sentence(w, b, i, d.components, linked);
+        sentence(w, comma, b, i, d.components, linked);
         ++d.sentences;
         d.sentences_linked += linked ? 1 : 0;
       }
@@ -129,8 +157,8 @@ Decoupled Decoupler::decouple_tokens(const std::vector<std::string>& tokens) {
   return d;
 }
 
-void Decoupler::Impl::sentence(const std::vector<std::string>& w, size_t b, size_t e, std::vector<Component>& out,
-                               bool& linked) {
+void Decoupler::Impl::sentence(const std::vector<std::string>& w, const std::vector<bool>& comma, size_t b,
+                               size_t e, std::vector<Component>& out, bool& linked) {
   const size_t n = e - b;
   auto word = [&](long i) -> const std::string& {
     static const std::string empty;
@@ -147,10 +175,15 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, size_t b, size
       if (w[i] == "s" && i > b && w[i - 1] == "'") continue;
       words.push_back(w[i]);
       index.push_back(i - b);
+      if (comma[i] && i + 1 < e) {
+        words.push_back(",");
+        index.push_back(SIZE_MAX);
+      }
     }
     const auto r = parser->parse(words);
     linked = r.complete;
-    for (size_t k = 0; k < words.size(); ++k) pos[index[k]] = r.pos[k];
+    for (size_t k = 0; k < words.size(); ++k)
+      if (index[k] != SIZE_MAX) pos[index[k]] = r.pos[k];
   }
 
   // 2. Tags: closed classes and lexicons first, link-grammar (or its dictionary) for the open rest.

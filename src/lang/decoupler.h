@@ -15,7 +15,7 @@ namespace rvinav {
 struct DecouplerOptions {
   bool use_parser = true;    // false: lexicon and dictionary rules only (no linkage)
   int max_parse_time_s = 1;  // link-grammar's bound per sentence, whole seconds
-  int max_sentence_words = 40;  // longer sentences skip the parser
+  int max_sentence_words = 25;  // longer sentences skip the parser (link-grammar is cubic in length)
 };
 
 struct Decoupled {

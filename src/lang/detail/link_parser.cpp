@@ -4,6 +4,7 @@
 #include <link-grammar/link-includes.h>
 
 #include <mutex>
+#include <unordered_map>
 
 #include "core/error.h"
 
@@ -52,6 +53,10 @@ Pos pos_of_subscript(const char* lg_word) {
 
 struct LinkParser::Impl {
   LinkParserOptions opts;
+  // Instructions repeat sentences ("wait there", "turn left": 17% of R2R's); parses are memoised, and the
+  // cache is simply cleared when full (bounded memory, no eviction bookkeeping).
+  std::unordered_map<std::string, ParseResult> cache;
+  static constexpr size_t kCacheSize = 8192;
   Dictionary dict = nullptr;
   Parse_Options po = nullptr;
 };
@@ -87,6 +92,7 @@ ParseResult LinkParser::parse(const std::vector<std::string>& words) {
     starts.push_back(text.size());
     text += w;
   }
+  if (auto it = impl_->cache.find(text); it != impl_->cache.end()) return it->second;
   r.attempted = true;
   Sentence sent = sentence_create(text.c_str(), impl_->dict);
   if (!sent) return r;
@@ -113,6 +119,8 @@ ParseResult LinkParser::parse(const std::vector<std::string>& words) {
     }
   }
   sentence_delete(sent);
+  if (impl_->cache.size() >= Impl::kCacheSize) impl_->cache.clear();
+  impl_->cache.emplace(text, r);
   return r;
 }
 

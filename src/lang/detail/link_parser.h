@@ -20,8 +20,8 @@ struct ParseResult {
 struct LinkParserOptions {
   int max_parse_time_s = 1;  // per sentence (link-grammar's resolution is whole seconds)
   int linkage_limit = 10;    // linkages extracted and sorted (the best valid one is used)
-  int short_length = 10;     // longest link, in words, for most connectors
-  int max_words = 40;        // longer sentences go straight to the fallback rules
+  int short_length = 8;      // longest link, in words, for most connectors
+  int max_words = 25;        // longer sentences go straight to the fallback rules (counted unlinked)
 };
 
 class LinkParser {
