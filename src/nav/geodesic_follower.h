@@ -20,7 +20,8 @@ struct FollowerConfig {
   double forward_step = 0.25;   // metres per MOVE_FORWARD
   double turn_angle_deg = 15;   // degrees per TURN_LEFT / TURN_RIGHT
   // STOP once the geodesic distance to the goal is at most this (metres). One forward step: the expert
-  // then ends within a step of the goal, as VLN-CE's does, and a step towards the goal always gets there.
+  // ends within a step of the goal, and from anywhere within two steps one step gets inside. (Real VLN-CE
+  // _gt paths end up to 0.5 m away: set 0.5 to reproduce them; ObjectNav uses 0.1 with all view points.)
   double stop_radius = 0.25;
   int max_steps = 500;          // rollout() gives up after this many actions (VLN-CE's episode limit)
 };

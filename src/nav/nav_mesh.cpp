@@ -11,7 +11,6 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/json_io.h"
 #include "core/log.h"
 #include "core/threads.h"
 #include "nav/detail/nav_mesh_impl.h"

@@ -104,7 +104,7 @@ class NavMesh {
   int num_islands() const;
   int num_polygons() const;
 
-  struct Impl;
+  struct Impl;  // src/nav/detail/nav_mesh_impl.h
 
  private:
   explicit NavMesh(std::shared_ptr<const Impl> impl);
