@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -58,6 +59,16 @@ Nearest snap_point(const NavMesh::Impl& impl, QueryContext& ctx, const Vec3& p, 
 constexpr double kSnapRadius = 0.5;  // metres: how far off the mesh a query endpoint may be
 constexpr double kArrivedTolerance = 1e-4;  // metres: float rounding of Detour positions
 
+// A mesh far larger than a house can exhaust the fixed search buffers; the answer is then a partial
+// corridor (reported as unreachable) or a truncated path. Said once per process, not per query.
+void warn_search_limit(const char* what) {
+  static std::once_flag once;
+  std::call_once(once, [what] {
+    spdlog::warn("navmesh: {} hit its buffer limit (nodes {}, corridor {}, corners {}); distances on this mesh "
+                 "may be wrong", what, nav_detail::kMaxNodes, nav_detail::kMaxPath, nav_detail::kMaxStraight);
+  });
+}
+
 // Length of the straight path from a snapped start to a snapped goal; writes the corners when asked.
 double path_length(const NavMesh::Impl& impl, QueryContext& ctx, const Nearest& a, const Nearest& b,
                    std::vector<Vec3>* corners) {
@@ -65,6 +76,7 @@ double path_length(const NavMesh::Impl& impl, QueryContext& ctx, const Nearest& 
   dtStatus st = ctx.query->findPath(a.ref, b.ref, a.pt, b.pt, &impl.filter, ctx.path.data(), &npath,
                                     nav_detail::kMaxPath);
   if (dtStatusFailed(st) || npath == 0) return kInf;
+  if (dtStatusDetail(st, DT_OUT_OF_NODES) || dtStatusDetail(st, DT_BUFFER_TOO_SMALL)) warn_search_limit("polygon search");
   // A partial corridor ends elsewhere: the goal is on another island.
   if (ctx.path[npath - 1] != b.ref) return kInf;
   float end[3];
@@ -73,6 +85,7 @@ double path_length(const NavMesh::Impl& impl, QueryContext& ctx, const Nearest& 
   st = ctx.query->findStraightPath(a.pt, end, ctx.path.data(), npath, ctx.straight.data(), nullptr, nullptr,
                                    &nstraight, nav_detail::kMaxStraight, 0);
   if (dtStatusFailed(st) || nstraight == 0) return kInf;
+  if (dtStatusDetail(st, DT_BUFFER_TOO_SMALL)) warn_search_limit("straight path");
   double len = 0;
   for (int i = 1; i < nstraight; ++i) len += distance(to_v(&ctx.straight[3 * i - 3]), to_v(&ctx.straight[3 * i]));
   if (corners) {
