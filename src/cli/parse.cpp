@@ -53,7 +53,9 @@ void run(const ParseArgs& a) {
   std::printf("linked completely (no null links): %.2f%% of sentences\n", 100.0 * r.linked_share());
   std::printf("errors: %lld\n", static_cast<long long>(r.errors));
   for (const auto& m : r.error_messages) std::printf("  %s\n", m.c_str());
-  std::printf("throughput: %.1f instructions/s on one core (%.1f s)\n", r.per_second(), r.seconds);
+  std::printf("throughput: %.1f instructions/s of one core's CPU time (%.1f s CPU); %.1f instructions/s wall "
+              "(%.1f s, machine shared)\n",
+              r.per_cpu_second(), r.cpu_seconds, r.per_second(), r.seconds);
 }
 
 const rvinav::cli::CommandRegistrar reg(300, [](CLI::App& app) {

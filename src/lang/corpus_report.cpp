@@ -1,5 +1,7 @@
 #include "lang/corpus_report.h"
 
+#include <time.h>
+
 #include <chrono>
 
 #include "core/error.h"
@@ -7,6 +9,13 @@
 #include "core/progress.h"
 
 namespace rvinav {
+namespace {
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+}  // namespace
 
 Json CorpusReport::to_json() const {
   Json j;
@@ -18,6 +27,8 @@ Json CorpusReport::to_json() const {
   j["errors"] = errors;
   j["seconds"] = seconds;
   j["instructions_per_second"] = per_second();
+  j["cpu_seconds"] = cpu_seconds;
+  j["instructions_per_cpu_second"] = per_cpu_second();
   Json dist = Json::object();
   for (int c = 0; c < kNumComponents; ++c) dist[std::string(component_name(static_cast<Component>(c)))] = share(static_cast<Component>(c));
   j["label_share"] = dist;
@@ -47,6 +58,7 @@ CorpusReport decouple_corpus(const std::vector<std::string>& instructions, Decou
   CorpusReport rep;
   Progress progress("decouple", static_cast<int64_t>(instructions.size()), "instr");
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_seconds();
   for (const auto& text : instructions) {
     try {
       const Decoupled d = decoupler.decouple(text);
@@ -64,6 +76,7 @@ CorpusReport decouple_corpus(const std::vector<std::string>& instructions, Decou
     if (show_progress) progress.tick();
   }
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.cpu_seconds = thread_cpu_seconds() - c0;
   if (show_progress) progress.finish();
   return rep;
 }

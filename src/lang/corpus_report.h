@@ -15,12 +15,16 @@ namespace rvinav {
 struct CorpusReport {
   int64_t instructions = 0, tokens = 0, sentences = 0, sentences_linked = 0, errors = 0;
   std::array<int64_t, kNumComponents> counts{};  // tokens per Component
-  double seconds = 0;                             // decoupling time only (files read beforehand)
+  double seconds = 0;                             // wall time of the decoupling (files read beforehand)
+  double cpu_seconds = 0;                         // CPU time of the decoupling thread: one core's work
   std::vector<std::string> error_messages;        // the first few
 
   double share(Component c) const { return tokens ? double(counts[static_cast<int>(c)]) / tokens : 0.0; }
   double linked_share() const { return sentences ? double(sentences_linked) / sentences : 0.0; }
   double per_second() const { return seconds > 0 ? instructions / seconds : 0.0; }
+  // Throughput per second of one core's CPU time: what one unshared core sustains, independent of
+  // how many other processes share the machine.
+  double per_cpu_second() const { return cpu_seconds > 0 ? instructions / cpu_seconds : 0.0; }
   Json to_json() const;
 };
 

@@ -241,7 +241,8 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, const std::vec
     }
     if (lex.motion_verb(t)) {
       bool verb = true;
-      if (is_place_motion(t)) verb = (clause_start(i) || pos[k] == Pos::kVerb) && !after_det;
+      if (is_place_motion(t))
+        verb = (clause_start(i) || pos[k] == Pos::kVerb || lex.word_class(word(i + 1)) == WordClass::kDet) && !after_det;
       else if (after_det) verb = false;
       if (t == "get" || t == "gets" || t == "getting" || t == "got") {
         const std::string& nx = word(i + 1);
@@ -256,14 +257,14 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, const std::vec
       }
       if (verb) { g = Tag::kMotion; continue; }
       if (t == "round") { g = Tag::kAdj; continue; }
-      if (auto c = lex.noun(t)) { g = lex.relational(t) ? Tag::kRel : Tag::kNoun; continue; }
+      if (lex.noun(t)) { g = lex.relational(t) ? Tag::kRel : Tag::kNoun; continue; }
       if (t == "head" || t == "heads") { g = Tag::kRel; continue; }
       g = after_det ? Tag::kNoun : Tag::kVerbOther;
       continue;
     }
     if (lex.number(t) && wc != WordClass::kOrdinal) { g = Tag::kNum; continue; }
     if ((t == "way" || t == "ways") && is_way_compound(word(i - 1))) { g = Tag::kNoun; continue; }
-    if (auto c = lex.noun(t)) {
+    if (lex.noun(t)) {
       // "light wood", "open door": lexicon nouns that are also adjectives modify a following noun
       g = lex.relational(t) && after_det ? Tag::kRel : Tag::kNoun;
       if (wc == WordClass::kPrep || wc == WordClass::kPron) g = after_det ? Tag::kNoun : (wc == WordClass::kPrep ? Tag::kPrep : Tag::kPron);

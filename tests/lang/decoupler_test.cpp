@@ -113,11 +113,12 @@ TEST(Decoupler, NeverFailsOnOddInput) {
 }
 
 // Token accuracy against the hand-labelled real R2R instructions (dev: used while writing the rules;
-// heldout: never tuned on). Content words are the upper-case codes of the file.
+// heldout: never tuned on; blind: labelled without a draft, never tuned on). Content words are the
+// upper-case codes of the file.
 TEST(Decoupler, HandLabelledR2RAccuracy) {
   const Json data = read_json((data_dir() / "r2r_hand_labels.json").string());
   auto& d = shared_decoupler();
-  for (const char* set : {"dev", "heldout"}) {
+  for (const char* set : {"dev", "heldout", "blind"}) {
     int content = 0, content_ok = 0, all = 0, all_ok = 0, sentences = 0;
     for (const auto& rec : data.at(set)) {
       const std::string text = rec.at("text");
@@ -148,7 +149,7 @@ TEST(Decoupler, HandLabelledR2RAccuracy) {
     const double acc_content = double(content_ok) / content, acc_all = double(all_ok) / all;
     std::printf("%s: %d sentences, content words %d/%d = %.1f%%, all tokens %d/%d = %.1f%%\n", set, sentences,
                 content_ok, content, 100 * acc_content, all_ok, all, 100 * acc_all);
-    EXPECT_GE(sentences, std::string(set) == "dev" ? 60 : 30);
+    EXPECT_GE(sentences, std::string(set) == "dev" ? 60 : std::string(set) == "heldout" ? 30 : 10);
     EXPECT_GE(acc_content, 0.92) << set;
     EXPECT_GE(acc_all, 0.95) << set;
   }

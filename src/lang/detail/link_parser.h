@@ -2,6 +2,7 @@
 // RAII wrapper of link-grammar (English) for the decoupler; private to the lang layer. The Dictionary
 // is opened once per process (slow) and shared; each LinkParser owns its Parse_Options and must be used
 // from one thread at a time.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
