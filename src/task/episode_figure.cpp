@@ -21,9 +21,9 @@ struct Rgb {
 // Pale floor colours per room type so that a reader tells rooms apart at a glance.
 Rgb room_colour(const std::string& type) {
   static const std::map<std::string, Rgb> k = {
-      {"bedroom", {0.93, 0.87, 0.95}},     {"bathroom", {0.85, 0.93, 0.97}},  {"kitchen", {0.98, 0.93, 0.82}},
+      {"bedroom", {0.93, 0.87, 0.95}},     {"bathroom", {0.85, 0.93, 0.97}},    {"kitchen", {0.98, 0.93, 0.82}},
       {"living room", {0.90, 0.95, 0.86}}, {"dining room", {0.97, 0.89, 0.86}}, {"hallway", {0.92, 0.92, 0.90}},
-      {"office", {0.88, 0.90, 0.97}},      {"closet", {0.90, 0.88, 0.85}},    {"laundry room", {0.86, 0.95, 0.95}},
+      {"office", {0.88, 0.90, 0.97}},      {"closet", {0.90, 0.88, 0.85}},      {"laundry room", {0.86, 0.95, 0.95}},
       {"entryway", {0.95, 0.95, 0.86}},    {"family room", {0.89, 0.96, 0.90}}};
   auto it = k.find(type);
   return it != k.end() ? it->second : Rgb{0.94, 0.94, 0.94};
@@ -132,9 +132,12 @@ void draw_plan(Canvas& c, const Scene& scene) {
     c.line(p[1]);
     c.line(p[2]);
     cairo_close_path(cr);
-    if (cat == kMpcatWall) c.colour({0.25, 0.25, 0.28});
-    else if (cat == kMpcatWindow) c.colour({0.45, 0.70, 0.90});
-    else c.colour({0.60, 0.45, 0.30});
+    if (cat == kMpcatWall)
+      c.colour({0.25, 0.25, 0.28});
+    else if (cat == kMpcatWindow)
+      c.colour({0.45, 0.70, 0.90});
+    else
+      c.colour({0.60, 0.45, 0.30});
     cairo_fill(cr);
   }
   // Objects as footprints in their category colour, with their names when they are big enough to read.
@@ -225,7 +228,8 @@ void draw_floor_plan(const Scene& scene, const std::string& png_path, double ppm
   cairo_set_font_size(c.cr(), 13);
   cairo_move_to(c.cr(), 10, 18);
   cairo_show_text(c.cr(), (scene.id + " · " + std::to_string(scene.rooms.size()) + " rooms · " +
-                           std::to_string(scene.objects.size()) + " objects").c_str());
+                           std::to_string(scene.objects.size()) + " objects")
+                              .c_str());
   c.save(png_path);
 }
 
@@ -249,11 +253,13 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
       c.colour({0.95, 0.60, 0.05}, 0.6);
       for (const auto& g : fig.goals) {
         Vec2 p = habitat_to_planar(g);
+        cairo_new_sub_path(cr);
         cairo_arc(cr, c.u(p.x), c.v(p.y), 1.5, 0, 2 * kPi);
         cairo_fill(cr);
       }
     } else {
       Vec2 g = habitat_to_planar(fig.goals[0]);
+      cairo_new_sub_path(cr);
       cairo_arc(cr, c.u(g.x), c.v(g.y), fig.success_radius * ppm, 0, 2 * kPi);
       c.colour({0.95, 0.60, 0.05}, 0.12);
       cairo_fill_preserve(cr);
@@ -263,6 +269,7 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
       cairo_set_line_width(cr, 1.5);
       cairo_stroke(cr);
       cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_new_sub_path(cr);
       cairo_arc(cr, c.u(g.x), c.v(g.y), 6, 0, 2 * kPi);
       cairo_fill(cr);
     }
@@ -272,6 +279,7 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
   // Start: a disc with an arrow along the start heading.
   Vec2 s = habitat_to_planar(fig.start);
   c.colour({0.10, 0.65, 0.20});
+  cairo_new_sub_path(cr);
   cairo_arc(cr, c.u(s.x), c.v(s.y), 6, 0, 2 * kPi);
   cairo_fill(cr);
   Vec2 tip = s + Vec2{std::cos(fig.start_heading), std::sin(fig.start_heading)} * 0.6;
