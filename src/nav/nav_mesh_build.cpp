@@ -198,6 +198,25 @@ NavMesh NavMesh::build(const Scene& scene, const NavMeshSettings& s) {
     cfg.bmin[k] -= cfg.cs;
     cfg.bmax[k] += cfg.cs;
   }
+  // Recast rounds span tops up to the next cell boundary above bmin.y, so the mesh floats up to one
+  // cell_height above the floor. Aligning the grid so that the main floor (the largest walkable
+  // triangle's height) sits just below a boundary puts the mesh on that floor (within 1e-3 cells).
+  {
+    double best_area = -1, floor_y = 0;
+    for (size_t t = 0; t < walk_tris.size() / 3; ++t) {
+      const Vec3& a = scene.vertices[walk_tris[3 * t]];
+      const Vec3& b = scene.vertices[walk_tris[3 * t + 1]];
+      const Vec3& c = scene.vertices[walk_tris[3 * t + 2]];
+      double area = std::abs((b - a).cross(c - a).y);
+      if (area > best_area) {
+        best_area = area;
+        floor_y = std::max({a.y, b.y, c.y});
+      }
+    }
+    const double ch = cfg.ch;
+    const double below = std::ceil((floor_y - cfg.bmin[1]) / ch) + 1;  // keep every vertex inside
+    cfg.bmin[1] = static_cast<float>(floor_y - (below - 1e-3) * ch);
+  }
   rcCalcGridSize(cfg.bmin, cfg.bmax, cfg.cs, &cfg.width, &cfg.height);
   if (static_cast<double>(cfg.width) * cfg.height > 4.0e7)
     fail(where_scene, "", "navmesh", "scene too large for one tile at cell_size " + std::to_string(s.cell_size) +

@@ -56,8 +56,11 @@ TEST(NavMesh, OpenFloorAreaMatchesTheErodedFloor) {
   double side = 10 - 2 * 0.05 - 2 * 0.1;
   EXPECT_NEAR(m.navigable_area(), side * side, 0.03 * side * side);
   EXPECT_EQ(m.num_islands(), 1);
-  EXPECT_NEAR(m.bounds().lo.y, 0.0, 0.06);
-  EXPECT_NEAR(m.bounds().hi.y, 0.0, 0.06);
+  // The mesh lies on the floor, not a voxel above it.
+  EXPECT_NEAR(m.bounds().lo.y, 0.0, 1e-3);
+  EXPECT_NEAR(m.bounds().hi.y, 0.0, 1e-3);
+  Rng rng(1);
+  for (int i = 0; i < 100; ++i) EXPECT_NEAR(m.random_point(rng).y, 0.0, 1e-3);
   EXPECT_TRUE(m.is_navigable({0, 0, 0}));
   EXPECT_FALSE(m.is_navigable({4.99, 0, 0}));  // inside the radius margin of the wall
   EXPECT_FALSE(m.is_navigable({7, 0, 0}));     // outside the house
