@@ -1,0 +1,22 @@
+#include "model/action_head.h"
+
+namespace rvinav::model {
+
+ActionHeadImpl::ActionHeadImpl(const ActionHeadOptions& o) : options(o) {
+  token_ = register_parameter("token", torch::randn({o.d}) * 0.02);
+  attend_ = register_module("attend", CrossLayer(o.d, o.heads, o.ffn, o.dropout));
+  norm_ = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({o.d})));
+  logits_ = register_module("logits", torch::nn::Linear(o.d, o.num_actions));
+}
+
+torch::Tensor ActionHeadImpl::forward(const torch::Tensor& fused, const torch::Tensor& pad,
+                                      const torch::Tensor& grids, const torch::Tensor& obs) {
+  const int64_t n = fused.size(0);
+  auto context = torch::cat({fused, grids, obs}, 1);
+  auto open = torch::zeros({n, grids.size(1) + obs.size(1)}, pad.options());
+  auto block = torch::cat({pad, open}, 1).unsqueeze(1);  // [N, 1, S]
+  auto x = attend_->forward(token_.view({1, 1, -1}).expand({n, 1, -1}), context, block);
+  return logits_->forward(norm_->forward(x.squeeze(1)));
+}
+
+}  // namespace rvinav::model

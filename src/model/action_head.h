@@ -1,0 +1,33 @@
+#pragma once
+// The decision token (DESIGN §6.7): a learned token attends to the fused words, the ISR grids and the o^t
+// tokens and gives logits over the ActionSpace's actions.
+#include <torch/torch.h>
+
+#include "core/config.h"
+#include "model/layers.h"
+
+namespace rvinav::model {
+
+struct ActionHeadOptions {
+  int64_t d = 128;
+  int64_t heads = 4;
+  int64_t ffn = 256;
+  double dropout = 0.1;
+  int64_t num_actions = 4;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ActionHeadOptions, d, heads, ffn, dropout, num_actions)
+
+struct ActionHeadImpl : torch::nn::Module {
+  explicit ActionHeadImpl(const ActionHeadOptions& o);
+  // fused [N, L, d], pad [N, L] bool, grids [N, hw, d], obs [N, n_o, d] → logits [N, A]
+  torch::Tensor forward(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
+                        const torch::Tensor& obs);
+  ActionHeadOptions options;
+  torch::Tensor token_;  // [d]
+  CrossLayer attend_{nullptr};
+  torch::nn::LayerNorm norm_{nullptr};
+  torch::nn::Linear logits_{nullptr};
+};
+TORCH_MODULE(ActionHead);
+
+}  // namespace rvinav::model

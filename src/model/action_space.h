@@ -1,0 +1,31 @@
+#pragma once
+// The policy's action space: the action head only knows how many discrete actions there are and their
+// names. Low-level VLN-CE actions come first (DESIGN §4); a waypoint space can be added behind this.
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rvinav::model {
+
+class ActionSpace {
+ public:
+  virtual ~ActionSpace() = default;
+  virtual std::string name() const = 0;
+  virtual int num_actions() const = 0;
+  virtual std::string action_name(int a) const = 0;
+  virtual int stop_action() const = 0;
+};
+
+// 0 STOP, 1 MOVE_FORWARD (0.25 m), 2 TURN_LEFT (15°), 3 TURN_RIGHT (15°).
+class LowLevelActionSpace final : public ActionSpace {
+ public:
+  std::string name() const override { return "low_level"; }
+  int num_actions() const override { return 4; }
+  std::string action_name(int a) const override;
+  int stop_action() const override { return 0; }
+};
+
+// "low_level"; throws Error for unknown names.
+std::shared_ptr<const ActionSpace> make_action_space(const std::string& name);
+
+}  // namespace rvinav::model

@@ -1,0 +1,138 @@
+#include "model/isr_policy.h"
+
+#include "core/error.h"
+
+namespace rvinav::model {
+
+IsrPolicy::IsrPolicy(const PolicyOptions& o) : Policy(o) {
+  const int64_t ffn = static_cast<int64_t>(o.ffn_mult) * o.d;
+  obs_enc_ = register_module("obs_enc", ObservationEncoder(ObservationEncoderOptions{o.d, o.rgb_dim, o.depth_dim,
+                                                                                     action_space_->num_actions()}));
+  isr_ = register_module("isr", Isr(IsrOptions{o.d, o.grid_h, o.grid_w, o.layers, o.heads, ffn, o.dropout}));
+  vi_ = register_module("vi", ViHeads(ViHeadsOptions{o.d, o.rgb_dim, o.z_dim}));
+  sli_ = register_module("sli", SliDecoder(SliDecoderOptions{o.d, o.grid_h, o.grid_w, o.map_size, o.map_classes}));
+  vsp_ = register_module("vsp", VspHeads(VspHeadsOptions{o.d, o.vsp_categories}));
+  text_ = register_module("text", InstructionEncoder(InstructionEncoderOptions{
+                                      o.d, o.vocab_size, o.max_instruction_len, o.layers, o.heads, ffn, o.dropout}));
+  fusion_ = register_module("fusion", Fusion(FusionOptions{o.d, o.layers, o.heads, ffn, o.dropout}));
+  action_ = register_module("action", ActionHead(ActionHeadOptions{o.d, o.heads, ffn, o.dropout,
+                                                                   action_space_->num_actions()}));
+  progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d}));
+  pa_ = register_module("pa", PositionAlignHead(PositionAlignHeadOptions{o.d, o.max_instruction_len}));
+}
+
+void IsrPolicy::reset(const torch::Tensor& instruction) {
+  torch::NoGradGuard no_grad;
+  auto [tokens, pad] = prepare_instruction(instruction);
+  batch_ = tokens.size(0);
+  pad_ = pad;
+  prepared_ = fusion_->prepare(text_->forward(tokens, pad), pad);
+  m_ = isr_->initial(batch_).contiguous();
+  steps_ = 0;
+}
+
+StepOutput IsrPolicy::act(const StepObservation& obs_in) {
+  if (!m_.defined()) fail("policy", "", "act", "reset() must be called before act()");
+  torch::NoGradGuard no_grad;
+  auto obs = prepare_step(obs_in);
+  auto step = torch::full({batch_}, steps_, torch::TensorOptions().dtype(torch::kLong).device(device_));
+  auto tokens = obs_enc_->forward(obs.rgb, obs.depth, obs.view_heading, obs.pose, obs.prev_action, step);
+  m_ = isr_->forward(m_, tokens, torch::Tensor()).first;
+  StepOutput out;
+  auto fused = fusion_->forward(prepared_, pad_, m_, &out.affinity);
+  out.logits = action_->forward(fused, pad_, m_, tokens);
+  out.progress = progress_->forward(fused, pad_).second;
+  ++steps_;
+  return out;
+}
+
+std::vector<int64_t> IsrPolicy::state_sizes() const {
+  return {m_.defined() ? m_.numel() : 0, prepared_.defined() ? prepared_.numel() : 0,
+          pad_.defined() ? pad_.numel() : 0};
+}
+
+BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
+  auto b = prepare_batch(batch_in);
+  const auto& lo = options_.loss;
+  const int64_t B = b.batch_size(), T = b.steps(), K = b.views(), d = options_.d, hw = isr_->grids();
+  auto [tokens, pad] = prepare_instruction(b.instruction);
+  const int64_t L = tokens.size(1);
+  BatchOutput out;
+  out.word_pad = pad;
+
+  auto lopt = torch::TensorOptions().dtype(torch::kLong).device(device_);
+  auto step = torch::arange(T, lopt).view({1, T}).expand({B, T}).reshape({B * T});
+  auto obs = obs_enc_->forward(b.rgb.reshape({B * T, K, -1}), b.depth.reshape({B * T, K, -1}),
+                               b.view_heading.reshape({B * T, K}), b.pose.reshape({B * T, 4}),
+                               b.prev_action.reshape({B * T}), step)
+                 .view({B, T, K + 1, d});
+
+  const bool vi_on = loss_enabled(lo, "con") || loss_enabled(lo, "kl");
+  torch::Tensor query_tokens;
+  if (vi_on) {
+    out.query_step = query_steps(b);
+    auto qpose = b.pose.gather(1, out.query_step.unsqueeze(-1).expand({B, T, 4}));  // [B, T, 4]
+    query_tokens = vi_->query_token(qpose);                                          // [B, T, d]
+  }
+
+  // The recursion: only this loop is sequential; every head below runs on all B·T steps at once.
+  auto m = isr_->initial(B);
+  std::vector<torch::Tensor> ms, qs;
+  ms.reserve(T);
+  for (int64_t t = 0; t < T; ++t) {
+    if (options_.truncation > 0 && t > 0 && t % options_.truncation == 0) m = m.detach();
+    auto q = vi_on ? query_tokens.select(1, t).unsqueeze(1) : torch::Tensor();
+    auto [mt, qo] = isr_->forward(m, obs.select(1, t), q);
+    m = mt;
+    ms.push_back(mt);
+    if (vi_on) qs.push_back(qo.squeeze(1));
+  }
+  auto grids = torch::stack(ms, 1).view({B * T, hw, d});
+  auto obs_flat = obs.view({B * T, K + 1, d});
+
+  auto words = text_->forward(tokens, pad);
+  auto prepared = fusion_->prepare(words, pad).repeat_interleave(T, 0);  // [B·T, L, d]
+  auto pad_rep = pad.repeat_interleave(T, 0);
+  torch::Tensor affinity;
+  auto fused = fusion_->forward(prepared, pad_rep, grids, &affinity);
+  out.action_logits = action_->forward(fused, pad_rep, grids, obs_flat).reshape({B, T, -1});
+  out.affinity = affinity.reshape({B, T, L, hw});
+  auto [w, p] = progress_->forward(fused, pad_rep);
+  out.word_weights = w.reshape({B, T, L});
+  out.progress = p.reshape({B, T});
+
+  if (loss_enabled(lo, "map")) out.map_logits = sli_->forward(grids).reshape({B, T, options_.map_classes, options_.map_size, options_.map_size});
+  if (loss_enabled(lo, "sem")) {
+    auto [pres, area] = vsp_->forward(obs.narrow(2, 0, K));
+    out.vsp_presence = pres;
+    out.vsp_area = area;
+  }
+  if (vi_on) {
+    if (!b.pano_rgb.defined()) fail("batch", "", "pano_rgb", "needed by the VI losses");
+    out.vq = vi_->predict(torch::stack(qs, 1));   // [B, T, d]
+    out.v_pano = vi_->project_panorama(b.pano_rgb);  // [B, T, d]
+    if (loss_enabled(lo, "kl")) {
+      auto v_target = out.v_pano.gather(1, out.query_step.unsqueeze(-1).expand({B, T, d}));
+      auto prior = vi_->prior(out.vq);
+      auto post = vi_->posterior(out.vq, v_target);
+      // z ~ q while training (reparameterised), z ~ p at inference (DESIGN §6.4).
+      const auto& g = is_training() ? post : prior;
+      auto z = g.mu + torch::randn_like(g.mu) * torch::exp(0.5 * g.logvar);
+      out.v_hat = vi_->imagine(out.vq, z);
+      out.prior_mu = prior.mu;
+      out.prior_logvar = prior.logvar;
+      out.post_mu = post.mu;
+      out.post_logvar = post.logvar;
+    }
+  }
+  const bool pa_on = loss_enabled(lo, "pa"), sa_on = loss_enabled(lo, "sa");
+  if (pa_on || sa_on) {
+    auto m_bar = selected_grid_mean(affinity, grids, pad_rep);  // [B·T, d]
+    out.m_bar = m_bar.reshape({B, T, d});
+    if (pa_on) out.pa_logits = pa_->forward(m_bar, L).reshape({B, T, L});
+    if (sa_on) out.fused_words = fused.reshape({B, T, L, d});
+  }
+  return out;
+}
+
+}  // namespace rvinav::model

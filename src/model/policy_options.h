@@ -1,0 +1,83 @@
+#pragma once
+// Options of every policy in the model layer (ISR policy and baselines) and of its losses, with the three
+// presets of DESIGN §6 (`tiny`, `cpu`, `paper`). Aggregates with JSON to/from; no LibTorch here.
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+
+namespace rvinav::model {
+
+// Which loss terms are on and how they are weighted (DESIGN §6.4–§6.11; the paper's ablation switches).
+struct LossOptions {
+  int stage = 2;            // 1: L_Action + β(L_VF + L_Map + L_Sem); 2: adds λ(L_Pro + L_PA + L_SA)
+  bool action = true;       // L_Action
+  bool con = true;          // L_Con (VI contrastive, every query)
+  bool kl = true;           // L_fut = InfoNCE(v̂) + kl_weight · KL(q || p), future queries only
+  bool map = true;          // L_Map (SLI)
+  bool sem = true;          // L_Sem (VSP)
+  bool pro = true;          // L_Pro
+  bool pa = true;           // L_PA
+  bool sa = true;           // L_SA
+  double beta = 0.3;
+  double lambda = 0.5;
+  double gamma_iw = 3.2;    // inflection weight of L_Action (VLN-CE R2R value)
+  double tau = 0.07;        // VI InfoNCE temperature
+  double kl_weight = 0.5;
+  double neg_radius = 0.3;  // metres: VI negatives this close to the query's position are left out
+  double alg_tau = 0.07;
+  double alpha_pos = 1.0;
+  double alpha_neg = 2.0;
+  std::string alg_priority = "scene";  // scene: X+ = landmark + scene words; action: action + orientation
+};
+
+struct PolicyOptions {
+  std::string preset = "cpu";           // the preset these options started from (informational)
+  std::string type = "isr";             // isr | seq2seq | cma | history
+  std::string modality = "both";        // both | vision_only (instruction → padding) | language_only (obs zeroed)
+  std::string device = "cpu";           // cpu | cuda | cuda:N
+  std::string action_space = "low_level";
+  int d = 128;                          // model width
+  int grid_h = 6;                       // ISR grid rows (h)
+  int grid_w = 6;                       // ISR grid columns (w)
+  int layers = 2;                       // ISR / text / fusion / history transformer depth
+  int heads = 4;
+  int ffn_mult = 2;                     // FFN hidden = ffn_mult · d
+  double dropout = 0.1;
+  int rgb_dim = 256;                    // frozen encoder feature sizes (DESIGN §4)
+  int depth_dim = 128;
+  int vocab_size = 2504;                // VLN-CE R2R vocabulary size (incl. <pad>=0, <unk>=1)
+  int max_instruction_len = 160;        // L
+  int map_size = 32;                    // SLI target H = W (cells of 0.2 m)
+  int map_classes = 41;                 // C
+  int vsp_categories = 40;              // mpcat40 categories 1..40
+  int z_dim = 64;                       // VI latent size
+  int k = 20;                           // VI horizon
+  int truncation = 0;                   // steps of backprop through the recursion; 0 = the whole trajectory
+  double lr = 1e-4;
+  double weight_decay = 0.01;
+  int batch = 8;
+  LossOptions loss;
+};
+
+void to_json(Json& j, const LossOptions& o);
+void from_json(const Json& j, LossOptions& o);  // strict: unknown keys throw
+void to_json(Json& j, const PolicyOptions& o);
+void from_json(const Json& j, PolicyOptions& o);  // strict: unknown keys throw
+
+std::vector<std::string> preset_names();
+PolicyOptions preset_options(const std::string& name);  // throws Error for an unknown name
+
+// Options from a JSON section: starts from section["preset"] (default `cpu`), then every key present in
+// the section overrides the preset's value (`--set model.d=64`). Validates ranges; `source` names the
+// file or flag in errors.
+PolicyOptions resolve_policy_options(const Json& section, const std::string& source = "config");
+PolicyOptions resolve_policy_options(const Config& config, const std::string& section = "model");
+
+// Throws Error naming the field when a value is out of range or inconsistent (d % heads, …).
+void validate(const PolicyOptions& o, const std::string& source = "options");
+
+// Fields that fix the shapes of the weights; a checkpoint refuses to load when any of these differ.
+std::vector<std::string> architecture_fields();
+
+}  // namespace rvinav::model

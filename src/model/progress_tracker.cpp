@@ -1,0 +1,18 @@
+#include "model/progress_tracker.h"
+
+namespace rvinav::model {
+
+ProgressTrackerImpl::ProgressTrackerImpl(const ProgressTrackerOptions& o) : options(o) {
+  word_ = register_module("word", Mlp(o.d, o.d, 1));
+  progress_ = register_module("progress", Mlp(o.d, o.d, 1));
+}
+
+std::pair<torch::Tensor, torch::Tensor> ProgressTrackerImpl::forward(const torch::Tensor& fused,
+                                                                     const torch::Tensor& pad) {
+  auto w = torch::sigmoid(word_->forward(fused).squeeze(-1)).masked_fill(pad, 0.0);  // [N, L]
+  auto pooled = (w.unsqueeze(-1) * fused).sum(1) / (w.sum(1, true) + 1e-6);
+  auto p = torch::sigmoid(progress_->forward(pooled).squeeze(-1));
+  return {w, p};
+}
+
+}  // namespace rvinav::model

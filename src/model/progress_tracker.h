@@ -1,0 +1,27 @@
+#pragma once
+// Progress tracking (DESIGN §6.8): W_t = sigmoid(MLP(x̂_i)) per word (pads 0) and
+// p̂_t = sigmoid(MLP(Σ W_t,i x̂_i / Σ W_t,i)), the predicted normalised distance to go in [0, 1].
+#include <torch/torch.h>
+
+#include <utility>
+
+#include "core/config.h"
+#include "model/layers.h"
+
+namespace rvinav::model {
+
+struct ProgressTrackerOptions {
+  int64_t d = 128;
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProgressTrackerOptions, d)
+
+struct ProgressTrackerImpl : torch::nn::Module {
+  explicit ProgressTrackerImpl(const ProgressTrackerOptions& o);
+  // fused [N, L, d], pad [N, L] → {W_t [N, L], p̂_t [N]}
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& fused, const torch::Tensor& pad);
+  ProgressTrackerOptions options;
+  Mlp word_{nullptr}, progress_{nullptr};
+};
+TORCH_MODULE(ProgressTracker);
+
+}  // namespace rvinav::model

@@ -1,0 +1,63 @@
+#include "model/rvi_heads.h"
+
+namespace rvinav::model {
+
+ViHeadsImpl::ViHeadsImpl(const ViHeadsOptions& o) : options(o) {
+  query_ = register_module("query", torch::nn::Linear(4, o.d));
+  pano_ = register_module("pano", torch::nn::Linear(o.rgb_dim, o.d));
+  vq_ = register_module("vq", Mlp(o.d, o.d, o.d));
+  prior_ = register_module("prior", Mlp(o.d, o.d, 2 * o.z_dim));
+  posterior_ = register_module("posterior", Mlp(2 * o.d, o.d, 2 * o.z_dim));
+  decoder_ = register_module("decoder", Mlp(o.d + o.z_dim, o.d, o.d));
+}
+
+torch::Tensor ViHeadsImpl::query_token(const torch::Tensor& pose) { return query_->forward(pose); }
+torch::Tensor ViHeadsImpl::predict(const torch::Tensor& query_out) { return vq_->forward(query_out); }
+torch::Tensor ViHeadsImpl::project_panorama(const torch::Tensor& pano) { return pano_->forward(pano); }
+
+Gaussian ViHeadsImpl::prior(const torch::Tensor& vq) {
+  auto c = prior_->forward(vq).chunk(2, -1);
+  return {c[0], c[1].clamp(-10, 10)};
+}
+
+Gaussian ViHeadsImpl::posterior(const torch::Tensor& vq, const torch::Tensor& v) {
+  auto c = posterior_->forward(torch::cat({vq, v}, -1)).chunk(2, -1);
+  return {c[0], c[1].clamp(-10, 10)};
+}
+
+torch::Tensor ViHeadsImpl::imagine(const torch::Tensor& vq, const torch::Tensor& z) {
+  return decoder_->forward(torch::cat({vq, z}, -1));
+}
+
+SliDecoderImpl::SliDecoderImpl(const SliDecoderOptions& o) : options(o) {
+  // r = round(H / h): the shuffled map is then within one grid cell of H and the resize is small (ceil
+  // would cost (6/5)² more in the widest layer of the cpu preset for no extra resolution after resizing).
+  const int64_t side = std::min(o.grid_h, o.grid_w);
+  r_ = std::max<int64_t>(1, (2 * o.map_size + side) / (2 * side));
+  proj_ = register_module("proj", torch::nn::Linear(o.d, o.classes * r_ * r_));
+}
+
+torch::Tensor SliDecoderImpl::forward(const torch::Tensor& grids) {
+  const int64_t n = grids.size(0), h = options.grid_h, w = options.grid_w, c = options.classes;
+  auto x = proj_->forward(grids).view({n, h, w, c * r_ * r_}).permute({0, 3, 1, 2});  // [N, C r², h, w]
+  x = torch::pixel_shuffle(x, r_);                                                   // [N, C, rh, rw]
+  if (x.size(2) != options.map_size || x.size(3) != options.map_size) {
+    namespace F = torch::nn::functional;
+    x = F::interpolate(x, F::InterpolateFuncOptions()
+                              .size(std::vector<int64_t>{options.map_size, options.map_size})
+                              .mode(torch::kBilinear)
+                              .align_corners(false));
+  }
+  return x;
+}
+
+VspHeadsImpl::VspHeadsImpl(const VspHeadsOptions& o) : options(o) {
+  mlp_ = register_module("mlp", Mlp(o.d, o.d, 2 * o.categories));
+}
+
+std::pair<torch::Tensor, torch::Tensor> VspHeadsImpl::forward(const torch::Tensor& views) {
+  auto c = mlp_->forward(views).chunk(2, -1);
+  return {c[0], c[1]};
+}
+
+}  // namespace rvinav::model

@@ -1,0 +1,76 @@
+#include "model/synthetic_batch.h"
+
+#include <cmath>
+
+namespace rvinav::model {
+
+TrajectoryBatch synthetic_batch(const PolicyOptions& o, const SyntheticBatchSpec& s) {
+  torch::manual_seed(s.seed);
+  const int64_t B = s.batch, T = s.steps, K = s.views, H = o.map_size, C = o.map_classes, cats = o.vsp_categories;
+  const int64_t L = std::min<int64_t>(s.max_words, o.max_instruction_len);
+  TrajectoryBatch b;
+  b.rgb = torch::randn({B, T, K, o.rgb_dim});
+  b.depth = torch::rand({B, T, K, o.depth_dim});
+  auto view_angles = torch::arange(K, torch::kFloat32) * (2.0 * M_PI / static_cast<double>(K));
+  b.view_heading = view_angles.view({1, 1, K}).expand({B, T, K}).clone();
+  b.expert_action = torch::randint(1, 4, {B, T}, torch::kLong);
+  auto len = torch::randint(s.min_steps, s.steps + 1, {B}, torch::kLong);
+  auto t = torch::arange(T, torch::kLong).view({1, T});
+  b.step_mask = t < len.view({B, 1});
+  for (int64_t i = 0; i < B; ++i) b.expert_action[i][len[i].item<int64_t>() - 1] = 0;  // ends with STOP
+
+  // Poses follow the expert's actions (forward 0.25 m, turns 15°), start-relative.
+  auto pose = torch::zeros({B, T, 4});
+  auto position = torch::zeros({B, T, 2});
+  auto acts = b.expert_action.accessor<int64_t, 2>();
+  auto pa = pose.accessor<float, 3>();
+  auto pp = position.accessor<float, 3>();
+  for (int64_t i = 0; i < B; ++i) {
+    double x = 0, y = 0, th = 0;
+    for (int64_t j = 0; j < T; ++j) {
+      pa[i][j][0] = static_cast<float>(x);
+      pa[i][j][1] = static_cast<float>(y);
+      pa[i][j][2] = static_cast<float>(std::sin(th));
+      pa[i][j][3] = static_cast<float>(std::cos(th));
+      pp[i][j][0] = static_cast<float>(x);
+      pp[i][j][1] = static_cast<float>(y);
+      if (acts[i][j] == 1) {
+        x += 0.25 * std::cos(th);
+        y += 0.25 * std::sin(th);
+      } else if (acts[i][j] == 2) {
+        th += M_PI / 12;
+      } else if (acts[i][j] == 3) {
+        th -= M_PI / 12;
+      }
+    }
+  }
+  b.pose = pose;
+  b.position = position;
+  b.prev_action = torch::cat({torch::full({B, 1}, -1, torch::kLong), b.expert_action.narrow(1, 0, T - 1)}, 1);
+  b.ego_map = torch::randint(-1, C, {B, T, H, H}, torch::kLong);
+  b.vsp_presence = (torch::rand({B, T, K, cats}) < 0.2).to(torch::kFloat32);
+  b.vsp_area = torch::rand({B, T, K, cats}) * 0.3 * b.vsp_presence;
+  b.progress = (1.0 - t.to(torch::kFloat32) / len.view({B, 1}).to(torch::kFloat32)).clamp(0, 1).expand({B, T}).clone();
+  b.pano_rgb = b.rgb.mean(2);
+
+  auto words = torch::randint(s.min_words, std::max(s.min_words, L) + 1, {B}, torch::kLong).clamp_max(L);
+  auto pos = torch::arange(L, torch::kLong).view({1, L});
+  auto valid = pos < words.view({B, 1});
+  b.instruction = torch::randint(2, o.vocab_size, {B, L}, torch::kLong) * valid.to(torch::kLong);
+  // Each word gets exactly one of the five components.
+  auto comp = torch::randint(0, 5, {B, L}, torch::kLong);
+  auto label = [&](int64_t c) { return ((comp == c) & valid).to(torch::kFloat32); };
+  b.label_landmark = label(0);
+  b.label_scene = label(1);
+  b.label_action = label(2);
+  b.label_orientation = label(3);
+  b.label_other = label(4);
+  return b;
+}
+
+StepObservation step_of(const TrajectoryBatch& b, int64_t t) {
+  return {b.rgb.select(1, t), b.depth.select(1, t), b.view_heading.select(1, t), b.pose.select(1, t),
+          b.prev_action.select(1, t)};
+}
+
+}  // namespace rvinav::model

@@ -1,0 +1,30 @@
+#pragma once
+// Synthetic trajectory batches with every field filled and consistent shapes (random features, a random
+// walk of low-level actions with matching poses, random maps and labels). For benchmarks and tests only:
+// nothing in them is meaningful beyond shapes, ranges and the pose/action bookkeeping.
+#include <torch/torch.h>
+
+#include <cstdint>
+
+#include "model/batch.h"
+#include "model/policy_options.h"
+
+namespace rvinav::model {
+
+struct SyntheticBatchSpec {
+  int64_t batch = 8;
+  int64_t steps = 50;        // T
+  int64_t min_steps = 50;    // trajectory lengths uniform in [min_steps, steps]
+  int64_t views = 12;        // K
+  int64_t min_words = 30;    // instruction lengths uniform in [min_words, max_words]
+  int64_t max_words = 60;
+  uint64_t seed = 0;
+};
+
+// Uses torch's global generator, seeded with spec.seed. Tensors are on the CPU.
+TrajectoryBatch synthetic_batch(const PolicyOptions& options, const SyntheticBatchSpec& spec);
+
+// The observation of step t of a batch (for stepping act() along a training batch).
+StepObservation step_of(const TrajectoryBatch& batch, int64_t t);
+
+}  // namespace rvinav::model

@@ -1,0 +1,211 @@
+// The Policy API: constant-size state of the ISR policy over 300 act() steps (the history baseline's
+// grows), batched training forward == stepping act(), loss switches, unimodal controls, and a tiny model
+// overfitting one batch. Every policy type goes through the same checks where they apply.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <map>
+
+#include "core/error.h"
+#include "model/checkpoint.h"
+#include "model/isr_policy.h"
+#include "model/synthetic_batch.h"
+
+using namespace rvinav::model;
+
+namespace {
+
+PolicyOptions tiny(const std::string& type = "isr") {
+  auto o = preset_options("tiny");
+  o.type = type;
+  return o;
+}
+
+double max_diff(const torch::Tensor& a, const torch::Tensor& b) { return (a - b).abs().max().item<double>(); }
+
+}  // namespace
+
+TEST(IsrPolicy, ActStateIsConstantOver300Steps) {
+  torch::manual_seed(0);
+  auto o = tiny();
+  auto policy = make_policy(o);
+  policy->eval();
+  auto batch = synthetic_batch(o, {2, 1, 1, 12, 10, 20, 3});
+  policy->reset(batch.instruction);
+  auto obs = step_of(batch, 0);
+  std::vector<int64_t> first;
+  for (int t = 0; t < 300; ++t) {
+    auto out = policy->act(obs);
+    ASSERT_EQ(out.logits.sizes().vec(), (std::vector<int64_t>{2, 4}));
+    ASSERT_FALSE(out.logits.requires_grad());
+    if (t == 0) first = policy->state_sizes();
+    ASSERT_EQ(policy->state_sizes(), first) << "state grew at t = " << t;
+    ASSERT_TRUE(torch::isfinite(out.logits).all().item<bool>()) << t;
+    obs.prev_action = out.logits.argmax(-1);
+  }
+  EXPECT_EQ(policy->steps_since_reset(), 300);
+  // The held grids are exactly M^t: [B, hw, d].
+  auto* isr = dynamic_cast<IsrPolicy*>(policy.get());
+  ASSERT_NE(isr, nullptr);
+  EXPECT_EQ(isr->grids().sizes().vec(), (std::vector<int64_t>{2, 16, 32}));
+}
+
+TEST(IsrPolicy, HistoryBaselineStateGrowsWithT) {
+  torch::manual_seed(1);
+  auto o = tiny("history");
+  auto policy = make_policy(o);
+  policy->eval();
+  auto batch = synthetic_batch(o, {1, 1, 1, 12, 10, 20, 3});
+  policy->reset(batch.instruction);
+  auto obs = step_of(batch, 0);
+  policy->act(obs);
+  int64_t s1 = 0, s20 = 0;
+  for (auto s : policy->state_sizes()) s1 += s;
+  for (int t = 1; t < 20; ++t) policy->act(obs);
+  for (auto s : policy->state_sizes()) s20 += s;
+  EXPECT_GT(s20, s1);
+}
+
+TEST(IsrPolicy, BatchedForwardMatchesSteppingAct) {
+  for (const char* type : {"isr", "seq2seq", "cma", "history"}) {
+    torch::manual_seed(2);
+    auto o = tiny(type);
+    o.dropout = 0.1;  // eval() must switch it off in both paths
+    auto policy = make_policy(o);
+    policy->eval();
+    auto batch = synthetic_batch(o, {3, 12, 9, 12, 5, 14, 4});
+    torch::Tensor batched;
+    {
+      torch::NoGradGuard g;
+      batched = policy->forward_batch(batch).action_logits;  // [B, T, A]
+    }
+    policy->reset(batch.instruction);
+    for (int64_t t = 0; t < batch.steps(); ++t) {
+      auto out = policy->act(step_of(batch, t));
+      EXPECT_LT(max_diff(out.logits, batched.select(1, t)), 1e-5) << type << " t=" << t;
+    }
+  }
+}
+
+TEST(IsrPolicy, EveryLossTermIsAbsentWhenSwitchedOff) {
+  torch::manual_seed(3);
+  auto base = tiny();
+  auto batch = synthetic_batch(base, {2, 8, 8, 4, 6, 10, 5});
+  const std::map<std::string, std::vector<std::string>> terms_of{
+      {"action", {"action"}}, {"con", {"con"}}, {"kl", {"fut", "kl"}}, {"map", {"map"}},
+      {"sem", {"sem"}},       {"pro", {"pro"}}, {"pa", {"pa"}},        {"sa", {"sa"}}};
+  {
+    auto policy = make_policy(base);
+    auto all = policy->forward_loss(batch);
+    for (const auto& [sw, names] : terms_of)
+      for (const auto& n : names) {
+        ASSERT_NE(all.find(n), nullptr) << n;
+        EXPECT_TRUE(std::isfinite(all.find(n)->value)) << n;
+      }
+    // total = action + β(vf + map + sem) + λ(pro + pa + sa), vf = con + fut
+    auto v = [&](const char* n) { return all.find(n)->value; };
+    EXPECT_NEAR(v("vf"), v("con") + v("fut"), 1e-5);
+    const double want = v("action") + base.loss.beta * (v("vf") + v("map") + v("sem")) +
+                        base.loss.lambda * (v("pro") + v("pa") + v("sa"));
+    EXPECT_NEAR(v("total"), want, 1e-4 * std::max(1.0, want));
+  }
+  for (const auto& [sw, names] : terms_of) {
+    auto o = base;
+    Json j = o.loss;
+    j[sw] = false;
+    o.loss = j.get<LossOptions>();
+    auto policy = make_policy(o);
+    auto r = policy->forward_loss(batch);
+    for (const auto& n : names) EXPECT_EQ(r.find(n), nullptr) << "switch " << sw << " left " << n;
+  }
+  // Stage 1: no λ terms.
+  auto s1 = base;
+  s1.loss.stage = 1;
+  auto r1 = make_policy(s1)->forward_loss(batch);
+  for (const char* n : {"pro", "pa", "sa"}) EXPECT_EQ(r1.find(n), nullptr) << n;
+  EXPECT_NE(r1.find("map"), nullptr);
+  // Everything off: the total is exactly 0.
+  auto none = base;
+  for (const auto& sw : loss_switch_names()) {
+    Json j = none.loss;
+    j[sw] = false;
+    none.loss = j.get<LossOptions>();
+  }
+  auto r0 = make_policy(none)->forward_loss(batch);
+  EXPECT_EQ(r0.total.item<double>(), 0.0);
+}
+
+TEST(IsrPolicy, UnimodalControls) {
+  torch::manual_seed(4);
+  for (const char* type : {"isr", "cma"}) {
+    auto o = tiny(type);
+    auto batch = synthetic_batch(o, {2, 6, 6, 4, 6, 10, 6});
+    auto other = batch;
+    other.instruction = (batch.instruction * 7 + 3) % o.vocab_size * (batch.instruction != 0).to(torch::kLong);
+    auto noisy = batch;
+    noisy.rgb = batch.rgb + 5;
+    noisy.depth = batch.depth * 3;
+    noisy.pose = batch.pose + 1;
+
+    auto vo = o;
+    vo.modality = "vision_only";
+    auto pv = make_policy(vo);
+    pv->eval();
+    torch::NoGradGuard g;
+    EXPECT_LT(max_diff(pv->forward_batch(batch).action_logits, pv->forward_batch(other).action_logits), 1e-6) << type;
+    EXPECT_GT(max_diff(pv->forward_batch(batch).action_logits, pv->forward_batch(noisy).action_logits), 1e-4) << type;
+
+    auto lo = o;
+    lo.modality = "language_only";
+    auto pl = make_policy(lo);
+    pl->eval();
+    EXPECT_LT(max_diff(pl->forward_batch(batch).action_logits, pl->forward_batch(noisy).action_logits), 1e-6) << type;
+    EXPECT_GT(max_diff(pl->forward_batch(batch).action_logits, pl->forward_batch(other).action_logits), 1e-4) << type;
+  }
+}
+
+TEST(IsrPolicy, TinyModelOverfitsOneBatch) {
+  torch::manual_seed(5);
+  auto o = tiny();
+  o.lr = 3e-3;
+  auto policy = make_policy(o);
+  policy->train();
+  auto opt = make_optimizer(*policy);
+  auto batch = synthetic_batch(o, {2, 10, 10, 4, 6, 10, 7});
+  double first_action = 0, last_action = 0, first_total = 0, last_total = 0;
+  for (int it = 0; it < 150; ++it) {
+    opt->zero_grad();
+    auto r = policy->forward_loss(batch);
+    r.total.backward();
+    opt->step();
+    if (it == 0) {
+      first_action = r.find("action")->value;
+      first_total = r.find("total")->value;
+    }
+    last_action = r.find("action")->value;
+    last_total = r.find("total")->value;
+  }
+  EXPECT_LT(last_action, 0.1 * first_action) << "action loss " << first_action << " → " << last_action;
+  EXPECT_LT(last_total, first_total);
+}
+
+TEST(IsrPolicy, BadInputsAreErrors) {
+  auto o = tiny();
+  auto policy = make_policy(o);
+  auto batch = synthetic_batch(o, {1, 4, 4, 4, 5, 5, 8});
+  auto too_long = torch::full({1, o.max_instruction_len + 1}, 5, torch::kLong);
+  EXPECT_THROW(policy->reset(too_long), rvinav::Error);
+  auto padded = torch::zeros({1, o.max_instruction_len + 40}, torch::kLong);
+  padded[0][0] = 5;
+  EXPECT_NO_THROW(policy->reset(padded));  // padding past L is dropped
+  EXPECT_THROW(policy->reset(torch::zeros({1, 5}, torch::kLong)), rvinav::Error);
+  EXPECT_THROW(policy->reset(torch::full({1, 5}, o.vocab_size, torch::kLong)), rvinav::Error);
+  auto bad = batch;
+  bad.depth = torch::zeros({1, 4, 4, 64});
+  EXPECT_THROW(policy->forward_batch(bad), rvinav::Error);
+  policy->reset(batch.instruction);
+  auto obs = step_of(batch, 0);
+  obs.pose = torch::zeros({1, 3});
+  EXPECT_THROW(policy->act(obs), rvinav::Error);
+}
