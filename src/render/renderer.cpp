@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -481,8 +482,8 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
           for (int k = 0; k < 4; ++k)
             depth[pix + k] = tri[i + k] == sky_tri ? dmax : std::min(dmax, std::max(dmin, dep[i + k]));
         if (sem) {
-          const uint32_t word = uint32_t{cat_of[tri[i]]} | uint32_t{cat_of[tri[i + 1]]} << 8 |
-                                uint32_t{cat_of[tri[i + 2]]} << 16 | uint32_t{cat_of[tri[i + 3]]} << 24;
+          const uint32_t word = static_cast<uint32_t>(cat_of[tri[i]]) | static_cast<uint32_t>(cat_of[tri[i + 1]]) << 8 |
+                                static_cast<uint32_t>(cat_of[tri[i + 2]]) << 16 | static_cast<uint32_t>(cat_of[tri[i + 3]]) << 24;
           std::memcpy(sem + pix, &word, 4);
         }
         if (inst)
@@ -500,7 +501,6 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
     for (int i = 0; i < P; ++i) {
       const int pix = t.pixel[base + i];
       if (pix < 0) continue;
-      const TriShade& ts = tri_table[tri[i]];
       if (depth) depth[pix] = tri[i] == sky_tri ? dmax : std::min(dmax, std::max(dmin, dep[i]));
       if (sem) sem[pix] = static_cast<uint8_t>(cat_of[tri[i]]);
       if (inst) inst[pix] = inst_of[tri[i]];
@@ -659,6 +659,7 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
 #ifdef RVINAV_HAVE_AVX512_KERNEL
   m.avx512 = __builtin_cpu_supports("avx512f");
 #endif
+  if (const char* e = std::getenv("RVINAV_RENDER_NO_SIMD"); e && *e && std::string(e) != "0") m.avx512 = false;
 
   m.rtc_scene = rtcNewScene(m.device);
   rtcSetSceneFlags(m.rtc_scene, RTC_SCENE_FLAG_NONE);

@@ -33,6 +33,9 @@ struct Panorama {
   std::vector<double> view_headings;
 };
 
+// Full 4 x 4 tiles are shaded with AVX-512 where the CPU has it; setting the environment variable
+// RVINAV_RENDER_NO_SIMD=1 before constructing a Renderer forces the portable scalar path (same formula; RGB
+// may differ by one level on rare pixels, depth / semantic / instance are identical).
 class Renderer {
  public:
   // Builds the BVH (Embree's only multi-threaded step, with num_threads() threads). Holds a reference to

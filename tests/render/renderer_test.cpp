@@ -280,3 +280,36 @@ TEST(CameraSpec, JsonRoundTripAndValidation) {
 
 }  // namespace
 }  // namespace rvinav
+
+namespace rvinav {
+namespace {
+
+TEST(Renderer, SimdAndScalarPathsAgree) {
+  Scene s = test::two_room_scene();
+  Renderer simd(s);
+  ::setenv("RVINAV_RENDER_NO_SIMD", "1", 1);
+  Renderer scalar(s);
+  ::unsetenv("RVINAV_RENDER_NO_SIMD");
+  CameraSpec c;
+  c.width = c.height = 64;
+  RenderFlags all{true, true, true, true};
+  for (double h : {0.0, 1.0, 2.5, -2.0}) {
+    Frame a, b;
+    Vec3 p = planar_to_habitat({2.0 + h * 0.5, 1.5}, 0.0);
+    simd.render(p, h, c, all, a);
+    scalar.render(p, h, c, all, b);
+    EXPECT_EQ(a.depth.data, b.depth.data);
+    EXPECT_EQ(a.semantic.data, b.semantic.data);
+    EXPECT_EQ(a.instance.data, b.instance.data);
+    int differ = 0;
+    for (size_t i = 0; i < a.rgb.data.size(); ++i) {
+      int d = std::abs(static_cast<int>(a.rgb.data[i]) - static_cast<int>(b.rgb.data[i]));
+      ASSERT_LE(d, 1) << i;
+      differ += d != 0;
+    }
+    EXPECT_LT(differ, static_cast<int>(a.rgb.data.size()) / 50);
+  }
+}
+
+}  // namespace
+}  // namespace rvinav
