@@ -19,7 +19,7 @@ bool is_private_small(const std::string& t) { return t == "closet" || t == "bath
 
 // Natural width of a room in a private band (the band depth is the other dimension).
 double natural_width(const std::string& type, Rng& rng) {
-  if (type == "bedroom") return rng.uniform(3.0, 4.2);
+  if (type == "bedroom") return rng.uniform(3.0, 4.0);
   if (type == "bathroom") return rng.uniform(2.1, 2.7);
   if (type == "office") return rng.uniform(2.6, 3.4);
   if (type == "closet") return rng.uniform(1.4, 1.8);
@@ -183,10 +183,10 @@ Layout make_layout(const std::vector<std::string>& programme, Rng& rng) {
   }
 
   // Public zone width and band depths.
-  const double db = rng.uniform(3.2, 4.3), dt = rng.uniform(3.2, 4.3);
+  const double db = rng.uniform(3.15, 4.15), dt = rng.uniform(3.15, 4.15);
   const double h = has_hall ? rng.uniform(1.3, 1.6) : rng.uniform(1.4, 1.8);
-  const double kw = has_kitchen ? rng.uniform(2.7, 3.6) : 0.0;
-  double wp = has_dining ? rng.uniform(std::max(5.4, kw + 2.7), 7.0) : rng.uniform(4.3, 6.0);
+  const double kw = has_kitchen ? rng.uniform(2.6, 3.4) : 0.0;
+  double wp = has_dining ? rng.uniform(std::max(5.2, kw + 2.6), 6.4) : rng.uniform(4.0, 5.5);
 
   // Balance the bands. The shorter band's public cell takes up to 3 m of the difference; the rest is
   // spread over that band's larger rooms.
@@ -195,7 +195,7 @@ Layout make_layout(const std::vector<std::string>& programme, Rng& rng) {
   if (bottom.empty()) sbot = 0;
   double gap = std::abs(st - sbot);
   auto& narrow = st < sbot ? top : bottom;
-  double to_public = std::min(gap, 3.0);
+  double to_public = std::min(gap, 2.5);
   double rest = gap - to_public;
   if (rest > 0) {
     std::vector<size_t> grow;

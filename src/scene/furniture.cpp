@@ -681,7 +681,7 @@ class Furnisher {
   }
   Geom picture(double z_min) {
     std::string c = pick({"red", "blue", "green", "yellow", "beige", "white", "black", "gray", "brown"});
-    double w = U(0.5, 1.1), hgt = U(0.4, 0.8);
+    double w = U(0.6, 1.2), hgt = U(0.5, 0.9);
     double z0 = std::max(z_min, U(1.2, 1.45));
     Geom g = wall_mount(kMpcatPicture, rng_.bernoulli(0.6) ? "picture" : "painting", c,
                         M_.coloured(c, "canvas", Pattern::kStripes, 0.2f), w, z0, z0 + hgt, 0.035);
@@ -843,11 +843,24 @@ class Furnisher {
   // ---- placement ----
   std::optional<Pose> wall_pose(int room, double w, double corner_bias, const Vec2* want_normal = nullptr) {
     const auto& E = edges_[room];
+    const RoomRaster& R = rasters_[room];
+    // Walls weighted by the square of their still-empty length: furniture and pictures spread round the
+    // room instead of piling onto one wall, which leaves fewer bare walls for the camera to face.
     std::vector<double> wts;
     for (const auto& e : E) {
       bool ok = e.len >= w + t_ + 0.02;
       if (want_normal && e.n.dot(*want_normal) < 0.99) ok = false;
-      wts.push_back(ok ? e.len : 0.0);
+      double free_len = 0;
+      if (ok) {
+        for (double s = 0.05; s < e.len; s += 0.1) {
+          Vec2 q = e.a + e.dir * s + e.n * (0.5 * t_ + 0.1);
+          int i = static_cast<int>(std::floor((q.x - R.x0) / kRes)), j = static_cast<int>(std::floor((q.y - R.y0) / kRes));
+          if (i < 0 || j < 0 || i >= R.w || j >= R.h) continue;
+          int k = R.idx(i, j);
+          if (R.floor[k] && !R.blocked[k] && !R.keepout[k] && R.top[k] <= 0.0f) free_len += 0.1;
+        }
+      }
+      wts.push_back(ok ? 0.05 + free_len * free_len : 0.0);
     }
     if (std::all_of(wts.begin(), wts.end(), [](double x) { return x == 0; })) return std::nullopt;
     const Edge& e = E[rng_.weighted(wts)];
@@ -1160,7 +1173,8 @@ class Furnisher {
       opt(0.6, [=] { return place_wall(id, dresser()); });
       opt(0.45, [=] { return place_wall(id, wardrobe(), 0.5); });
       opt(0.6, [=] { return place_rug(id, 1.2, 2.0, 0.8, 1.4); });
-      opt(0.5, [=] { return place_picture(id); });
+      opt(0.6, [=] { return place_picture(id); });
+      opt(0.3, [=] { return place_picture(id); });
       opt(0.25, [=] { return place_wall(id, plant(), 0.8); });
       opt(0.2, [=] { return place_wall(id, bench()); }, true);
       opt(0.2, [=] { return place_wall(id, lamp(), 0.8); });
@@ -1183,7 +1197,12 @@ class Furnisher {
         }
         return false;
       });
-      if (area > 7.5) opt(0.3, [=] { return tub_first ? place_wall(id, shower(), 0.9, 40) : place_wall(id, bathtub(), 0.8, 40); }, true);
+      // The second fixture is whichever of the two the room does not have yet.
+      if (area > 7.5) opt(0.3, [=] {
+        bool has_tub = std::any_of(items_.begin(), items_.end(),
+                                   [&](const FurnitureItem& it) { return it.room == id && it.category == kMpcatBathtub; });
+        return has_tub ? place_wall(id, shower(), 0.9, 40) : place_wall(id, bathtub(), 0.8, 40);
+      }, true);
       opt(0.85, [=] {
         Geom tw = towel();
         return try_place(id, 30, [&] { return wall_pose(id, tw.w + 0.1, 0.0); }, [&](const Pose& p) { return Group{{tw, p}}; });
@@ -1205,8 +1224,11 @@ class Furnisher {
     } else if (t == "living room" || t == "family room") {
       req([=] { return sofa_group(id); });
       opt(0.55, [=] { return armchair_near(id); });
-      opt(0.65, [=] { return place_picture(id); });
+      opt(0.75, [=] { return place_picture(id); });
+      opt(0.4, [=] { return place_picture(id); });
       opt(0.55, [=] { return place_wall(id, plant(), 0.8); });
+      opt(0.3, [=] { return place_wall(id, plant(), 0.8); });
+      opt(0.25, [=] { return place_wall(id, cabinet(rng_.bernoulli(0.5) ? "cabinet" : "sideboard", U(1.0, 1.6), 0.45, 0.85)); });
       opt(t == "living room" ? 0.5 : 0.3, [=] { return place_wall(id, fireplace(), 0.0, 60); }, true);
       opt(0.35, [=] { return place_wall(id, shelving(), 0.5); });
       opt(0.35, [=] { return place_wall(id, lamp(), 0.8); });
@@ -1226,11 +1248,12 @@ class Furnisher {
       opt(0.15, [=] { return place_wall(id, bench()); });
     } else if (t == "hallway") {
       opt(0.7, [=] { return place_rug(id, 1.5, 3.0, 0.6, 0.8, rng_.bernoulli(0.5) ? "rug" : "runner"); });
-      opt(0.7, [=] { return place_picture(id); });
-      opt(0.4, [=] { return place_picture(id); });
-      opt(0.35, [=] { return place_wall(id, plant(), 0.5); });
-      opt(0.25, [=] { return place_wall(id, bench()); });
-      opt(0.25, [=] {
+      opt(0.8, [=] { return place_picture(id); });
+      opt(0.6, [=] { return place_picture(id); });
+      opt(0.3, [=] { return place_picture(id); });
+      opt(0.5, [=] { return place_wall(id, plant(), 0.5); });
+      opt(0.3, [=] { return place_wall(id, bench()); }, true);
+      opt(0.35, [=] {
         Geom g = table_geom("table", U(0.8, 1.1), 0.35, 0.8);
         return place_wall(id, g);
       });
@@ -1316,10 +1339,30 @@ std::vector<FurnitureItem> Furnisher::run() {
     if (!t.fn()) return {};
   }
   reserve_ = 0;
-  std::stable_sort(optional.begin(), optional.end(), [](const Task& a, const Task& b) { return a.key < b.key; });
-  for (auto& t : optional) {
-    if (static_cast<int>(items_.size()) >= cfg_.max_objects) break;
-    t.fn();
+  // Optional groups go, one at a time, to the room with the fewest objects per square metre (ties and
+  // within-room order by key): views are sampled uniformly over the floor, so a large living room needs
+  // more of the 30-object budget than a small bathroom.
+  std::vector<double> area(P_.rooms.size());
+  for (const auto& r : P_.rooms) area[r.id] = std::max(2.0, P_.area(r.id));
+  std::vector<int> in_room(P_.rooms.size(), 0);
+  for (const auto& it : items_) ++in_room[it.room];
+  std::vector<char> done(optional.size(), 0);
+  while (static_cast<int>(items_.size()) < cfg_.max_objects) {
+    int best = -1;
+    double best_score = 1e30;
+    for (size_t k = 0; k < optional.size(); ++k) {
+      if (done[k]) continue;
+      double score = optional[k].key + 2.0 * in_room[optional[k].room] / area[optional[k].room];
+      if (score < best_score) {
+        best_score = score;
+        best = static_cast<int>(k);
+      }
+    }
+    if (best < 0) break;
+    done[best] = 1;
+    const size_t before = items_.size();
+    optional[best].fn();
+    for (size_t k = before; k < items_.size(); ++k) ++in_room[items_[k].room];
   }
   // Sparse houses get pictures and plants until they reach the minimum.
   for (int guard = 0; static_cast<int>(items_.size()) < cfg_.min_objects && guard < 60; ++guard) {

@@ -149,9 +149,13 @@ TEST(HouseGenerator, RoomTypePriors) {
         if (o.room_id == r.id) in.insert(o.category);
       if (r.type == "bedroom") EXPECT_TRUE(in.count(kMpcatBed)) << s.id << " bedroom " << r.id;
       if (r.type == "bathroom") {
-        EXPECT_TRUE(in.count(kMpcatToilet)) << s.id << " bathroom " << r.id;
+        EXPECT_EQ(in.count(kMpcatToilet), 1u) << s.id << " bathroom " << r.id;
         EXPECT_TRUE(in.count(kMpcatSink)) << s.id << " bathroom " << r.id;
+        EXPECT_GE(in.count(kMpcatBathtub) + in.count(kMpcatShower), 1u) << s.id << " bathroom " << r.id;
+        EXPECT_LE(in.count(kMpcatBathtub), 1u) << s.id << " bathroom " << r.id;
+        EXPECT_LE(in.count(kMpcatShower), 1u) << s.id << " bathroom " << r.id;
       }
+      if (r.type == "bedroom") EXPECT_EQ(in.count(kMpcatBed), 1u) << s.id << " bedroom " << r.id;
       if (r.type == "kitchen") {
         EXPECT_TRUE(in.count(kMpcatCounter)) << s.id;
         EXPECT_TRUE(in.count(kMpcatSink)) << s.id;
