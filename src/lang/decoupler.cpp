@@ -265,9 +265,11 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, const std::vec
     if (lex.number(t) && wc != WordClass::kOrdinal) { g = Tag::kNum; continue; }
     if ((t == "way" || t == "ways") && is_way_compound(word(i - 1))) { g = Tag::kNoun; continue; }
     if (lex.noun(t)) {
-      // "light wood", "open door": lexicon nouns that are also adjectives modify a following noun
+      // a lexicon noun that is also a preposition or pronoun ("inside", "outside") is a noun only after a
+      // determiner; nouns before a noun become its modifiers in step 3 ("kitchen counter")
       g = lex.relational(t) && after_det ? Tag::kRel : Tag::kNoun;
-      if (wc == WordClass::kPrep || wc == WordClass::kPron) g = after_det ? Tag::kNoun : (wc == WordClass::kPrep ? Tag::kPrep : Tag::kPron);
+      if (!after_det && wc == WordClass::kPrep) g = Tag::kPrep;
+      if (!after_det && wc == WordClass::kPron) g = Tag::kPron;
       continue;
     }
     switch (wc) {

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "core/config.h"
 #include "core/json_io.h"
@@ -153,4 +154,26 @@ TEST(Decoupler, HandLabelledR2RAccuracy) {
     EXPECT_GE(acc_content, 0.92) << set;
     EXPECT_GE(acc_all, 0.95) << set;
   }
+}
+
+// One Decoupler per thread over the shared link-grammar dictionary gives the same labels as one thread.
+TEST(Decoupler, OneInstancePerThreadAgrees) {
+  const std::vector<std::string> texts = {
+      "Walk past the dining table and turn left at the couch.",
+      "Go up the stairs, then stop at the top of the stairs.",
+      "Exit the bathroom into the bedroom and wait by the sink",
+      "Turn around and walk down the hall way to the second door on your right."};
+  std::vector<std::string> want;
+  for (const auto& t : texts) want.push_back(codes(shared_decoupler().decouple(t)));
+  std::vector<std::vector<std::string>> got(2);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 2; ++k)
+    threads.emplace_back([&, k] {
+      Decoupler d;
+      for (int rep = 0; rep < 20; ++rep)
+        for (const auto& t : texts) got[k].push_back(codes(d.decouple(t)));
+    });
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 2; ++k)
+    for (size_t i = 0; i < got[k].size(); ++i) EXPECT_EQ(got[k][i], want[i % texts.size()]);
 }
