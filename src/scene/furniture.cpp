@@ -105,14 +105,12 @@ struct RoomRaster {
     std::vector<uint8_t> obst(floor.size());
     for (size_t k = 0; k < floor.size(); ++k) obst[k] = !floor[k] || blocked[k];
     for (const auto& r : extra) {
-      Rect c = r;
-      RoomRaster const* self = this;
-      int i0 = std::max(0, static_cast<int>(std::ceil((c.x0 - x0) / kRes - 0.5)));
-      int i1 = std::min(w - 1, static_cast<int>(std::floor((c.x1 - x0) / kRes - 0.5)));
-      int j0 = std::max(0, static_cast<int>(std::ceil((c.y0 - y0) / kRes - 0.5)));
-      int j1 = std::min(h - 1, static_cast<int>(std::floor((c.y1 - y0) / kRes - 0.5)));
+      int i0 = std::max(0, static_cast<int>(std::ceil((r.x0 - x0) / kRes - 0.5)));
+      int i1 = std::min(w - 1, static_cast<int>(std::floor((r.x1 - x0) / kRes - 0.5)));
+      int j0 = std::max(0, static_cast<int>(std::ceil((r.y0 - y0) / kRes - 0.5)));
+      int j1 = std::min(h - 1, static_cast<int>(std::floor((r.y1 - y0) / kRes - 0.5)));
       for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) obst[self->idx(i, j)] = 1;
+        for (int i = i0; i <= i1; ++i) obst[idx(i, j)] = 1;
     }
     const float kInf = 1e9f, d1 = 1.0f, d2 = 1.41421356f;
     std::vector<float> dist(floor.size());
