@@ -12,7 +12,8 @@ endif()
 # ccache keeps rebuilds of LibTorch translation units cheap on a 2-core machine.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${CCACHE_PROGRAM})
+  # CCACHE_BASEDIR makes paths relative so that a second checkout (CI, a clean clone) hits the same cache.
+  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${CCACHE_PROGRAM})
 endif()
 
 option(RVINAV_WITH_TORCH "Build the LibTorch layers (model, train, eval)" ON)
