@@ -46,10 +46,16 @@ std::vector<BenchPose> sample_poses(const Scene& scene, const RenderBenchOptions
   return poses;
 }
 
-// Calls work(i) for i = 0, 1, ... on each of `threads` workers until `seconds` have passed; returns the
-// total units of work done (work returns its units) and the elapsed seconds.
+// Units of work and wall seconds accumulated over measurement blocks.
+struct Tally {
+  double units = 0, seconds = 0;
+  double rate() const { return seconds > 0 ? units / seconds : 0; }
+};
+
+// Calls work(worker, i) for i = 0, 1, ... on each of `threads` workers until `seconds` have passed and adds
+// the units of work done (work returns its units) and the elapsed seconds to `tally`.
 template <class Work>
-double rate(double seconds, int threads, Work&& work) {
+void block(Tally& tally, double seconds, int threads, Work&& work) {
   std::atomic<size_t> total{0};
   auto start = Clock::now();
   auto deadline = start + std::chrono::duration<double>(seconds);
@@ -61,8 +67,27 @@ double rate(double seconds, int threads, Work&& work) {
         total += done;
       },
       threads);
-  double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-  return static_cast<double>(total.load()) / elapsed;
+  tally.units += static_cast<double>(total.load());
+  tally.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <class Work>
+double rate(double seconds, int threads, Work&& work) {
+  Tally t;
+  block(t, seconds, threads, work);
+  return t.rate();
+}
+
+// Two cases measured in alternating short blocks, so that other load on the machine hits both alike and
+// their ratio stays meaningful.
+template <class A, class B>
+void interleaved(double seconds, Tally& ta, int threads_a, A&& a, Tally& tb, int threads_b, B&& b) {
+  constexpr double kBlock = 0.05;
+  const int rounds = std::max(1, static_cast<int>(seconds / kBlock));
+  for (int r = 0; r < rounds; ++r) {
+    block(ta, kBlock, threads_a, a);
+    block(tb, kBlock, threads_b, b);
+  }
 }
 
 }  // namespace
@@ -111,27 +136,29 @@ RenderBenchResult run_render_bench(const Scene& scene, const RenderBenchOptions&
       res.ceiling_packet_width = w;
     }
   }
-  res.ceiling_rays_per_s = rate(t, 1, [&](int, size_t i) {
+  auto trace_one = [&](int, size_t i) {
     const BenchPose& p = poses[i % np];
     return renderer.trace_only(p.position, p.heading, c128, res.ceiling_packet_width);
-  });
+  };
 
   // Renderer, 1 and n threads: each worker renders its own frame (as the batched simulator does).
   std::vector<Frame> frames(static_cast<size_t>(n));
   for (Frame& f : frames) renderer.render(poses[0].position, poses[0].heading, c128, rgbds, f);
-  const size_t px128 = 128 * 128;
+  const double px128 = 128.0 * 128.0;
   auto render_one = [&](int worker, size_t i) {
     const BenchPose& p = poses[(i * 7 + static_cast<size_t>(worker) * 13) % np];
     renderer.render(p.position, p.heading, c128, rgbds, frames[static_cast<size_t>(worker)]);
     return size_t{1};
   };
-  double fps1 = rate(t, 1, render_one);
-  double fpsn = rate(t, n, render_one);
-  res.renderer_rays_per_s_1 = fps1 * px128;
-  res.renderer_rays_per_s_n = fpsn * px128;
-  res.frames_per_s_128 = fpsn;
+  Tally ceiling, render1, render1b, rendern;
+  interleaved(t, ceiling, 1, trace_one, render1, 1, render_one);
+  interleaved(t, render1b, 1, render_one, rendern, n, render_one);
+  res.ceiling_rays_per_s = ceiling.rate();
+  res.renderer_rays_per_s_1 = render1.rate() * px128;
+  res.renderer_rays_per_s_n = rendern.rate() * px128;
+  res.frames_per_s_128 = rendern.rate();
   res.renderer_vs_ceiling = res.ceiling_rays_per_s > 0 ? res.renderer_rays_per_s_1 / res.ceiling_rays_per_s : 0;
-  res.thread_speedup = fps1 > 0 ? fpsn / fps1 : 0;
+  res.thread_speedup = render1b.rate() > 0 ? rendern.rate() / render1b.rate() : 0;
 
   // Panoramas: one panorama at a time, its K views spread over n threads (Renderer::render_panorama).
   for (const CameraSpec* cam : {&c64, &c128}) {

@@ -241,6 +241,9 @@ void embree_error(void*, RTCError code, const char* str) {
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define RVINAV_HAVE_AVX512_KERNEL 1
+// GCC 12 reports its own _mm512_undefined_* placeholders inside the intrinsics headers as "maybe uninitialized".
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // Shading of a 16-ray packet that hit one shading record (the common case inside a face): the same math
 // as the scalar loop in render_packets, 16 lanes at a time. Compiled for AVX-512 only; called only when
 // the CPU has it (checked once in the constructor).
@@ -362,6 +365,7 @@ __attribute__((target("avx512f"))) void tile16_avx512(const RTCRayHit16& rh, con
     _mm_storeu_si128(reinterpret_cast<__m128i*>(im.inst + pix[3]), _mm512_extracti32x4_epi32(ids, 3));
   }
 }
+#pragma GCC diagnostic pop
 #else
 struct PacketTables {};
 struct PacketImages {};
