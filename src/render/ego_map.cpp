@@ -11,12 +11,8 @@
 namespace rvinav {
 namespace {
 
-// World grid cell key from planar coordinates (metres).
-inline int64_t cell_key(double px, double py, double inv_cell) {
-  int64_t ix = static_cast<int64_t>(std::floor(px * inv_cell));
-  int64_t iy = static_cast<int64_t>(std::floor(py * inv_cell));
-  return (ix << 32) ^ (iy & 0xffffffffLL);
-}
+// World grid cell index of a planar coordinate (metres).
+inline int64_t cell_index(double p, double inv_cell) { return static_cast<int64_t>(std::floor(p * inv_cell)); }
 
 }  // namespace
 
@@ -55,7 +51,48 @@ void ego_map_one_hot(const EgoMap& map, std::vector<float>& one_hot, std::vector
 
 EgoMapBuilder::EgoMapBuilder(EgoMapSpec spec) : spec_(spec) { spec_.validate(); }
 
-void EgoMapBuilder::reset() { cells_.clear(); }
+void EgoMapBuilder::reset() {
+  cells_.clear();
+  x0_ = y0_ = nx_ = ny_ = 0;
+}
+
+size_t EgoMapBuilder::observed_cells() const {
+  size_t n = 0;
+  for (const Cell& c : cells_) {
+    bool any = c.floor > 0;
+    for (int k = 1; k < kEgoMapChannels && !any; ++k) any = c.counts[k] > 0;
+    n += any;
+  }
+  return n;
+}
+
+EgoMapBuilder::Cell* EgoMapBuilder::cell(int64_t ix, int64_t iy) {
+  if (ix < x0_ || iy < y0_ || ix >= x0_ + nx_ || iy >= y0_ + ny_) {
+    // Grow with a margin (at least 32 cells, or doubling) so that a walk re-allocates rarely.
+    const int64_t margin = std::max<int64_t>(32, std::max(nx_, ny_));
+    int64_t nx0 = nx_ == 0 ? ix - margin : std::min(x0_, ix - margin);
+    int64_t ny0 = ny_ == 0 ? iy - margin : std::min(y0_, iy - margin);
+    int64_t nx1 = nx_ == 0 ? ix + margin : std::max(x0_ + nx_, ix + margin);
+    int64_t ny1 = ny_ == 0 ? iy + margin : std::max(y0_ + ny_, iy + margin);
+    if (nx_ > 0 && ix >= x0_ && ix < x0_ + nx_) nx0 = x0_, nx1 = x0_ + nx_;
+    if (ny_ > 0 && iy >= y0_ && iy < y0_ + ny_) ny0 = y0_, ny1 = y0_ + ny_;
+    std::vector<Cell> grown(static_cast<size_t>((nx1 - nx0) * (ny1 - ny0)));
+    for (int64_t y = 0; y < ny_; ++y)
+      std::copy_n(&cells_[static_cast<size_t>(y * nx_)], nx_,
+                  &grown[static_cast<size_t>((y + y0_ - ny0) * (nx1 - nx0) + (x0_ - nx0))]);
+    cells_.swap(grown);
+    x0_ = nx0;
+    y0_ = ny0;
+    nx_ = nx1 - nx0;
+    ny_ = ny1 - ny0;
+  }
+  return &cells_[static_cast<size_t>((iy - y0_) * nx_ + (ix - x0_))];
+}
+
+const EgoMapBuilder::Cell* EgoMapBuilder::find(int64_t ix, int64_t iy) const {
+  if (ix < x0_ || iy < y0_ || ix >= x0_ + nx_ || iy >= y0_ + ny_) return nullptr;
+  return &cells_[static_cast<size_t>((iy - y0_) * nx_ + (ix - x0_))];
+}
 
 void EgoMapBuilder::observe(const Frame& view, const Vec3& position, double view_heading, const CameraSpec& cam) {
   const int w = cam.width, h = cam.height;
@@ -67,9 +104,6 @@ void EgoMapBuilder::observe(const Frame& view, const Vec3& position, double view
   const float dmax = static_cast<float>(cam.max_depth);
   const float dmin = static_cast<float>(cam.min_depth);
   const int stride = spec_.pixel_stride;
-  // Consecutive pixels mostly fall into the same world cell: remember the last one to skip the hash lookup.
-  int64_t last_key = 0;
-  Cell* last = nullptr;
   for (int row = 0; row < h; row += stride) {
     const double dy = -(row + 0.5 - 0.5 * h) / f;
     for (int col = 0; col < w; col += stride) {
@@ -83,15 +117,12 @@ void EgoMapBuilder::observe(const Frame& view, const Vec3& position, double view
       // habitat world x and z of the point; planar (x, -z)
       const double hx = position.x + z * (dx * s + c);
       const double hz = position.z + z * (dx * c - s);
-      const int64_t key = cell_key(hx, -hz, inv_cell);
-      Cell* cell = (last && key == last_key) ? last : &cells_[key];
-      last = cell;
-      last_key = key;
+      Cell* bin = cell(cell_index(hx, inv_cell), cell_index(-hz, inv_cell));
       if (height < spec_.obstacle_min) {
-        ++cell->floor;
+        ++bin->floor;
       } else {
         if (cat >= kMpcatUnlabeled) cat = kMpcatMisc;
-        ++cell->counts[cat];
+        ++bin->counts[cat];
       }
     }
   }
@@ -120,9 +151,9 @@ void EgoMapBuilder::map(const Vec3& position, double heading, EgoMap& out) const
       const double left = (0.5 * n - col - 0.5) * spec_.cell;
       // planar forward (c, s), planar left (-s, c)
       const double px = ax + fwd * c - left * s, py = ay + fwd * s + left * c;
-      auto it = cells_.find(cell_key(px, py, inv_cell));
-      if (it == cells_.end()) continue;
-      const Cell& cell = it->second;
+      const Cell* found = find(cell_index(px, inv_cell), cell_index(py, inv_cell));
+      if (!found) continue;
+      const Cell& cell = *found;
       int best = 0;
       uint32_t best_count = 0;
       for (int k = 1; k < kEgoMapChannels; ++k)

@@ -6,7 +6,6 @@
 // counts as 40 misc), 0 = free (only floor seen), -1 = never observed.
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "core/config.h"
@@ -56,15 +55,20 @@ class EgoMapBuilder {
   EgoMap map(const Vec3& position, double heading) const;
   void map(const Vec3& position, double heading, EgoMap& out) const;
 
-  size_t observed_cells() const { return cells_.size(); }  // world cells with any point
+  size_t observed_cells() const;  // world cells with any point
 
  private:
   struct Cell {
     uint32_t floor = 0;
     uint32_t counts[kEgoMapChannels] = {};  // obstacle points per category; [0] unused
   };
+  // Dense world grid of cells (index = (iy - y0) * nx + (ix - x0)), grown to cover every observed point.
+  Cell* cell(int64_t ix, int64_t iy);
+  const Cell* find(int64_t ix, int64_t iy) const;
   EgoMapSpec spec_;
-  std::unordered_map<int64_t, Cell> cells_;
+  int64_t x0_ = 0, y0_ = 0;
+  int64_t nx_ = 0, ny_ = 0;
+  std::vector<Cell> cells_;
 };
 
 // Picture of a map: `scale` pixels per cell, mpcat40 palette, free light gray, unobserved dark gray, the

@@ -208,3 +208,25 @@ TEST(VspLabels, RenderedViewsSumToOneInAClosedHouse) {
 
 }  // namespace
 }  // namespace rvinav
+
+namespace rvinav {
+namespace {
+
+TEST(EgoMap, GridGrowthKeepsEarlierObservations) {
+  Scene s = box_scene(kMpcatChair);
+  Renderer r(s);
+  CameraSpec c = cam64();
+  EgoMapBuilder b;
+  b.observe(r.render_panorama({0, 0, 0}, 0.0, c, 12, kDS), {0, 0, 0}, c);
+  EgoMap before = b.map({0, 0, 0}, 0.0);
+  // Far away in both directions (the floor spans +-20 m): the grid has to grow below and above.
+  for (Vec3 p : {Vec3{-18, 0, 18}, Vec3{18, 0, -18}}) b.observe(r.render_panorama(p, 0.0, c, 12, kDS), p, c);
+  EXPECT_EQ(b.map({0, 0, 0}, 0.0).cells, before.cells);
+  EgoMap far = b.map({18, 0, -18}, 0.0);
+  int seen = 0;
+  for (int16_t v : far.cells) seen += v >= 0;
+  EXPECT_GT(seen, 100);
+}
+
+}  // namespace
+}  // namespace rvinav
