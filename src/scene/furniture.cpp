@@ -62,7 +62,8 @@ struct RoomRaster {
   std::vector<uint8_t> floor, blocked, keepout, window_zone;
   std::vector<float> top;  // tallest furniture over the cell, metres
   std::vector<std::pair<int, int>> anchors;  // cells in front of each doorway
-  double r_walk = 0.25;
+  double r_walk = 0.25;    // corridor half-width, metres
+  double r_pocket = 0.1;   // agent radius, metres
 
   int idx(int i, int j) const { return j * w + i; }
   template <class F>
@@ -134,39 +135,56 @@ struct RoomRaster {
         if (i + 1 < w && j + 1 < h) d = std::min(d, dist[idx(i + 1, j + 1)] + d2);
         if (i > 0 && j + 1 < h) d = std::min(d, dist[idx(i - 1, j + 1)] + d2);
       }
+    // Two tests. Corridors: every doorway reachable from the first through cells r_walk clear of
+    // obstacles. No pockets: flood through cells clear by a little more than the agent radius (so no
+    // connection narrower than the navmesh's), grow a 3-cell fringe, and then nothing the navmesh could
+    // stand on (clear by a little less than the radius) may be left over, or the navmesh gets islands.
     const float need = static_cast<float>(r_walk / kRes);
-    std::vector<uint8_t> core(floor.size());
-    size_t core_count = 0;
+    const float wide = static_cast<float>((r_pocket + 0.05) / kRes);
+    const float stand = static_cast<float>(std::max(kRes, r_pocket - 0.05) / kRes);
+    std::vector<uint8_t> core(floor.size()), pass(floor.size()), standable(floor.size());
     for (size_t k = 0; k < core.size(); ++k) {
       core[k] = dist[k] > need;
-      core_count += core[k];
+      pass[k] = dist[k] > wide;
+      standable[k] = dist[k] > stand;
     }
-    if (anchors.empty()) return core_count > 0;
-    auto [ai, aj] = anchors[0];
-    if (!core[idx(ai, aj)]) return false;
-    std::vector<uint8_t> seen(core.size(), 0);
-    std::vector<int> stack = {idx(ai, aj)};
-    seen[stack[0]] = 1;
-    size_t reached = 0;
-    while (!stack.empty()) {
-      int k = stack.back();
-      stack.pop_back();
-      ++reached;
-      int i = k % w, j = k / w;
-      const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-      for (const auto& o : nb) {
-        int ni = i + o[0], nj = j + o[1];
-        if (ni < 0 || nj < 0 || ni >= w || nj >= h) continue;
-        int nk = idx(ni, nj);
-        if (core[nk] && !seen[nk]) {
-          seen[nk] = 1;
-          stack.push_back(nk);
+    if (anchors.empty()) return true;
+    const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    // Breadth-first from `seeds` through `domain`, at most max_depth steps; marks `seen` (depth + 1).
+    auto flood = [&](const std::vector<uint8_t>& domain, std::vector<int>& seen, std::vector<int> frontier, int max_depth) {
+      for (int k : frontier) seen[k] = 1;
+      for (int depth = 0; !frontier.empty() && depth < max_depth; ++depth) {
+        std::vector<int> next;
+        for (int k : frontier) {
+          int i = k % w, j = k / w;
+          for (const auto& o : nb) {
+            int ni = i + o[0], nj = j + o[1];
+            if (ni < 0 || nj < 0 || ni >= w || nj >= h) continue;
+            int nk = idx(ni, nj);
+            if (domain[nk] && !seen[nk]) {
+              seen[nk] = depth + 2;
+              next.push_back(nk);
+            }
+          }
         }
+        frontier.swap(next);
       }
-    }
+    };
+    const int a0 = idx(anchors[0].first, anchors[0].second);
+    if (!core[a0]) return false;
+    std::vector<int> seen(core.size(), 0);
+    flood(core, seen, {a0}, 1 << 30);
     for (const auto& [i, j] : anchors)
       if (!seen[idx(i, j)]) return false;
-    return reached >= 0.7 * core_count;
+    std::vector<int> reach(core.size(), 0);
+    flood(pass, reach, {a0}, 1 << 30);
+    std::vector<int> grown(core.size(), 0), seeds;
+    for (size_t k = 0; k < reach.size(); ++k)
+      if (reach[k]) seeds.push_back(static_cast<int>(k));
+    flood(standable, grown, seeds, 3);
+    size_t left_over = 0;
+    for (size_t k = 0; k < standable.size(); ++k) left_over += standable[k] && !grown[k] && !reach[k];
+    return left_over <= 12;  // a few cells of discretisation noise
   }
 };
 
@@ -223,6 +241,7 @@ class Furnisher {
     const auto& poly = polys_[room];
     RoomRaster R;
     R.r_walk = cfg_.agent_radius + cfg_.walk_margin;
+    R.r_pocket = cfg_.agent_radius;
     double minx = 1e30, miny = 1e30, maxx = -1e30, maxy = -1e30;
     for (const auto& p : poly) {
       minx = std::min(minx, p.x);
@@ -913,10 +932,6 @@ class Furnisher {
     }
     if (!block.empty() && !R.walkable(block)) return false;
     last_pose_ = group.front().second;
-    if (group.front().first.category == kMpcatCounter) {
-      counter_pose_ = group.front().second;
-      counter_w_ = group.front().first.w;
-    }
     for (const auto& [g, pose] : group) {
       if (g.blocks) R.block(footprint(g, pose), g.z_base + g.h);
       FurnitureItem it;
@@ -1088,7 +1103,11 @@ class Furnisher {
         }
         return grp;
       });
-      if (ok) return true;
+      if (ok) {
+        counter_pose_ = last_pose_;  // the stove goes beside this counter (not beside an island)
+        counter_w_ = ct.w;
+        return true;
+      }
     }
     return false;
   }
@@ -1316,7 +1335,7 @@ class Furnisher {
   std::vector<std::vector<Edge>> edges_;
   std::vector<RoomRaster> rasters_;
   std::vector<FurnitureItem> items_;
-  Pose last_pose_{}, counter_pose_{};  // first member of the last committed group; the kitchen counter
+  Pose last_pose_{}, counter_pose_{};  // first member of the last committed group; the wall counter
   double counter_w_ = 0;
   int reserve_ = 0;  // objects kept back for required groups not placed yet
 };
