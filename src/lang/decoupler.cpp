@@ -108,7 +108,7 @@ Decoupled Decoupler::decouple(const std::string& instruction) {
   // tokenising the comma-separated parts (skipped when a comma glued two words, "left,then").
   std::vector<std::string> tokens = tokenize(instruction);
   std::vector<bool> comma(tokens.size(), false);
-  if (instruction.find(',') != std::string::npos) {
+  if (impl_->opts.parser_commas && instruction.find(',') != std::string::npos) {
     std::vector<std::string> joined;
     std::vector<bool> flags;
     size_t start = 0;

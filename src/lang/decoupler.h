@@ -15,6 +15,9 @@ namespace rvinav {
 struct DecouplerOptions {
   bool use_parser = true;    // false: lexicon and dictionary rules only (no linkage)
   int max_parse_time_s = 1;  // link-grammar's bound per sentence, whole seconds
+  // Give link-grammar the commas the tokenizer deletes: links 0.8% more R2R sentences completely but costs
+  // 13% throughput, with no change on the hand-labelled sets; off by default.
+  bool parser_commas = false;
   int max_sentence_words = 25;  // longer sentences skip the parser (link-grammar is cubic in length)
 };
 

@@ -43,7 +43,14 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::filesystem::path data_dir() { return std::filesystem::path(__FILE__).parent_path() / "data"; }
+// __FILE__ may be relative to the build folder the test was compiled in (ccache, Makefile generators):
+// resolve it against the working directory first (ctest runs there), then the test binary's folder.
+std::filesystem::path data_dir() {
+  namespace fs = std::filesystem;
+  const fs::path rel = fs::path(__FILE__).parent_path() / "data";
+  if (rel.is_absolute() || fs::exists(rel)) return rel;
+  return fs::read_symlink("/proc/self/exe").parent_path() / rel;
+}
 
 }  // namespace
 
@@ -111,6 +118,12 @@ TEST(Decoupler, NeverFailsOnOddInput) {
   const auto q = rules_only.decouple("Walk past the gray couch and stop");
   EXPECT_EQ(codes(q), "walk/a past/x the/x gray/l couch/l and/x stop/a");
   EXPECT_EQ(q.sentences_linked, 0);
+  // commas handed to the parser (and a comma glueing two words) leave the tokens and labels alone
+  DecouplerOptions with_commas;
+  with_commas.parser_commas = true;
+  Decoupler c(with_commas);
+  for (const char* text : {"Walk past the table, then turn left, and stop.", "turn left,then stop", ", , ,"})
+    EXPECT_EQ(codes(c.decouple(text)), codes(d.decouple(text))) << text;
 }
 
 // Token accuracy against the hand-labelled real R2R instructions (dev: used while writing the rules;

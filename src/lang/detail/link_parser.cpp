@@ -71,7 +71,8 @@ LinkParser::LinkParser(LinkParserOptions opts) : impl_(std::make_unique<Impl>())
   parse_options_set_min_null_count(impl_->po, 0);
   parse_options_set_max_null_count(impl_->po, 0);
   // Links longer than short_length words are rare in instructions and costly to search.
-  parse_options_set_short_length(impl_->po, opts.short_length);  // complete linkages only; the rules cover the rest
+  parse_options_set_short_length(impl_->po, opts.short_length);
+  parse_options_set_disjunct_cost(impl_->po, static_cast<float>(opts.disjunct_cost));  // complete linkages only; the rules cover the rest
   parse_options_set_spell_guess(impl_->po, 0);      // its guesses ("bedrrom" -> "bedrock") hurt; see lexicon
   parse_options_set_repeatable_rand(impl_->po, true);
   parse_options_set_display_morphology(impl_->po, 0);

@@ -22,6 +22,7 @@ struct LinkParserOptions {
   int max_parse_time_s = 1;  // per sentence (link-grammar's resolution is whole seconds)
   int linkage_limit = 10;    // linkages extracted and sorted (the best valid one is used)
   int short_length = 8;      // longest link, in words, for most connectors
+  double disjunct_cost = 2.7;  // link-grammar's default cost cut-off
   int max_words = 25;        // longer sentences go straight to the fallback rules (counted unlinked)
 };
 
