@@ -136,8 +136,16 @@ std::vector<VlnSample> sample_vln_episodes(const SceneModel& model, const std::s
   for (int i = 0; i < count; ++i) {
     Rng rng = Rng::derive(cfg.seed, "vln/" + stream, static_cast<uint64_t>(i));
     bool want_cross = rng.bernoulli(cfg.cross_room_probability) && scene.rooms.size() > 1;
-    bool ok = false;
-    for (int attempt = 0; attempt < cfg.max_attempts && !ok; ++attempt) {
+    // Small houses make short paths the most common; drawing a target length uniformly in range and
+    // keeping the closest of a few valid candidates spreads lengths over the range like R2R's.
+    const double target = rng.uniform(cfg.min_geodesic, cfg.max_geodesic);
+    struct Candidate {
+      Vec3 start, goal;
+      double geodesic = 0, heading = 0;
+      bool cross = false;
+    };
+    std::vector<Candidate> candidates;
+    for (int attempt = 0; attempt < cfg.max_attempts && candidates.size() < 6; ++attempt) {
       Vec3 start = mesh.random_point(rng), goal = mesh.random_point(rng);
       int ra = scene.room_at(habitat_to_planar(start)), rb = scene.room_at(habitat_to_planar(goal));
       // Points inside a room only: instructions name the rooms they start and end in.
@@ -146,29 +154,36 @@ std::vector<VlnSample> sample_vln_episodes(const SceneModel& model, const std::s
       if (want_cross && ra == rb && attempt < cfg.max_attempts / 2) continue;
       double g = mesh.geodesic_distance(start, goal);
       if (!std::isfinite(g) || g < cfg.min_geodesic || g > cfg.max_geodesic) continue;
-      double heading = rng.uniform(-kPi, kPi);
-      ExpertPath path = model.expert().rollout(start, heading, goal);
+      candidates.push_back({start, goal, g, rng.uniform(-kPi, kPi), ra != rb});
+    }
+    std::stable_sort(candidates.begin(), candidates.end(), [&](const Candidate& x, const Candidate& y) {
+      return std::fabs(x.geodesic - target) < std::fabs(y.geodesic - target);
+    });
+    bool ok = false;
+    for (const Candidate& cand : candidates) {
+      ExpertPath path = model.expert().rollout(cand.start, cand.heading, cand.goal);
       if (!path.reached || path.actions.empty() || path.actions.back() != kStop) continue;
       VlnSample s;
-      s.cross_room = ra != rb;
+      s.cross_room = cand.cross;
       Rng irng = Rng::derive(cfg.seed, "instruction/" + stream, static_cast<uint64_t>(i));
-      s.instruction = gen.generate(start, heading, path, irng);
+      s.instruction = gen.generate(cand.start, cand.heading, path, irng);
       VlnEpisode& ep = s.episode;
       ep.scene_id = scene_id;
-      ep.start_position = start;
-      ep.start_rotation = quat_from_heading(heading);
-      ep.info.geodesic_distance = g;
+      ep.start_position = cand.start;
+      ep.start_rotation = quat_from_heading(cand.heading);
+      ep.info.geodesic_distance = cand.geodesic;
       NavGoal ng;
-      ng.position = goal;
+      ng.position = cand.goal;
       ng.radius = cfg.goal_radius;
       ep.goals.push_back(ng);
       ep.instruction.instruction_text = s.instruction.text;
-      ep.reference_path = sparse_reference_path(mesh, start, goal, cfg.reference_spacing);
+      ep.reference_path = sparse_reference_path(mesh, cand.start, cand.goal, cfg.reference_spacing);
       s.gt.locations = path.locations;
       s.gt.actions = path.actions;
       s.gt.forward_steps = path.forward_steps;
       out.push_back(std::move(s));
       ok = true;
+      break;
     }
     if (!ok) ++fails;
   }

@@ -55,6 +55,8 @@ const char* statement_kind_name(Statement::Kind k) {
     case Statement::Kind::kReach: return "reach";
     case Statement::Kind::kStopNear: return "stop_near";
     case Statement::Kind::kStopInRoom: return "stop_in_room";
+    case Statement::Kind::kStopAtDoorway: return "stop_at_doorway";
+    case Statement::Kind::kStopMiddle: return "stop_middle";
   }
   return "?";
 }
@@ -76,6 +78,13 @@ struct Clause {
   std::vector<Statement> statements;
   bool is_stop = false;
 };
+
+// Vertex mean: the rooms of our houses are rectangles and L shapes, for which it lies inside.
+Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
+  Vec2 c;
+  for (const Vec2& p : poly) c = c + p;
+  return poly.empty() ? c : c * (1.0 / static_cast<double>(poly.size()));
+}
 
 std::string lower_words(std::string s) {
   for (char& c : s) {
@@ -117,10 +126,16 @@ class Composer {
   }
 
   // "the living room": every word of a room name is scene (DESIGN §8: modifiers take the head's component).
-  TaggedText room_np(int room_id) {
+  TaggedText room_np(int room_id, bool allow_size = false) {
     TaggedText t;
     const Room* r = scene_.room(room_id);
-    t.other("the").scene(r ? room_words(*r) : "room");
+    t.other("the");
+    if (r && allow_size && chance(0.2)) {
+      double area = polygon_area(r->polygon);  // m^2
+      if (area < 6) t.scene(pick({"small", "little"}));
+      else if (area > 25) t.scene(pick({"large", "big"}));
+    }
+    t.scene(r ? room_words(*r) : "room");
     return t;
   }
 
@@ -135,6 +150,14 @@ class Composer {
     bool with_colour = !colour.empty() && (!unique_name || !allow_plain || chance(cfg_.colour_probability));
     bool definite = with_colour ? unique_desc : unique_name;
     t.other(definite ? "the" : "a");
+    // A size word from the bounding box (metres), sometimes: modifiers take the object's component.
+    Vec3 size = o->bbox.size();
+    double side = std::max(size.x, size.z);
+    if (chance(0.25)) {
+      if (size.y >= 1.6) t.landmark("tall");
+      else if (side >= 1.8) t.landmark(pick({"large", "big", "long"}));
+      else if (side <= 0.5 && size.y <= 0.6) t.landmark(pick({"small", "little"}));
+    }
     if (with_colour) t.landmark(colour);
     // Object names are noun compounds ("chest of drawers"): the nouns are landmark, linking words other.
     std::string word;
@@ -350,13 +373,16 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
         }
         t.append(room_np(last.room));
       } else if (form == 0) {
-        t.action("enter").append(room_np(last.room));
+        t.action("enter").append(room_np(last.room, true));
       } else if (form == 1 && doorway_between(from, first.room)) {
         t.append(walk_verb(first_clause)).other("through the").scene("doorway").other("into").append(room_np(last.room));
       } else if (form == 2 && straight) {
         t.append(walk_verb(first_clause)).append(straight_word()).other("into").append(room_np(last.room));
       } else {
-        t.append(walk_verb(first_clause)).other(pick({"into", "into", "in to"})).append(room_np(last.room));
+        int v = static_cast<int>(rng_.uniform_int(0, 2));
+        if (v == 0) t.action("make").other("your way into");
+        else t.append(walk_verb(first_clause)).other(pick({"into", "into", "in to"}));
+        t.append(room_np(last.room, true));
       }
       if (c.statements.empty() || c.statements.back().room_id != last.room) {
         Statement e = st(Kind::kEnterRoom, m.step_start, m.step_end);
@@ -397,8 +423,17 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
         c.statements.push_back(p);
       }
     } else {
-      int form = static_cast<int>(rng_.uniform_int(0, 3));
-      if (form == 0) {
+      int form = static_cast<int>(rng_.uniform_int(0, 4));
+      if (form == 4 && pass->side != 0) {
+        // "with the sofa on your left, walk straight"
+        t.other("with").append(object_np(pass->instance_id)).append(side_phrase(pass->side)).other(",");
+        t.append(walk_verb(first_clause));
+        if (straight) t.append(straight_word());
+        Statement p = st(Kind::kPass, m.step_start, m.step_end);
+        p.instance_id = pass->instance_id;
+        p.direction = pass->side;
+        c.statements.push_back(p);
+      } else if (form == 0) {
         t.action("pass");
         add_pass(t, c, m, *pass, false);
       } else if (form == 1 && straight) {
@@ -440,14 +475,16 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       if (form == 0) t.action("follow").append(room_np(room));
       else t.append(walk_verb(first_clause)).other(pick({"down", "along", "through"})).append(room_np(room));
     } else if (same_room && m.length > 2.5 && chance(0.4)) {
-      t.append(walk_verb(first_clause)).other("across").append(room_np(room));
+      if (chance(0.5)) t.action("cross").append(room_np(room));
+      else t.append(walk_verb(first_clause)).other("across").append(room_np(room));
     } else if (straight && m.length >= 1.5 && chance(0.35)) {
-      static const Strings kNumbers = {"zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"};
-      int metres = static_cast<int>(std::lround(m.length));
+      // Counted in human steps of about 0.75 m (R2R's vocabulary has "steps" and "feet", not "meters").
+      static const Strings kNumbers = {"zero", "one", "two", "three", "four", "five", "six", "seven", "eight"};
+      int steps = static_cast<int>(std::lround(m.length / 0.75));
       t.append(walk_verb(first_clause)).append(straight_word());
-      if (metres >= 2 && metres <= 10) {
+      if (steps >= 2 && steps <= 8) {
         t.other(pick({"about", "roughly", "approximately", "around"}))
-            .other(kNumbers[static_cast<size_t>(metres)] + " meters");
+            .other(kNumbers[static_cast<size_t>(steps)] + " steps");
       } else {
         t.other(pick({"a few steps", "a little", "a bit"}));
       }
@@ -471,9 +508,11 @@ bool Composer::try_once_clause(const PathMove& s, const PathMove& t, int previou
   c.step_start = s.step_start;
   c.step_end = t.step_end;
   TaggedText text;
-  text.other(pick({"once", "when", "after"})).other("you");
+  bool gerund = chance(0.4);
+  if (gerund) text.other(pick({"after", "upon"}));
+  else text.other(pick({"once", "when", "after", "as soon as"})).other("you");
   if (entries.size() == 1) {
-    text.action("enter").append(room_np(entries.front().room));
+    text.action(gerund ? "entering" : "enter").append(room_np(entries.front().room));
     Statement e = st(Kind::kEnterRoom, s.step_start, s.step_end);
     e.room_id = entries.front().room;
     c.statements.push_back(e);
@@ -482,7 +521,7 @@ bool Composer::try_once_clause(const PathMove& s, const PathMove& t, int previou
     std::vector<LandmarkSighting> passed = sel_.passed(seg_, s.step_start, s.step_end);
     const LandmarkSighting* p = best(passed);
     if (!p) return false;
-    text.action("pass");
+    text.action(gerund ? "passing" : "pass");
     add_pass(text, c, s, *p, false);
   } else {
     return false;
@@ -512,7 +551,13 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
         break;
       }
   static const Strings kStop = {"stop", "stop", "wait", "stand"};
-  if (l) {
+  const Doorway* door = nullptr;
+  for (const Doorway& d : scene_.doorways)
+    if (distance(d.center, habitat_to_planar(fp.position)) <= 0.6) door = &d;
+  if (door && chance(0.5)) {
+    t.action(pick(kStop)).other("in the").scene("doorway");
+    c.statements.push_back(st(Kind::kStopAtDoorway, stop_step, stop_step + 1));
+  } else if (l) {
     const Object* o = scene_.object(l->instance_id);
     Vec2 front{std::cos(o->yaw), std::sin(o->yaw)};
     Vec2 to = habitat_to_planar(fp.position) - habitat_to_planar(o->bbox.center());
@@ -533,6 +578,13 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
       r.room_id = fp.room;
       c.statements.push_back(r);
     }
+  } else if (const Room* room = scene_.room(fp.room);
+             room && polygon_area(room->polygon) > 8 && chance(0.6) &&
+             distance(polygon_centroid(room->polygon), habitat_to_planar(fp.position)) <= 0.6) {
+    t.action(pick(kStop)).other(pick({"in the middle of", "in the center of"})).append(room_np(fp.room));
+    Statement r = st(Kind::kStopMiddle, stop_step, stop_step + 1);
+    r.room_id = fp.room;
+    c.statements.push_back(r);
   } else if (fp.room >= 0 && fp.room != seg_.start_room) {
     bool entered_lately = !seg_.entries.empty() && seg_.entries.back().room == fp.room &&
                           final_pose - seg_.entries.back().step <= 8;
@@ -638,6 +690,17 @@ GeneratedInstruction Composer::run() {
       piece.capitalize();
     }
     if (j + 1 == clauses.size() || !joins[j + 1]) piece.other(".");
+    if (j + 1 == clauses.size() && chance(0.15)) {
+      static const Strings kEnd = {"that is your destination", "this is your goal", "you have arrived",
+                                   "you have reached your goal", "your goal is there"};
+      std::string e = pick(kEnd);
+      TaggedText end;
+      if (e == "you have arrived") end.other("you have").action("arrived");
+      else if (e == "you have reached your goal") end.other("you have").action("reached").other("your goal");
+      else end.other(e);
+      end.capitalize();
+      piece.append(end).other(".");
+    }
     SubInstruction sub;
     sub.token_start = all.num_tokens();
     all.append(piece);

@@ -47,6 +47,8 @@ struct Statement {
     kReach,        // instance_id near the pose at step_end
     kStopNear,     // instance_id near the final pose
     kStopInRoom,   // room_id contains the final pose
+    kStopAtDoorway,  // the final pose is within 0.6 m of a doorway centre
+    kStopMiddle,   // room_id contains the final pose, within 0.6 m of its centre
   };
   Kind kind = Kind::kStraight;
   int step_start = 0, step_end = 0;

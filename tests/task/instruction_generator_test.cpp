@@ -114,6 +114,17 @@ std::string check_statement(const Statement& s, const PathSegmentation& seg, con
     }
     case Statement::Kind::kStopInRoom:
       return seg.poses[last].room == s.room_id ? "" : "final pose not in the room";
+    case Statement::Kind::kStopAtDoorway:
+      for (const Doorway& d : scene.doorways)
+        if (distance(d.center, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9) return "";
+      return "final pose not in a doorway";
+    case Statement::Kind::kStopMiddle: {
+      const Room* r = scene.room(s.room_id);
+      if (!r || seg.poses[last].room != s.room_id) return "final pose not in the room";
+      Vec2 c;
+      for (const Vec2& p : r->polygon) c = c + p * (1.0 / r->polygon.size());
+      return distance(c, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9 ? "" : "not in the middle";
+    }
   }
   return "unknown statement";
 }
