@@ -57,6 +57,8 @@ const char* statement_kind_name(Statement::Kind k) {
     case Statement::Kind::kStopInRoom: return "stop_in_room";
     case Statement::Kind::kStopAtDoorway: return "stop_at_doorway";
     case Statement::Kind::kStopMiddle: return "stop_middle";
+    case Statement::Kind::kStartInRoom: return "start_in_room";
+    case Statement::Kind::kFacing: return "facing";
   }
   return "?";
 }
@@ -197,18 +199,25 @@ class Composer {
     if (form == 0) t.other("on your").orientation(d);
     else if (form == 1) t.other("on the").orientation(d);
     else t.other("to your").orientation(d);
+    if (form != 2 && chance(0.2)) t.other("side");
     return t;
   }
 
   TaggedText walk_verb(bool first) {
-    static const Strings kFirst = {"walk", "walk", "go", "head", "move", "proceed"};
-    static const Strings kLater = {"walk", "go", "head", "continue", "keep walking", "keep going", "proceed", "move"};
+    static const Strings kFirst = {"walk", "walk", "go", "head", "move", "proceed", "travel"};
+    static const Strings kLater = {"walk", "go", "head", "continue", "keep walking", "keep going", "proceed",
+                                   "keep heading", "continue walking", "travel"};
     TaggedText t;
     t.action(pick(first ? kFirst : kLater));
     return t;
   }
   TaggedText straight_word() {
     static const Strings kWords = {"straight", "forward", "ahead", "straight ahead", "straight forward"};
+    if (chance(0.1)) {
+      TaggedText d;
+      d.other("directly").orientation("ahead");
+      return d;
+    }
     TaggedText t;
     t.orientation(pick(kWords));
     return t;
@@ -312,7 +321,7 @@ void Composer::add_pass(TaggedText& t, Clause& c, const PathMove& m, const Landm
     int form = static_cast<int>(rng_.uniform_int(0, 2));
     if (form == 0) t.other("past");
     else if (form == 1 && t.pieces().back().text != "move") t.action("passing");
-    else t.other(form == 1 ? "past" : "by");
+    else t.other("past");
   }
   t.append(object_np(s.instance_id));
   Statement p = st(Kind::kPass, m.step_start, m.step_end);
@@ -546,7 +555,7 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
   // Do not repeat the landmark the previous clause just reached.
   if (l && previous)
     for (const Statement& s : previous->statements)
-      if (s.instance_id == l->instance_id && s.kind != Kind::kPass) {
+      if (s.instance_id == l->instance_id) {
         l = nullptr;
         break;
       }
@@ -572,6 +581,21 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
     Statement s = st(Kind::kStopNear, stop_step, stop_step + 1);
     s.instance_id = l->instance_id;
     c.statements.push_back(s);
+    if (chance(0.3)) {
+      // ", facing the window": another visible object within 30 degrees of the final heading.
+      for (const Object& other : scene_.objects) {
+        if (other.instance_id == l->instance_id) continue;
+        Vec2 to = habitat_to_planar(other.bbox.center()) - habitat_to_planar(fp.position);
+        if (to.norm() > 4.0 || to.norm() < 0.3) continue;
+        double bearing = wrap_angle(std::atan2(to.y, to.x) - fp.heading);
+        if (std::fabs(bearing) > kPi / 6 || !sel_.visible_from(fp.position, other.instance_id)) continue;
+        t.other(",").action("facing").append(object_np(other.instance_id, false));
+        Statement f = st(Kind::kFacing, stop_step, stop_step + 1);
+        f.instance_id = other.instance_id;
+        c.statements.push_back(f);
+        break;
+      }
+    }
     if (fp.room >= 0 && o->room_id == fp.room && chance(0.25)) {
       t.other("in").append(room_np(fp.room));
       Statement r = st(Kind::kStopInRoom, stop_step, stop_step + 1);
@@ -683,9 +707,20 @@ GeneratedInstruction Composer::run() {
       else piece.other(w);
       piece.append(c.text);
     } else {
-      static const Strings kStart = {"then", "next", "now"};
-      if (j > 0 && c.is_stop && chance(0.25)) piece.other("finally");
-      else if (j > 0 && !c.is_stop && chance(0.12)) piece.other(pick(kStart));
+      static const Strings kStart = {"then", "next", "now", "from there", "at that point", "here"};
+      if (j > 0 && c.is_stop && chance(0.25)) {
+        piece.other("finally");
+      } else if (j > 0 && !c.is_stop && chance(0.15)) {
+        std::string w = pick(kStart);
+        piece.other(w);
+        if (w != "then" && w != "next" && w != "now") piece.other(",");
+      } else if (j == 0 && seg_.poses.front().room >= 0 && chance(0.15)) {
+        // "Starting in the bedroom, turn left ..."
+        piece.other(pick({"starting in", "beginning in", "from"})).append(room_np(seg_.poses.front().room)).other(",");
+        Statement r = st(Kind::kStartInRoom, 0, 1);
+        r.room_id = seg_.poses.front().room;
+        out.statements.push_back(r);
+      }
       piece.append(c.text);
       piece.capitalize();
     }
