@@ -1,17 +1,14 @@
 // `rvinav scenes generate --out DIR --count N --seed S [--first I]`: procedural houses (HouseGenerator).
 // Other `scenes` sub-subcommands (scenes_stats.cpp) attach to the same `scenes` command through
 // cli::find_or_add_subcommand; more can be added here as further add_* functions.
-#include <atomic>
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/command_registry.h"
 #include "core/config.h"
 #include "core/json_io.h"
-#include "core/progress.h"
-#include "core/threads.h"
 #include "scene/house_generator.h"
-#include "scene/scene_io.h"
+#include "scene/house_set.h"
 
 namespace {
 
@@ -62,18 +59,9 @@ void add_generate(CLI::App* scenes) {
     resolved["generate"] = {{"out", opts->out}, {"count", opts->count}, {"first", opts->first}};
     write_json((std::filesystem::path(opts->out) / "scenes_generate.config.json").string(), resolved, 2);
 
-    Progress bar("scenes generate", opts->count, "scenes");
-    std::atomic<int64_t> objects{0}, rooms{0};
-    parallel_for(static_cast<size_t>(opts->count), [&](size_t i) {
-      Scene s = gen.generate(static_cast<uint64_t>(opts->first) + i);
-      save_scene(s, opts->out);
-      objects += static_cast<int64_t>(s.objects.size());
-      rooms += static_cast<int64_t>(s.rooms.size());
-      bar.tick();
-    });
-    bar.finish();
-    std::printf("wrote %lld scenes to %s (%.1f rooms, %.1f objects per scene)\n", static_cast<long long>(opts->count),
-                opts->out.c_str(), static_cast<double>(rooms) / opts->count, static_cast<double>(objects) / opts->count);
+    HouseSetSummary sum = generate_house_set(gen, opts->out, static_cast<uint64_t>(opts->first), opts->count);
+    std::printf("wrote %lld scenes to %s (%.1f rooms, %.1f objects per scene)\n", static_cast<long long>(sum.scenes),
+                opts->out.c_str(), sum.mean_rooms, sum.mean_objects);
   });
 }
 
