@@ -46,8 +46,10 @@ void run(const Options& o) {
   if (cfg.task == "vln") std::printf(" %6s %7s %8s %6s", "words", "invocab", "distinct", "dups");
   std::printf("\n");
   for (const SplitSummary& p : s.splits) {
-    std::printf("%-10s %6d %8d %6d %8.2fm %8.1f %6.0f%%", p.split.c_str(), p.scenes, p.episodes, p.failed,
-                p.mean_geodesic, p.mean_actions, 100 * p.cross_room_fraction);
+    std::printf("%-10s %6d %8d %6d %8.2fm", p.split.c_str(), p.scenes, p.episodes, p.failed, p.mean_geodesic);
+    // Expert actions and room crossings are only recorded for VLN episodes.
+    if (cfg.task == "vln") std::printf(" %8.1f %6.0f%%", p.mean_actions, 100 * p.cross_room_fraction);
+    else std::printf(" %8s %7s", "-", "-");
     if (cfg.task == "vln")
       std::printf(" %6.1f %6.1f%% %8d %5.1f%%", p.instructions.mean_words, 100 * p.instructions.in_vocab_fraction,
                   p.instructions.distinct_words, 100 * p.instructions.duplicate_fraction);
