@@ -49,6 +49,8 @@ struct Statement {
     kStopInRoom,   // room_id contains the final pose
     kStopAtDoorway,  // the final pose is within 0.6 m of a doorway centre
     kStopMiddle,   // room_id contains the final pose, within 0.6 m of its centre
+    kStartInRoom,  // room_id contains the start pose
+    kFacing,       // instance_id's centre within 30 degrees of the final heading, visible, < 4 m away
   };
   Kind kind = Kind::kStraight;
   int step_start = 0, step_end = 0;

@@ -114,6 +114,14 @@ std::string check_statement(const Statement& s, const PathSegmentation& seg, con
     }
     case Statement::Kind::kStopInRoom:
       return seg.poses[last].room == s.room_id ? "" : "final pose not in the room";
+    case Statement::Kind::kStartInRoom:
+      return seg.poses[0].room == s.room_id ? "" : "start pose not in the room";
+    case Statement::Kind::kFacing: {
+      Vec2 to = habitat_to_planar(scene.object(s.instance_id)->bbox.center()) - habitat_to_planar(seg.poses[last].position);
+      double bearing = wrap_angle(std::atan2(to.y, to.x) - seg.poses[last].heading);
+      if (std::fabs(bearing) > kPi / 6 + 1e-9) return "not facing the object";
+      return sel.visible_from(seg.poses[last].position, s.instance_id) ? "" : "faced object not visible";
+    }
     case Statement::Kind::kStopAtDoorway:
       for (const Doorway& d : scene.doorways)
         if (distance(d.center, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9) return "";
