@@ -9,12 +9,17 @@ namespace rvinav::model {
 CnnEncoderImpl::CnnEncoderImpl(const CnnEncoderOptions& o) : options(o) {
   namespace nn = torch::nn;
   const int64_t w = o.width;
-  auto block = [](int64_t in, int64_t out, int64_t k) {
-    return nn::Sequential(nn::Conv2d(nn::Conv2dOptions(in, out, k).stride(2).padding(k / 2)),
-                          nn::GroupNorm(nn::GroupNormOptions(std::min<int64_t>(8, out), out)), nn::ReLU());
+  nn::Sequential seq;
+  auto block = [&seq](int64_t in, int64_t out, int64_t k) {
+    seq->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, k).stride(2).padding(k / 2)));
+    seq->push_back(nn::GroupNorm(nn::GroupNormOptions(std::min<int64_t>(8, out), out)));
+    seq->push_back(nn::ReLU());
   };
-  features_ = register_module("features", nn::Sequential(block(o.in_channels, w, 5), block(w, 2 * w, 3),
-                                                         block(2 * w, 4 * w, 3), block(4 * w, 4 * w, 3)));
+  block(o.in_channels, w, 5);
+  block(w, 2 * w, 3);
+  block(2 * w, 4 * w, 3);
+  block(4 * w, 4 * w, 3);
+  features_ = register_module("features", seq);
   proj_ = register_module("proj", nn::Linear(4 * w, o.out_dim));
 }
 

@@ -14,6 +14,7 @@
 #include "test_support.h"
 
 using namespace rvinav::model;
+using rvinav::Json;
 
 TEST(Checkpoint, SaveLoadGivesIdenticalOutputs) {
   for (const char* type : {"isr", "history"}) {

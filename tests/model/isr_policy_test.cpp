@@ -13,6 +13,7 @@
 #include "model/synthetic_batch.h"
 
 using namespace rvinav::model;
+using rvinav::Json;
 
 namespace {
 

@@ -98,7 +98,7 @@ TEST(Losses, SelectedGridMeanUsesDistinctArgmaxGrids) {
 
 TEST(Losses, ViCandidatesHorizonAndRadius) {
   // One trajectory of 5 real steps (+1 pad); steps 1 and 2 are at the same place (a turn).
-  auto position = torch::tensor({0.0f, 0, 1, 0, 1.1f, 0, 2, 0, 3, 0, 9, 9}).view({1, 6, 2});
+  auto position = torch::tensor({0.0f, 0.0f, 1.0f, 0.0f, 1.1f, 0.0f, 2.0f, 0.0f, 3.0f, 0.0f, 9.0f, 9.0f}).view({1, 6, 2});
   auto mask = bools({1, 1, 1, 1, 1, 0}).view({1, 6});
   auto query = longs({1, 1, 1, 1, 1, 0}).view({1, 6});
   auto cand = vi_candidates(query, mask, position, 2, 0.3);
