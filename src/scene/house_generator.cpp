@@ -196,6 +196,7 @@ class GeometryBuilder {
     }
     doors_and_windows();
     objects(items);
+    fixtures(items);
   }
 
  private:
@@ -365,6 +366,250 @@ class GeometryBuilder {
       S_.objects.push_back(obj);
     }
   }
+
+  // ---- Fixtures: ceiling lights, curtains / blinds, radiators and wall-mounted things (DECISIONS.md, scene).
+  // They are surfaces with their mpcat40 category, instance -1 and no Scene::objects entry: instructions never
+  // name them, but they are in every room as in real houses. None blocks walking: ceiling lights hang above
+  // 2 m, wall things below the agent height (1.5 m) are at most 0.05 m proud of the wall, radiators keep
+  // 0.6 m clear of furniture and doorways.
+
+  static bool boxes_touch(const Aabb& a, const Aabb& b, double margin) {
+    return a.lo.x < b.hi.x + margin && b.lo.x < a.hi.x + margin && a.lo.y < b.hi.y + margin &&
+           b.lo.y < a.hi.y + margin && a.lo.z < b.hi.z + margin && b.lo.z < a.hi.z + margin;
+  }
+  // Whether a box meets a piece of furniture or an already placed fixture.
+  bool hits_furniture(const Aabb& b, double margin) const {
+    for (const Aabb& f : furniture_)
+      if (boxes_touch(b, f, margin)) return true;
+    for (const Aabb& f : fixture_boxes_)
+      if (boxes_touch(b, f, margin)) return true;
+    return false;
+  }
+  // Planar distance (habitat x / z) between two boxes' footprints.
+  static double planar_gap(const Aabb& a, const Aabb& b) {
+    double dx = std::max({0.0, a.lo.x - b.hi.x, b.lo.x - a.hi.x});
+    double dz = std::max({0.0, a.lo.z - b.hi.z, b.lo.z - a.hi.z});
+    return std::sqrt(dx * dx + dz * dz);
+  }
+
+  // One fixture: its parts grouped by material into surfaces "fixture<k>_<category>[_<j>]".
+  struct FixturePart {
+    Aabb box;
+    int material;
+  };
+  void add_fixture(int category, int room, const std::vector<FixturePart>& parts) {
+    if (parts.empty()) return;
+    const std::string base = "fixture" + std::to_string(fixture_k_++) + "_" + std::string(mpcat40_name(category));
+    std::vector<int> order;
+    for (const auto& p : parts) {
+      fixture_boxes_.push_back(p.box);
+      if (std::find(order.begin(), order.end(), p.material) == order.end()) order.push_back(p.material);
+    }
+    for (size_t m = 0; m < order.size(); ++m) {
+      std::vector<Vec3> tris;
+      for (const auto& p : parts)
+        if (p.material == order[m]) append_box(tris, p.box);
+      if (!tris.empty())
+        S_.add_surface(surface(m == 0 ? base : base + "_" + std::to_string(m), category, room, order[m]), tris);
+    }
+  }
+
+  void fixtures(const std::vector<FurnitureItem>& items) {
+    for (const auto& it : items)
+      for (const auto& b : it.boxes) furniture_.push_back(habitat_box(b.x0, b.y0, b.x1, b.y1, b.z0, b.z1));
+    for (const auto& o : P_.openings)
+      if (o.kind != OpeningKind::kWindow) door_boxes_.push_back(wall_box(o, o.lo, o.hi, -0.5 * t_, 0.5 * t_, 0, o.head));
+    const int shade = M_.add("white lamp shade", {0.95f, 0.94f, 0.90f}, Pattern::kPlain, 0.5f);
+    const int metal = M_.add("brushed metal", {0.55f, 0.55f, 0.56f}, Pattern::kPlain, 0.5f);
+    radiators_ = rng_.bernoulli(0.6);
+    for (const auto& room : P_.rooms) {
+      ceiling_lights(room, shade, metal);
+      const auto poly = P_.polygon(room.id);
+      for (size_t k = 0; k < poly.size(); ++k) wall_fixtures(room, poly, k, shade, metal);
+    }
+  }
+
+  // A flush ceiling fixture (a disc approximated by a wide and a narrow box) per ~3.5 m of each rectangle
+  // of the room's plan, along its long axis.
+  void ceiling_lights(const PlanRoom& room, int shade, int metal) {
+    for (const auto& r : room.rects) {
+      const double w = r.x1 - r.x0, d = r.y1 - r.y0;
+      if (std::min(w, d) < 0.6) continue;
+      const bool along_x = w >= d;
+      const double len = along_x ? w : d;
+      const int n = std::max(1, static_cast<int>(std::round(len / 3.5)));
+      const double size = rng_.uniform(0.3, 0.45);
+      for (int i = 0; i < n; ++i) {
+        const double u = (i + 0.5) / n;
+        const double cx = along_x ? r.x0 + u * w : 0.5 * (r.x0 + r.x1);
+        const double cy = along_x ? 0.5 * (r.y0 + r.y1) : r.y0 + u * d;
+        const double h = 0.5 * size, h2 = 0.3 * size;
+        add_fixture(kMpcatLighting, room.id,
+                    {{habitat_box(cx - h, cy - h, cx + h, cy + h, H_ - 0.07, H_), shade},
+                     {habitat_box(cx - h2, cy - h2, cx + h2, cy + h2, H_ - 0.11, H_ - 0.07), shade},
+                     {habitat_box(cx - 0.03, cy - 0.03, cx + 0.03, cy + 0.03, H_ - 0.125, H_ - 0.11), metal}});
+      }
+    }
+  }
+
+  // Curtains or blinds at windows, radiators under them and wall-mounted things on bare stretches of one
+  // edge of the room's outline (the wall face is at 0.5 * t_ inside the edge).
+  void wall_fixtures(const PlanRoom& room, const std::vector<Vec2>& poly, size_t k, int shade, int metal) {
+    const size_t n = poly.size();
+    const Vec2 a = poly[k], b = poly[(k + 1) % n];
+    const double len = (b - a).norm();
+    const Vec2 dir = (b - a) * (1.0 / len), nrm{-dir.y, dir.x};
+    const double face = 0.5 * t_;
+    auto box = [&](double s0, double s1, double c0, double c1, double z0, double z1) {
+      Vec2 p = a + dir * s0 + nrm * (face + c0), q = a + dir * s1 + nrm * (face + c1);
+      return habitat_box(p.x, p.y, q.x, q.y, z0, z1);
+    };
+    const auto ops = openings_on(a, dir, 0.0, len);
+    auto clear_of_openings = [&](double s0, double s1, double margin, const PlanOpening* self) {
+      if (s0 < face + 0.1 || s1 > len - face - 0.1) return false;
+      for (const auto& [iv, o] : ops)
+        if (o != self && s0 < iv.second + margin && iv.first - margin < s1) return false;
+      return true;
+    };
+    const std::string& type = room.type;
+    const bool wet = type == "bathroom" || type == "kitchen" || type == "laundry room";
+    for (const auto& [iv, o] : ops) {
+      if (o->kind != OpeningKind::kWindow || o->room_a != room.id) continue;
+      const double w0 = iv.first, w1 = iv.second, ww = w1 - w0;
+      const double roll = rng_.uniform();
+      const bool blinds = wet || type == "office" ? roll < 0.75 : (roll >= 0.8 && roll < 0.95);
+      const bool curtains = !blinds && roll < (wet || type == "office" ? 0.9 : 0.8);
+      if (curtains) {
+        const std::string colour = rng_.pick(std::vector<std::string>{"white", "beige", "gray", "blue", "red", "green", "brown"});
+        const int cloth = M_.coloured(colour, "curtain", rng_.bernoulli(0.3) ? Pattern::kStripes : Pattern::kFabric, 0.2f);
+        const double pw = std::clamp(0.2 * ww + 0.2, 0.3, 0.55), over = 0.12;
+        const double top = std::min(o->head + 0.15, H_ - 0.05);
+        const bool long_drop = !wet && rng_.bernoulli(0.6);
+        std::vector<FixturePart> parts;
+        for (int side = 0; side < 2; ++side) {
+          const double s0 = side == 0 ? w0 - pw + over : w1 - over, s1 = s0 + pw;
+          if (!clear_of_openings(s0, s1, 0.1, o)) continue;
+          for (double bottom : {long_drop ? 0.02 : std::max(0.02, o->sill - 0.12), std::max(0.02, o->sill - 0.12)}) {
+            Aabb panel = box(s0, s1, 0.01, 0.05, bottom, top);
+            if (hits_furniture(panel, 0.02)) continue;
+            parts.push_back({panel, cloth});
+            break;
+          }
+        }
+        if (!parts.empty() && clear_of_openings(w0 - pw + over, w1 + pw - over, 0.1, o))
+          parts.push_back({box(w0 - pw + over, w1 + pw - over, 0.015, 0.04, top, std::min(top + 0.03, H_)), metal});
+        add_fixture(kMpcatCurtain, room.id, parts);
+      } else if (blinds) {
+        const std::string colour = rng_.pick(std::vector<std::string>{"white", "white", "beige", "gray", "wooden"});
+        const int slats = M_.coloured(colour, "blinds", Pattern::kStripes, 0.04f);
+        const double lowered = o->head - rng_.uniform(0.3, 0.75) * (o->head - o->sill);
+        if (clear_of_openings(w0 - 0.04, w1 + 0.04, 0.05, o)) {
+          Aabb slat_box = box(w0 - 0.04, w1 + 0.04, 0.005, 0.03, lowered, o->head + 0.05);
+          Aabb rail = box(w0 - 0.05, w1 + 0.05, 0.005, 0.045, o->head + 0.05, std::min(o->head + 0.1, H_));
+          if (!hits_furniture(slat_box, 0.02)) add_fixture(kMpcatBlinds, room.id, {{slat_box, slats}, {rail, metal}});
+        }
+      }
+      // A panel radiator under the window, 8 cm deep, only where nothing stands within 0.6 m of it.
+      if (radiators_ && type != "closet" && o->sill >= 0.6) {
+        const double rl = std::clamp(0.75 * ww, 0.5, 1.4), c = 0.5 * (w0 + w1);
+        const double top = std::min(0.65, o->sill - 0.1);
+        Aabb body = box(c - 0.5 * rl, c + 0.5 * rl, 0.03, 0.11, 0.12, top);
+        bool clear = true;
+        for (const Aabb& f : furniture_) clear = clear && planar_gap(body, f) >= 0.6;
+        for (const Aabb& d : door_boxes_) clear = clear && planar_gap(body, d) >= 0.6;
+        if (clear) {
+          const int paint = M_.add("white radiator paint", {0.92f, 0.92f, 0.90f}, Pattern::kStripes, 0.05f);
+          add_fixture(kMpcatMisc, room.id,
+                      {{body, paint},
+                       {box(c - 0.5 * rl + 0.05, c - 0.5 * rl + 0.1, 0.04, 0.1, 0.0, 0.12), paint},
+                       {box(c + 0.5 * rl - 0.1, c + 0.5 * rl - 0.05, 0.04, 0.1, 0.0, 0.12), paint}});
+        }
+      }
+    }
+    wall_things(room, len, box, clear_of_openings, shade, metal);
+  }
+
+  // Wall-mounted things along a bare wall, one every 1.2-2.4 m where the wall is free: sconces (lighting),
+  // floating shelves (shelving), clocks (objects), pin boards (board_panel), coat rails (misc). Anything
+  // lower than the agent's 1.5 m height is at most 0.05 m proud of the wall.
+  template <class BoxFn, class ClearFn>
+  void wall_things(const PlanRoom& room, double len, const BoxFn& box, const ClearFn& clear_of_openings, int shade,
+                   int metal) {
+    const std::string& type = room.type;
+    std::vector<std::pair<int, double>> menu;  // (kind, weight)
+    enum { kSconce, kShelf, kClock, kBoard, kCoatRail };
+    if (type == "living room" || type == "family room") menu = {{kSconce, 3}, {kShelf, 3}, {kClock, 1}};
+    else if (type == "bedroom") menu = {{kSconce, 3}, {kShelf, 2}, {kClock, 1}};
+    else if (type == "dining room") menu = {{kSconce, 3}, {kShelf, 1}, {kClock, 2}};
+    else if (type == "kitchen") menu = {{kShelf, 3}, {kClock, 2}, {kBoard, 1}};
+    else if (type == "office") menu = {{kShelf, 3}, {kBoard, 2}, {kClock, 1}, {kSconce, 1}};
+    else if (type == "hallway") menu = {{kSconce, 4}, {kClock, 1}, {kBoard, 1}, {kShelf, 1}};
+    else if (type == "entryway") menu = {{kCoatRail, 3}, {kSconce, 2}, {kShelf, 1}};
+    else if (type == "bathroom") menu = {{kShelf, 2}, {kSconce, 2}};
+    else if (type == "laundry room") menu = {{kShelf, 3}, {kBoard, 1}};
+    else if (type == "closet") menu = {{kShelf, 1}};
+    if (menu.empty()) return;
+    std::vector<double> weights;
+    for (const auto& m : menu) weights.push_back(m.second);
+    const int wood = M_.add(rng_.bernoulli(0.5) ? "oak shelf" : "white shelf",
+                            rng_.bernoulli(0.5) ? std::array<float, 3>{0.62f, 0.45f, 0.27f}
+                                                : std::array<float, 3>{0.88f, 0.88f, 0.86f},
+                            Pattern::kWoodPlanks, 0.3f);
+    double s = t_ + rng_.uniform(0.2, 0.8);
+    while (s < len - t_) {
+      const int kind = menu[rng_.weighted(weights)].first;
+      std::vector<FixturePart> parts;
+      int category = kMpcatMisc;
+      double width = 0;
+      if (kind == kSconce) {
+        category = kMpcatLighting;
+        width = 0.16;
+        const double z = rng_.uniform(1.65, 1.8);
+        parts = {{box(s + 0.04, s + 0.12, 0.0, 0.03, z, z + 0.14), metal},
+                 {box(s + 0.045, s + 0.115, 0.03, 0.1, z + 0.05, z + 0.08), metal},
+                 {box(s, s + 0.16, 0.08, 0.24, z + 0.02, z + 0.2), shade}};
+      } else if (kind == kShelf) {
+        category = kMpcatShelving;
+        width = rng_.uniform(0.6, 1.1);
+        const double z = rng_.uniform(1.6, 1.75), depth = rng_.uniform(0.18, 0.25);
+        parts = {{box(s, s + width, 0.0, depth, z, z + 0.035), wood}};
+        if (rng_.bernoulli(0.5)) parts.push_back({box(s, s + width, 0.0, depth, z + 0.38, z + 0.415), wood});
+      } else if (kind == kClock) {
+        category = kMpcatObjects;
+        width = rng_.uniform(0.28, 0.4);
+        const double z = rng_.uniform(1.75, 1.95);
+        const int face = M_.add("clock face", {0.92f, 0.90f, 0.85f}, Pattern::kPlain, 0.5f);
+        parts = {{box(s, s + width, 0.0, 0.04, z, z + width), metal},
+                 {box(s + 0.03, s + width - 0.03, 0.04, 0.045, z + 0.03, z + width - 0.03), face}};
+      } else if (kind == kBoard) {
+        category = kMpcatBoardPanel;
+        width = rng_.uniform(0.5, 0.9);
+        const double z = rng_.uniform(1.2, 1.35);
+        const int cork = M_.add("cork board", {0.66f, 0.48f, 0.30f}, Pattern::kCarpet, 0.05f);
+        parts = {{box(s, s + width, 0.0, 0.02, z, z + 0.6 * width), wood},
+                 {box(s + 0.02, s + width - 0.02, 0.02, 0.025, z + 0.02, z + 0.6 * width - 0.02), cork}};
+      } else {
+        category = kMpcatMisc;
+        width = rng_.uniform(0.6, 1.0);
+        const double z = rng_.uniform(1.6, 1.7);
+        parts = {{box(s, s + width, 0.0, 0.03, z, z + 0.1), wood}};
+        for (double h = s + 0.08; h < s + width - 0.04; h += 0.2)
+          parts.push_back({box(h, h + 0.03, 0.03, 0.1, z + 0.02, z + 0.08), metal});
+      }
+      bool ok = clear_of_openings(s, s + width, 0.25, nullptr);
+      for (const auto& p : parts) ok = ok && !hits_furniture(p.box, 0.1);
+      if (ok) {
+        add_fixture(category, room.id, parts);
+        s += width + rng_.uniform(1.2, 2.4);
+      } else {
+        s += 0.3;
+      }
+    }
+  }
+
+  std::vector<Aabb> furniture_, door_boxes_, fixture_boxes_;
+  int fixture_k_ = 0;
+  bool radiators_ = false;
 
   const FloorPlan& P_;
   Scene& S_;

@@ -33,7 +33,7 @@ void from_json(const Json& j, HouseGeneratorConfig& c);
 
 class HouseGenerator {
  public:
-  static constexpr int kVersion = 1;  // bump whenever the same seed would give a different house
+  static constexpr int kVersion = 2;  // bump whenever the same seed would give a different house
 
   explicit HouseGenerator(HouseGeneratorConfig config);
 

@@ -219,6 +219,12 @@ TEST(HouseGenerator, GeometryIsLabelledAndFloat32) {
       ASSERT_NE(o, nullptr) << f.name;
       EXPECT_EQ(o->category, f.category) << f.name;
       EXPECT_EQ(f.name.rfind("obj" + std::to_string(f.instance_id) + "_", 0), 0u) << f.name;
+    } else if (f.name.rfind("fixture", 0) == 0) {
+      // Fixtures (lights, curtains, shelves, ...) are labelled but never listed objects, and never a goal
+      // category (an unlisted goal instance would make ObjectNav goals ambiguous).
+      EXPECT_FALSE(mpcat40_is_structural(f.category)) << f.name;
+      const auto& goals = objectnav_goal_categories();
+      EXPECT_EQ(std::find(goals.begin(), goals.end(), f.category), goals.end()) << f.name;
     } else {
       EXPECT_TRUE(mpcat40_is_structural(f.category)) << f.name;
     }
@@ -231,6 +237,45 @@ TEST(HouseGenerator, GeometryIsLabelledAndFloat32) {
   }
   EXPECT_EQ(s.generator_params.at("seed").get<uint64_t>(), 7u);
   EXPECT_EQ(s.generator_params.at("version").get<int>(), HouseGenerator::kVersion);
+}
+
+namespace {
+
+Aabb surface_bounds(const Scene& s, const Surface& f) {
+  Aabb b;
+  for (uint32_t t = f.first_triangle; t < f.first_triangle + f.triangle_count; ++t)
+    for (int c = 0; c < 3; ++c) b.extend(s.vertices[s.indices[3 * t + c]]);
+  return b;
+}
+
+}  // namespace
+
+TEST(HouseGenerator, FixturesInEveryRoomAndOutOfTheWay) {
+  int curtains_or_blinds = 0, wall_things = 0;
+  for (const auto& s : houses()) {
+    std::set<int> lit_rooms;
+    for (const auto& f : s.surfaces) {
+      if (f.name.rfind("fixture", 0) != 0) continue;
+      EXPECT_EQ(f.instance_id, -1) << s.id << " " << f.name;
+      ASSERT_NE(s.room(f.room_id), nullptr) << s.id << " " << f.name;
+      const Aabb b = surface_bounds(s, f);
+      const double ceiling = s.room(f.room_id)->ceiling_height;
+      EXPECT_LE(b.hi.y, ceiling + 1e-6) << s.id << " " << f.name;
+      if (f.category == kMpcatLighting && b.lo.y >= 2.0) lit_rooms.insert(f.room_id);
+      if (f.category == kMpcatCurtain || f.category == kMpcatBlinds) curtains_or_blinds++;
+      if (f.category == kMpcatShelving || f.category == kMpcatObjects || f.category == kMpcatBoardPanel) wall_things++;
+      // Nothing the agent (1.5 m tall) could walk into: above its head, flat on a wall (<= 5 cm deep), or a
+      // low thin radiator.
+      const double thin = std::min(b.hi.x - b.lo.x, b.hi.z - b.lo.z);
+      const bool overhead = b.lo.y >= 1.5 - 1e-6;
+      const bool flat = thin <= 0.05 + 1e-6;
+      const bool radiator = f.category == kMpcatMisc && b.hi.y <= 0.7 && thin <= 0.09;
+      EXPECT_TRUE(overhead || flat || radiator) << s.id << " " << f.name << " y " << b.lo.y << " thin " << thin;
+    }
+    for (const auto& r : s.rooms) EXPECT_TRUE(lit_rooms.count(r.id)) << s.id << " room " << r.id << " has no ceiling light";
+  }
+  EXPECT_GT(curtains_or_blinds, 30);
+  EXPECT_GT(wall_things, 30);
 }
 
 TEST(HouseGenerator, ColourNamesMatchAlbedo) {
