@@ -480,8 +480,10 @@ class GeometryBuilder {
       const bool blinds = wet || type == "office" ? roll < 0.75 : (roll >= 0.8 && roll < 0.95);
       const bool curtains = !blinds && roll < (wet || type == "office" ? 0.9 : 0.8);
       if (curtains) {
-        const std::string colour = rng_.pick(std::vector<std::string>{"white", "beige", "gray", "blue", "red", "green", "brown"});
-        const int cloth = M_.coloured(colour, "curtain", rng_.bernoulli(0.3) ? Pattern::kStripes : Pattern::kFabric, 0.2f);
+        const std::string colour =
+            rng_.pick(std::vector<std::string>{"white", "beige", "gray", "blue", "red", "green", "brown"});
+        const Pattern weave = rng_.bernoulli(0.3) ? Pattern::kStripes : Pattern::kFabric;
+        const int cloth = M_.coloured(colour, "curtain", weave, 0.2f);
         const double pw = std::clamp(0.2 * ww + 0.2, 0.3, 0.55), over = 0.12;
         const double top = std::min(o->head + 0.15, H_ - 0.05);
         const bool long_drop = !wet && rng_.bernoulli(0.6);
@@ -565,34 +567,34 @@ class GeometryBuilder {
         category = kMpcatLighting;
         width = 0.16;
         const double z = rng_.uniform(1.65, 1.8);
-        parts = {{box(s + 0.04, s + 0.12, 0.0, 0.03, z, z + 0.14), metal},
+        parts = std::vector<FixturePart>{{box(s + 0.04, s + 0.12, 0.0, 0.03, z, z + 0.14), metal},
                  {box(s + 0.045, s + 0.115, 0.03, 0.1, z + 0.05, z + 0.08), metal},
                  {box(s, s + 0.16, 0.08, 0.24, z + 0.02, z + 0.2), shade}};
       } else if (kind == kShelf) {
         category = kMpcatShelving;
         width = rng_.uniform(0.6, 1.1);
         const double z = rng_.uniform(1.6, 1.75), depth = rng_.uniform(0.18, 0.25);
-        parts = {{box(s, s + width, 0.0, depth, z, z + 0.035), wood}};
+        parts = std::vector<FixturePart>{{box(s, s + width, 0.0, depth, z, z + 0.035), wood}};
         if (rng_.bernoulli(0.5)) parts.push_back({box(s, s + width, 0.0, depth, z + 0.38, z + 0.415), wood});
       } else if (kind == kClock) {
         category = kMpcatObjects;
         width = rng_.uniform(0.28, 0.4);
         const double z = rng_.uniform(1.75, 1.95);
         const int face = M_.add("clock face", {0.92f, 0.90f, 0.85f}, Pattern::kPlain, 0.5f);
-        parts = {{box(s, s + width, 0.0, 0.04, z, z + width), metal},
+        parts = std::vector<FixturePart>{{box(s, s + width, 0.0, 0.04, z, z + width), metal},
                  {box(s + 0.03, s + width - 0.03, 0.04, 0.045, z + 0.03, z + width - 0.03), face}};
       } else if (kind == kBoard) {
         category = kMpcatBoardPanel;
         width = rng_.uniform(0.5, 0.9);
         const double z = rng_.uniform(1.2, 1.35);
         const int cork = M_.add("cork board", {0.66f, 0.48f, 0.30f}, Pattern::kCarpet, 0.05f);
-        parts = {{box(s, s + width, 0.0, 0.02, z, z + 0.6 * width), wood},
+        parts = std::vector<FixturePart>{{box(s, s + width, 0.0, 0.02, z, z + 0.6 * width), wood},
                  {box(s + 0.02, s + width - 0.02, 0.02, 0.025, z + 0.02, z + 0.6 * width - 0.02), cork}};
       } else {
         category = kMpcatMisc;
         width = rng_.uniform(0.6, 1.0);
         const double z = rng_.uniform(1.6, 1.7);
-        parts = {{box(s, s + width, 0.0, 0.03, z, z + 0.1), wood}};
+        parts = std::vector<FixturePart>{{box(s, s + width, 0.0, 0.03, z, z + 0.1), wood}};
         for (double h = s + 0.08; h < s + width - 0.04; h += 0.2)
           parts.push_back({box(h, h + 0.03, 0.03, 0.1, z + 0.02, z + 0.08), metal});
       }
