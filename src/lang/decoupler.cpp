@@ -236,13 +236,18 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, const std::vec
                                   nc == WordClass::kAdjective;
       bool turning = false;
       for (long j = i - 1; j >= static_cast<long>(b) && j >= i - 3; --j) turning = turning || is_turn_verb(w[j]);
+      // "turn all the way around": the turning verb sits four words back
+      if (word(i - 1) == "way" && word(i - 2) == "the" && word(i - 3) == "all") turning = turning || is_turn_verb(word(i - 4));
       g = turning && !object_follows ? Tag::kOri : Tag::kPrep;
       continue;
     }
     if (lex.motion_verb(t)) {
       bool verb = true;
+      // after a noun "stand" ends a compound noun ("tv stand", "night stand")
+      const bool stand_noun = prev == Tag::kNoun && (t == "stand" || t == "stands");
       if (is_place_motion(t))
-        verb = (clause_start(i) || pos[k] == Pos::kVerb || lex.word_class(word(i + 1)) == WordClass::kDet) && !after_det;
+        verb = (clause_start(i) || pos[k] == Pos::kVerb || lex.word_class(word(i + 1)) == WordClass::kDet) && !after_det &&
+               !stand_noun;
       else if (after_det) verb = false;
       if (t == "get" || t == "gets" || t == "getting" || t == "got") {
         const std::string& nx = word(i + 1);
@@ -259,9 +264,11 @@ void Decoupler::Impl::sentence(const std::vector<std::string>& w, const std::vec
       if (t == "round") { g = Tag::kAdj; continue; }
       if (lex.noun(t)) { g = lex.relational(t) ? Tag::kRel : Tag::kNoun; continue; }
       if (t == "head" || t == "heads") { g = Tag::kRel; continue; }
-      g = after_det ? Tag::kNoun : Tag::kVerbOther;
+      g = after_det || stand_noun ? Tag::kNoun : Tag::kVerbOther;
       continue;
     }
+    // "Next, walk forward": the sentence adverb (its comma is deleted by the tokenizer), not an ordinal
+    if (t == "next" && i == static_cast<long>(b) && lex.motion_verb(word(i + 1))) { g = Tag::kAdvOther; continue; }
     if (lex.number(t) && wc != WordClass::kOrdinal) { g = Tag::kNum; continue; }
     if ((t == "way" || t == "ways") && is_way_compound(word(i - 1))) { g = Tag::kNoun; continue; }
     if (lex.noun(t)) {

@@ -492,10 +492,12 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       int steps = static_cast<int>(std::lround(m.length / 0.75));
       t.append(walk_verb(first_clause)).append(straight_word());
       if (steps >= 2 && steps <= 8) {
-        t.other(pick({"about", "roughly", "approximately", "around"}))
-            .other(kNumbers[static_cast<size_t>(steps)] + " steps");
+        // DESIGN §8 lists "steps" as scene with no exception; the number modifies it and takes its component.
+        t.other(pick({"about", "roughly", "approximately", "around"})).scene(kNumbers[static_cast<size_t>(steps)] + " steps");
       } else {
-        t.other(pick({"a few steps", "a little", "a bit"}));
+        const std::string w = pick({"a few steps", "a little", "a bit"});
+        if (w == "a few steps") t.other("a").scene("few steps");
+        else t.other(w);
       }
     } else {
       t.append(walk_verb(first_clause));
@@ -605,7 +607,8 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
   } else if (const Room* room = scene_.room(fp.room);
              room && polygon_area(room->polygon) > 8 && chance(0.6) &&
              distance(polygon_centroid(room->polygon), habitat_to_planar(fp.position)) <= 0.6) {
-    t.action(pick(kStop)).other(pick({"in the middle of", "in the center of"})).append(room_np(fp.room));
+    // "middle" is a relational noun: it takes the component of its "of" phrase (lang's convention).
+    t.action(pick(kStop)).other("in the").scene(pick({"middle", "center"})).other("of").append(room_np(fp.room));
     Statement r = st(Kind::kStopMiddle, stop_step, stop_step + 1);
     r.room_id = fp.room;
     c.statements.push_back(r);

@@ -137,7 +137,7 @@ const char* kAdjectives =
     "arched striped checkered floral patterned framed potted colorful colourful dark light bright new "
     "old modern antique fancy ornate grand master great tiny massive several many few far near nearest "
     "closest farthest furthest adjacent opposite immediate upper lower outdoor indoor exterior interior "
-    "sliding swinging rocking spiral-shaped decorative glass-paned frosted mirrored abstract";
+    "sliding swinging rocking spiral-shaped decorative glass-paned frosted mirrored abstract sharp slight";
 // -ing / noun words that form room and furniture compounds ("dining room", "living room", "sitting area").
 const char* kModifiers =
     "dining dinning living sitting laundry family guest master powder utility exercise workout game "
