@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <mutex>
 
@@ -19,6 +21,12 @@ void apply_torch_threads() {
   const int n = std::max(1, num_threads());
   std::lock_guard<std::mutex> lock(mutex);
   std::call_once(interop_once, [n] {
+    // glibc returns every freed block above 128 KiB to the OS, so each training step page-faults and
+    // zeroes its activations afresh (measured: a quarter of the time in the kernel). Keeping freed
+    // memory in the heap made cpu-preset training 2.6x faster on one thread.
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc maximum on 64-bit
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_TOP_PAD, 256 << 20);
     try {
       at::set_num_interop_threads(n);
     } catch (const c10::Error& e) {
