@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "lang/tokenizer.h"
+#include "scene/mpcat40.h"
 #include "task/tagged_text.h"
 
 namespace rvinav {
@@ -59,8 +60,21 @@ const char* statement_kind_name(Statement::Kind k) {
     case Statement::Kind::kStopMiddle: return "stop_middle";
     case Statement::Kind::kStartInRoom: return "start_in_room";
     case Statement::Kind::kFacing: return "facing";
+    case Statement::Kind::kRoomFloor: return "room_floor";
+    case Statement::Kind::kRoomWindows: return "room_windows";
+    case Statement::Kind::kNextTo: return "next_to";
   }
   return "?";
+}
+
+int room_window_count(const Scene& scene, int room_id) {
+  int n = 0;
+  for (const Surface& f : scene.surfaces) {
+    const std::string& nm = f.name;
+    bool frame = nm.size() >= 6 && nm.compare(nm.size() - 6, 6, "_frame") == 0;
+    if (f.category == kMpcatWindow && f.room_id == room_id && !frame) ++n;
+  }
+  return n;
 }
 
 InstructionGenerator::InstructionGenerator(const Scene& scene, const Renderer& renderer, InstructionGeneratorConfig cfg)
@@ -96,6 +110,39 @@ std::string lower_words(std::string s) {
   return s;
 }
 
+// Other names people use for the same object or room type (words of R2R's train vocabulary). A synonym is
+// used only where it picks out exactly the objects (rooms) the scene name does, so articles stay right.
+const std::map<std::string, Strings>& object_synonyms() {
+  static const std::map<std::string, Strings> k = {
+      {"couch", {"sofa"}}, {"sofa", {"couch"}}, {"armchair", {"arm chair", "chair"}},
+      {"office chair", {"desk chair", "chair"}}, {"bar stool", {"stool"}}, {"tv", {"television"}},
+      {"tv stand", {"tv console", "tv cabinet"}}, {"monitor", {"computer screen", "computer monitor"}},
+      {"fridge", {"refrigerator"}}, {"refrigerator", {"fridge"}}, {"nightstand", {"night stand", "end table"}},
+      {"dresser", {"chest of drawers"}}, {"chest of drawers", {"dresser"}}, {"wardrobe", {"armoire"}},
+      {"bookshelf", {"bookcase", "book shelf"}}, {"shelves", {"shelving"}},
+      {"painting", {"artwork", "picture"}}, {"picture", {"artwork", "framed picture"}},
+      {"potted plant", {"plant"}}, {"plant", {"potted plant"}}, {"rug", {"carpet", "area rug"}},
+      {"runner", {"rug"}}, {"bath mat", {"mat", "rug"}}, {"bathtub", {"tub"}}, {"tub", {"bathtub"}},
+      {"bathroom sink", {"sink"}}, {"kitchen sink", {"sink"}}, {"kitchen island", {"island", "island counter"}},
+      {"kitchen counter", {"counter", "countertop"}}, {"counter", {"countertop"}},
+      {"dining table", {"table", "dining room table"}}, {"kitchen table", {"table"}},
+      {"coffee table", {"table", "low table"}}, {"washing machine", {"washer"}}, {"dryer", {"clothes dryer"}},
+      {"exercise bike", {"bike", "exercise machine"}}, {"treadmill", {"exercise machine", "running machine"}},
+      {"kitchen cabinets", {"cupboards", "cabinets"}}, {"filing cabinet", {"cabinet"}},
+      {"shoe cabinet", {"cabinet"}}, {"sideboard", {"buffet", "cabinet"}}, {"vanity", {"bathroom vanity"}},
+      {"pillow", {"throw pillow"}}, {"shower", {"shower stall"}}, {"bench", {"seat"}}};
+  return k;
+}
+const std::map<std::string, Strings>& room_synonyms() {
+  static const std::map<std::string, Strings> k = {
+      {"living room", {"lounge", "sitting room", "living area"}}, {"family room", {"den", "family area"}},
+      {"bathroom", {"restroom", "washroom", "bath"}}, {"hallway", {"hall", "corridor", "passageway"}},
+      {"entryway", {"entrance", "foyer", "entry"}}, {"kitchen", {"kitchen area"}},
+      {"dining room", {"dining area"}}, {"office", {"study", "home office"}},
+      {"laundry room", {"laundry", "utility room"}}};
+  return k;
+}
+
 // The phrase bank and the planner for one instruction. Every phrase builder gets the facts it states
 // and records them as Statements.
 class Composer {
@@ -108,7 +155,24 @@ class Composer {
       ++name_colour_count_[lower_words(o.colour) + "|" + lower_words(o.name)];
     }
     for (const Room& r : scene.rooms) ++room_type_count_[room_words(r)];
+    // How many objects (rooms) each synonym would pick out.
+    for (const Object& o : scene.objects) {
+      std::string n = lower_words(o.name);
+      std::set<std::string> names = {n};
+      if (auto it = object_synonyms().find(n); it != object_synonyms().end()) names.insert(it->second.begin(), it->second.end());
+      for (const std::string& a : names) ++alias_count_[a];
+    }
+    for (const Room& r : scene.rooms) {
+      std::string n = room_words(r);
+      std::set<std::string> names = {n};
+      if (auto it = room_synonyms().find(n); it != room_synonyms().end()) names.insert(it->second.begin(), it->second.end());
+      for (const std::string& a : names) ++room_alias_count_[a];
+    }
   }
+
+  // The facts a phrase states about rooms and objects themselves (floor, windows, neighbours): collected
+  // into the instruction's statements.
+  std::vector<Statement> facts_;
 
   GeneratedInstruction run();
 
@@ -137,16 +201,64 @@ class Composer {
       if (area < 6) t.scene(pick({"small", "little"}));
       else if (area > 25) t.scene(pick({"large", "big"}));
     }
-    t.scene(r ? room_words(*r) : "room");
+    if (!r) {
+      t.scene("room");
+      return t;
+    }
+    std::string name = room_words(*r);
+    // The floor, sometimes: "the carpeted bedroom", "the kitchen with the tiled floor".
+    std::string floor_adj;
+    const Pattern pattern = r->floor_material >= 0 && r->floor_material < static_cast<int>(scene_.materials.size())
+                                ? scene_.materials[static_cast<size_t>(r->floor_material)].pattern
+                                : Pattern::kPlain;
+    const std::string mat = r->floor_material >= 0 && r->floor_material < static_cast<int>(scene_.materials.size())
+                                ? scene_.materials[static_cast<size_t>(r->floor_material)].name
+                                : std::string();
+    bool planks = mat.find("planks") != std::string::npos;  // laminate is not wood
+    if (pattern == Pattern::kCarpet) floor_adj = "carpeted";
+    else if (pattern == Pattern::kTiles) floor_adj = "tiled";
+    else if (pattern == Pattern::kWoodPlanks && planks) floor_adj = pick({"wooden", "hardwood", "wood"});
+    if (auto it = room_synonyms().find(name);
+        it != room_synonyms().end() && chance(0.3)) {
+      const std::string& alt = pick(it->second);
+      if (room_alias_count_[alt] == room_type_count_[name]) name = alt;
+    }
+    int windows = room_window_count(scene_, room_id);
+    double u = rng_.uniform();
+    if (!floor_adj.empty() && u < 0.08) {
+      t.scene(floor_adj).scene(name);
+      add_fact(Kind::kRoomFloor, room_id, static_cast<int>(pattern));
+    } else if (!floor_adj.empty() && u < 0.13) {
+      t.scene(name).other("with the");
+      if (pattern == Pattern::kCarpet) t.landmark("carpet");
+      else t.landmark(floor_adj).landmark(pick({"floor", "floors"}));
+      add_fact(Kind::kRoomFloor, room_id, static_cast<int>(pattern));
+    } else if (windows >= 1 && windows <= 4 && u < 0.18) {
+      static const Strings kCount = {"", "a", "two", "three", "four"};
+      t.scene(name).other("with");
+      if (windows == 1) t.other("a").landmark("window");
+      else t.landmark(kCount[static_cast<size_t>(windows)] + " windows");
+      add_fact(Kind::kRoomWindows, room_id, windows);
+    } else {
+      t.scene(name);
+    }
     return t;
+  }
+  void add_fact(Kind k, int room_id, int direction) {
+    Statement f;
+    f.kind = k;
+    f.room_id = room_id;
+    f.direction = direction;
+    facts_.push_back(f);
   }
 
   // "the gray couch" / "a white chair": the article says whether the description is unique in the scene.
-  TaggedText object_np(int instance_id, bool allow_plain = true) {
+  TaggedText object_np(int instance_id, bool allow_plain = true, bool allow_relation = true) {
     const Object* o = scene_.object(instance_id);
     mentioned_.insert(instance_id);
     TaggedText t;
     std::string name = lower_words(o->name), colour = lower_words(o->colour);
+    const std::string scene_name = name;
     bool unique_name = name_count_[name] == 1;
     bool unique_desc = name_colour_count_[colour + "|" + name] == 1;
     bool with_colour = !colour.empty() && (!unique_name || !allow_plain || chance(cfg_.colour_probability));
@@ -161,6 +273,12 @@ class Composer {
       else if (side <= 0.5 && size.y <= 0.6) t.landmark(pick({"small", "little"}));
     }
     if (with_colour) t.landmark(colour);
+    if (auto it = object_synonyms().find(scene_name); it != object_synonyms().end() && chance(0.35)) {
+      const std::string& alt = pick(it->second);
+      if (alias_count_[alt] == name_count_[scene_name]) name = alt;
+    }
+    // Lamps by height: "floor lamp" stands >= 1.2 m tall, "table lamp" < 0.8 m.
+    if (name == "lamp" && chance(0.4)) name = size.y >= 1.2 ? "floor lamp" : size.y < 0.8 ? "table lamp" : name;
     // Object names are noun compounds ("chest of drawers"): the nouns are landmark, linking words other.
     std::string word;
     for (size_t i = 0; i <= name.size(); ++i) {
@@ -174,7 +292,28 @@ class Composer {
         word += name[i];
       }
     }
+    if (allow_relation && chance(0.1)) {
+      // "the table next to the couch": another object of the room whose footprint is within 0.6 m.
+      for (const Object& other : scene_.objects) {
+        if (other.instance_id == instance_id || other.room_id != o->room_id || o->room_id < 0) continue;
+        if (lower_words(other.name) == scene_name || mentioned_.count(other.instance_id)) continue;
+        if (footprint_gap(*o, other) > 0.6) continue;
+        t.other(pick({"next to", "beside", "by", "near"})).append(object_np(other.instance_id, true, false));
+        Statement f;
+        f.kind = Kind::kNextTo;
+        f.instance_id = instance_id;
+        f.other_instance_id = other.instance_id;
+        facts_.push_back(f);
+        break;
+      }
+    }
     return t;
+  }
+  // Planar gap between two bounding-box footprints, metres (0 when they overlap).
+  static double footprint_gap(const Object& a, const Object& b) {
+    double dx = std::max({0.0, a.bbox.lo.x - b.bbox.hi.x, b.bbox.lo.x - a.bbox.hi.x});
+    double dz = std::max({0.0, a.bbox.lo.z - b.bbox.hi.z, b.bbox.lo.z - a.bbox.hi.z});
+    return std::sqrt(dx * dx + dz * dz);
   }
   // Prefer objects with a unique description (name or name + colour), then the closest.
   // Objects already named are skipped (except for the stop): "pass the table ... turn at the table" reads
@@ -260,7 +399,7 @@ class Composer {
   const PathSegmentation& seg_;
   const std::vector<int>& actions_;
   Rng& rng_;
-  std::map<std::string, int> name_count_, name_colour_count_, room_type_count_;
+  std::map<std::string, int> name_count_, name_colour_count_, room_type_count_, alias_count_, room_alias_count_;
   bool exited_start_ = false;
   bool walked_ = false;  // a walking clause was emitted (later ones may say "continue")
   std::set<int> mentioned_;
@@ -281,8 +420,12 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
   int dir = m.turn > 0 ? 1 : -1;
   std::string d = dir > 0 ? "left" : "right";
   bool sharp = std::fabs(m.turn) > 110 * kPi / 180.0;
-  int form = static_cast<int>(rng_.uniform_int(0, 7));
+  int form = static_cast<int>(rng_.uniform_int(0, 9));
+  bool gentle = std::fabs(m.turn) <= 100 * kPi / 180.0;
+  if (form == 9 && !gentle) form = 0;
   switch (form) {
+    case 8: t.action("pivot").other(pick({"to your", "to the"})).orientation(d); break;
+    case 9: t.action(pick({"veer", "bear"})).orientation(d); break;
     case 0: case 1: t.action("turn").orientation(d); break;
     case 2: t.action("make").other("a").orientation(sharp ? "sharp " + d : d); break;
     case 3: t.action("take").other("a").orientation(sharp ? "sharp " + d : d); break;
@@ -438,6 +581,7 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
         t.other("with").append(object_np(pass->instance_id)).append(side_phrase(pass->side)).other(",");
         t.append(walk_verb(first_clause));
         if (straight) t.append(straight_word());
+        else t.other(pick({"a little further", "a bit further"}));  // a bare "head." does not read
         Statement p = st(Kind::kPass, m.step_start, m.step_end);
         p.instance_id = pass->instance_id;
         p.direction = pass->side;
@@ -561,7 +705,7 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
         l = nullptr;
         break;
       }
-  static const Strings kStop = {"stop", "stop", "wait", "stand"};
+  static const Strings kStop = {"stop", "stop", "wait", "stand", "pause", "stay"};
   const Doorway* door = nullptr;
   for (const Doorway& d : scene_.doorways)
     if (distance(d.center, habitat_to_planar(fp.position)) <= 0.6) door = &d;
@@ -710,7 +854,8 @@ GeneratedInstruction Composer::run() {
       else piece.other(w);
       piece.append(c.text);
     } else {
-      static const Strings kStart = {"then", "next", "now", "from there", "at that point", "here"};
+      static const Strings kStart = {"then", "next", "now", "from there", "at that point", "here", "from here",
+                                     "at this point"};
       if (j > 0 && c.is_stop && chance(0.25)) {
         piece.other("finally");
       } else if (j > 0 && !c.is_stop && chance(0.15)) {
@@ -748,6 +893,7 @@ GeneratedInstruction Composer::run() {
     out.sub_instructions.push_back(sub);
     out.statements.insert(out.statements.end(), c.statements.begin(), c.statements.end());
   }
+  out.statements.insert(out.statements.end(), facts_.begin(), facts_.end());
   out.text = all.text();
   out.tokens = all.tokens();
   out.components = all.components();

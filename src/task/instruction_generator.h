@@ -51,13 +51,19 @@ struct Statement {
     kStopMiddle,   // room_id contains the final pose, within 0.6 m of its centre
     kStartInRoom,  // room_id contains the start pose
     kFacing,       // instance_id's centre within 30 degrees of the final heading, visible, < 4 m away
+    kRoomFloor,    // room_id's floor material has Pattern `direction` (wood planks, tiles, carpet)
+    kRoomWindows,  // room_id has exactly `direction` windows (window panes with that room id)
+    kNextTo,       // instance_id and other_instance_id: same room, footprints <= 0.6 m apart
   };
   Kind kind = Kind::kStraight;
   int step_start = 0, step_end = 0;
   int direction = 0;
   int instance_id = -1;
   int room_id = -1;
+  int other_instance_id = -1;  // kNextTo
 };
+// Windows of a room: window panes (mpcat40 window surfaces, not their frames) with that room id.
+int room_window_count(const Scene& scene, int room_id);
 const char* statement_kind_name(Statement::Kind k);
 
 struct GeneratedInstruction {

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "instruction_scene_facts.h"
 #include "instruction_test_scene.h"
 #include "lang/tokenizer.h"
 #include "sim/scene_model.h"
@@ -133,6 +134,10 @@ std::string check_statement(const Statement& s, const PathSegmentation& seg, con
       for (const Vec2& p : r->polygon) c = c + p * (1.0 / r->polygon.size());
       return distance(c, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9 ? "" : "not in the middle";
     }
+    case Statement::Kind::kRoomFloor:
+    case Statement::Kind::kRoomWindows:
+    case Statement::Kind::kNextTo:
+      return test::check_scene_fact(s, scene);
   }
   return "unknown statement";
 }
@@ -241,7 +246,7 @@ TEST(InstructionGenerator, TurnWordsMatchTurnDirection) {
     for (size_t k = 0; k < g.tokens.size(); ++k) {
       bool side_phrase = k >= 1 && (g.tokens[k - 1] == "your" || g.tokens[k - 1] == "the") && k >= 2 &&
                          (g.tokens[k - 2] == "on" || (g.tokens[k - 2] == "to" && g.components[k - 1] == Component::kOther &&
-                                                      !(k >= 3 && g.tokens[k - 3] == "turn")));
+                                                      !(k >= 3 && (g.tokens[k - 3] == "turn" || g.tokens[k - 3] == "pivot"))));
       if (side_phrase) continue;  // "on your left": a landmark's side, not a turn
       if (g.tokens[k] == "left") ++left_words;
       bool right_there = k + 1 < g.tokens.size() && g.tokens[k + 1] == "there";  // "stop right there"
@@ -298,7 +303,8 @@ TEST(InstructionGenerator, GoldLabelsAndSubInstructionsAreConsistent) {
     EXPECT_EQ(s.path.actions[last.step_end - 1], 0);
     bool stop_word = false;
     for (int k = last.token_start; k < last.token_end; ++k)
-      stop_word = stop_word || g.tokens[k] == "stop" || g.tokens[k] == "wait" || g.tokens[k] == "stand";
+      stop_word = stop_word || g.tokens[k] == "stop" || g.tokens[k] == "wait" || g.tokens[k] == "stand" ||
+                  g.tokens[k] == "pause" || g.tokens[k] == "stay";
     EXPECT_TRUE(stop_word) << g.text;
   }
 }

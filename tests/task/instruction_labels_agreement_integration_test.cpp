@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "instruction_scene_facts.h"
 #include "lang/decoupler.h"
 #include "scene/house_generator.h"
 #include "sim/scene_model.h"
@@ -31,11 +32,19 @@ TEST(InstructionLabelsAgreement, DecouplerAgreesWithGoldOn97PercentOfTokens) {
   std::map<std::tuple<std::string, std::string, std::string>, int> confusion;
   std::map<std::tuple<std::string, std::string, std::string>, std::string> context;  // first occurrence
   std::vector<std::string> examples;
+  std::map<Statement::Kind, int> facts;
   for (uint64_t i = 0; i < 6; ++i) {
     auto model = SceneModel::from_scene(houses.generate(i), cfg.sim);
     std::vector<VlnSample> samples = sample_vln_episodes(*model, HouseGenerator::scene_id(i), "train", 50, cfg);
     for (const VlnSample& s : samples) {
       const GeneratedInstruction& g = s.instruction;
+      // The floor / window / next-to claims, re-checked on these real houses.
+      for (const Statement& st : g.statements)
+        if (st.kind == Statement::Kind::kRoomFloor || st.kind == Statement::Kind::kRoomWindows ||
+            st.kind == Statement::Kind::kNextTo) {
+          ++facts[st.kind];
+          EXPECT_EQ(test::check_scene_fact(st, model->scene()), "") << statement_kind_name(st.kind) << ": " << g.text;
+        }
       ASSERT_EQ(g.tokens.size(), g.components.size());
       Decoupled d = decoupler.decouple_tokens(g.tokens);
       ASSERT_EQ(d.components.size(), g.tokens.size());
@@ -61,6 +70,9 @@ TEST(InstructionLabelsAgreement, DecouplerAgreesWithGoldOn97PercentOfTokens) {
     }
   }
   ASSERT_GE(instructions, 250);
+  EXPECT_GT(facts[Statement::Kind::kRoomFloor], 10);
+  EXPECT_GT(facts[Statement::Kind::kRoomWindows], 5);
+  EXPECT_GT(facts[Statement::Kind::kNextTo], 5);
   double accuracy = static_cast<double>(agree) / static_cast<double>(tokens);
   std::printf("%d instructions, %ld tokens, agreement %.2f%%\n", instructions, tokens, 100 * accuracy);
   std::vector<std::pair<int, std::string>> rows;
