@@ -272,7 +272,7 @@ class Composer {
       else if (side >= 1.8) t.landmark(pick({"large", "big", "long"}));
       else if (side <= 0.5 && size.y <= 0.6) t.landmark(pick({"small", "little"}));
     }
-    if (with_colour) t.landmark(colour);
+    if (with_colour) t.landmark(colour == "gray" && chance(0.3) ? std::string("grey") : colour);
     if (auto it = object_synonyms().find(scene_name); it != object_synonyms().end() && chance(0.35)) {
       const std::string& alt = pick(it->second);
       if (alias_count_[alt] == name_count_[scene_name]) name = alt;
@@ -411,7 +411,8 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
   if (std::fabs(m.turn) >= around) {
     static const Strings kAround = {"turn around", "turn around", "turn all the way around", "turn back around"};
     const std::string w = pick(kAround);
-    if (w == "turn around") t.action("turn").orientation("around");
+    if (std::fabs(m.turn) >= 165 * kPi / 180.0 && chance(0.15)) t.action("turn").orientation("180 degrees");
+    else if (w == "turn around") t.action("turn").orientation("around");
     else if (w == "turn all the way around") t.action("turn").other("all the way").orientation("around");
     else t.action("turn").orientation("back around");
     c.statements.push_back(st(Kind::kTurnAround, m.step_start, m.step_end));
@@ -420,6 +421,24 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
   int dir = m.turn > 0 ? 1 : -1;
   std::string d = dir > 0 ? "left" : "right";
   bool sharp = std::fabs(m.turn) > 110 * kPi / 180.0;
+  const double turn_deg = std::fabs(m.turn) * 180.0 / kPi;
+  if (turn_deg >= 75 && turn_deg <= 105 && chance(0.12)) {
+    // "turn left ninety degrees": the net heading change is within 15 degrees of it
+    t.action("turn").orientation(d).orientation(pick({"ninety degrees", "90 degrees"}));
+    Statement s = st(Kind::kTurn, m.step_start, m.step_end);
+    s.direction = dir;
+    c.statements.push_back(s);
+    return;
+  }
+  if (turn_deg < 65 && chance(0.4)) {
+    // a turn of 50-65 degrees: "a slight left"
+    if (chance(0.5)) t.action(pick({"make", "take"})).other("a").orientation("slight " + d);
+    else t.action(pick({"turn", "veer", "bear"})).other("slightly").orientation(d);
+    Statement s = st(Kind::kTurn, m.step_start, m.step_end);
+    s.direction = dir;
+    c.statements.push_back(s);
+    return;
+  }
   int form = static_cast<int>(rng_.uniform_int(0, 9));
   bool gentle = std::fabs(m.turn) <= 100 * kPi / 180.0;
   if (form == 9 && !gentle) form = 0;
@@ -635,7 +654,11 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       static const Strings kNumbers = {"zero", "one", "two", "three", "four", "five", "six", "seven", "eight"};
       int steps = static_cast<int>(std::lround(m.length / 0.75));
       t.append(walk_verb(first_clause)).append(straight_word());
-      if (steps >= 2 && steps <= 8) {
+      const int feet = static_cast<int>(std::lround(m.length / 0.3048 / 5.0)) * 5;  // to the nearest 5 ft
+      static const std::map<int, std::string> kFeet = {{5, "five"}, {10, "ten"}, {15, "fifteen"}, {20, "twenty"}};
+      if (kFeet.count(feet) && chance(0.4)) {
+        t.other(pick({"about", "roughly", "approximately", "around"})).other(kFeet.at(feet) + " feet");
+      } else if (steps >= 2 && steps <= 8) {
         // DESIGN §8 lists "steps" as scene with no exception; the number modifies it and takes its component.
         t.other(pick({"about", "roughly", "approximately", "around"})).scene(kNumbers[static_cast<size_t>(steps)] + " steps");
       } else {

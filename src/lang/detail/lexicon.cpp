@@ -56,7 +56,7 @@ const char* kLandmarks =
     "boxes pot pots candle candles book books computer computers phone faucet tile tiles counter-top "
     "ladder platform stage podium altar display cooler freezer tub-shower bust figure figurines horse "
     "animal elephant deer dog globe lantern mannequin suit armor skeleton head-board headboard footboard "
-    "coat coats shoes bag bags luggage ping-pong pool-table foosball billiards "
+    "coat coats shoes bag bags luggage ping-pong pool-table foosball billiards stall stalls "
     "planters bushes bush hedge grass rock rocks stone stones boulder pond glass-door "
     "glass-doors doorframe door-frame mosaic mural banner flag flags welcome-mat speaker "
     "speakers stereo lamp-post pole poles easel chaise trunk bin bins cart desk-chair counter-stools";
