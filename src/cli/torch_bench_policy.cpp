@@ -10,16 +10,8 @@
 
 namespace {
 
-// The `bench` parent, whichever benchmark file registers first.
-CLI::App* bench_parent(CLI::App& app) {
-  for (auto* sub : app.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; })) return sub;
-  auto* bench = app.add_subcommand("bench", "benchmarks");
-  bench->require_subcommand(1);
-  return bench;
-}
-
 const rvinav::cli::CommandRegistrar reg(900, [](CLI::App& app) {
-  auto* cmd = bench_parent(app)->add_subcommand("policy", "policy act() latency vs t and training throughput");
+  auto* cmd = rvinav::cli::find_or_add_subcommand(app, "bench", "benchmarks")->add_subcommand("policy", "policy act() latency vs t and training throughput");
   auto opts = std::make_shared<rvinav::model::PolicyBenchOptions>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("--presets", opts->presets, "presets for the latency runs")->delimiter(',');
