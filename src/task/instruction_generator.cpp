@@ -136,7 +136,7 @@ const std::map<std::string, Strings>& object_synonyms() {
 const std::map<std::string, Strings>& room_synonyms() {
   static const std::map<std::string, Strings> k = {
       {"living room", {"lounge", "sitting room", "living area"}}, {"family room", {"den", "family area"}},
-      {"bathroom", {"restroom", "washroom", "bath"}}, {"hallway", {"hall", "corridor", "passageway"}},
+      {"bathroom", {"restroom", "washroom"}}, {"hallway", {"hall", "corridor", "passageway"}},
       {"entryway", {"entrance", "foyer", "entry"}}, {"kitchen", {"kitchen area"}},
       {"dining room", {"dining area"}}, {"office", {"study", "home office"}},
       {"laundry room", {"laundry", "utility room"}}};
@@ -218,10 +218,15 @@ class Composer {
     if (pattern == Pattern::kCarpet) floor_adj = "carpeted";
     else if (pattern == Pattern::kTiles) floor_adj = "tiled";
     else if (pattern == Pattern::kWoodPlanks && planks) floor_adj = pick({"wooden", "hardwood", "wood"});
-    if (auto it = room_synonyms().find(name);
-        it != room_synonyms().end() && chance(0.3)) {
-      const std::string& alt = pick(it->second);
-      if (room_alias_count_[alt] == room_type_count_[name]) name = alt;
+    // One name per room and instruction: "the living room ... the lounge" would read as two rooms.
+    if (auto named = room_name_.find(room_id); named != room_name_.end()) {
+      name = named->second;
+    } else {
+      if (auto it = room_synonyms().find(name); it != room_synonyms().end() && chance(0.3)) {
+        const std::string& alt = pick(it->second);
+        if (room_alias_count_[alt] == room_type_count_[name]) name = alt;
+      }
+      room_name_[room_id] = name;
     }
     int windows = room_window_count(scene_, room_id);
     double u = rng_.uniform();
@@ -273,12 +278,18 @@ class Composer {
       else if (side <= 0.5 && size.y <= 0.6) t.landmark(pick({"small", "little"}));
     }
     if (with_colour) t.landmark(colour == "gray" && chance(0.3) ? std::string("grey") : colour);
-    if (auto it = object_synonyms().find(scene_name); it != object_synonyms().end() && chance(0.35)) {
-      const std::string& alt = pick(it->second);
-      if (alias_count_[alt] == name_count_[scene_name]) name = alt;
+    // One name per object and instruction, like rooms.
+    if (auto named = object_name_.find(instance_id); named != object_name_.end()) {
+      name = named->second;
+    } else {
+      if (auto it = object_synonyms().find(scene_name); it != object_synonyms().end() && chance(0.35)) {
+        const std::string& alt = pick(it->second);
+        if (alias_count_[alt] == name_count_[scene_name]) name = alt;
+      }
+      // Lamps by height: "floor lamp" stands >= 1.2 m tall, "table lamp" < 0.8 m.
+      if (name == "lamp" && chance(0.4)) name = size.y >= 1.2 ? "floor lamp" : size.y < 0.8 ? "table lamp" : name;
+      object_name_[instance_id] = name;
     }
-    // Lamps by height: "floor lamp" stands >= 1.2 m tall, "table lamp" < 0.8 m.
-    if (name == "lamp" && chance(0.4)) name = size.y >= 1.2 ? "floor lamp" : size.y < 0.8 ? "table lamp" : name;
     // Object names are noun compounds ("chest of drawers"): the nouns are landmark, linking words other.
     std::string word;
     for (size_t i = 0; i <= name.size(); ++i) {
@@ -403,6 +414,7 @@ class Composer {
   bool exited_start_ = false;
   bool walked_ = false;  // a walking clause was emitted (later ones may say "continue")
   std::set<int> mentioned_;
+  std::map<int, std::string> room_name_, object_name_;  // the name chosen for each, per instruction
 };
 
 void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int previous_direction,
