@@ -16,21 +16,26 @@ for i in 0 1 2 3; do
   "$bin" show --plan "$work/scene_datasets/synth/$id/$id.glb" --out "$out/${id}_plan.png" >/dev/null
 done
 # Panoramas from the middle of a room of houses 0 and 1 (pose: planar x, y in metres, heading in degrees).
-pose_in_room() {  # the centre of the first room of the given type (or the first room) of a scene sidecar
+poses_in_room() {  # candidate poses on a grid over the first room of the given type, centre first
   python3 - "$1" "$2" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 rooms = [r for r in d["rooms"] if r["type"] == sys.argv[2]] or d["rooms"]
 xs = [p[0] for p in rooms[0]["polygon"]]; ys = [p[1] for p in rooms[0]["polygon"]]
-print(f"{(min(xs)+max(xs))/2:.2f},{(min(ys)+max(ys))/2:.2f},90")
+cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+cands = sorted(((cx + dx * 0.5, cy + dy * 0.5) for dx in range(-4, 5) for dy in range(-4, 5)),
+               key=lambda p: (p[0] - cx) ** 2 + (p[1] - cy) ** 2)
+for x, y in cands: print(f"{x:.2f},{y:.2f},90")
 PY
 }
 for spec in "0:living room" "1:kitchen" "2:bedroom"; do
   i="${spec%%:*}"; room="${spec#*:}"
   id=$(printf "synth_%06d" "$i")
   glb="$work/scene_datasets/synth/$id/$id.glb"
-  pose=$(pose_in_room "$work/scene_datasets/synth/$id/$id.scene.json" "$room")
-  "$bin" render --scene "$glb" --pose "$pose" --out "$work/r_$i" --size 128 --map >/dev/null
+  # The first candidate pose that stands on the floor (a room's centre may be under a table).
+  for pose in $(poses_in_room "$work/scene_datasets/synth/$id/$id.scene.json" "$room"); do
+    "$bin" render --scene "$glb" --pose "$pose" --out "$work/r_$i" --size 128 --map >/dev/null 2>&1 && break
+  done
   tag="${id}_${room// /_}"
   cp "$work/r_$i/pano_rgb.png" "$out/${tag}_pano_rgb.png"
   cp "$work/r_$i/pano_semantic.png" "$out/${tag}_pano_semantic.png"
