@@ -558,7 +558,13 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       } else if (form == 0) {
         t.action("enter").append(room_np(last.room, true));
       } else if (form == 1 && doorway_between(from, first.room)) {
-        t.append(walk_verb(first_clause)).other("through the").scene("doorway").other("into").append(room_np(last.room));
+        // Our doorways are framed openings without a leaf: "doorway", "opening", "open doorway", "door frame".
+        t.append(walk_verb(first_clause)).other("through the");
+        const std::string door_word = pick({"doorway", "doorway", "opening", "open doorway", "door frame"});
+        if (door_word == "open doorway") t.scene("open doorway");
+        else if (door_word == "door frame") t.landmark("door frame");
+        else t.scene(door_word);
+        t.other("into").append(room_np(last.room));
       } else if (form == 2 && straight) {
         t.append(walk_verb(first_clause)).append(straight_word()).other("into").append(room_np(last.room));
       } else {

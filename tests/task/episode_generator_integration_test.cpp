@@ -71,8 +71,8 @@ TEST(EpisodeGeneratorIntegration, PathLengthsNearR2RCE) {
 }
 
 // The diversity target (>= 400 distinct words over the train split) is NOT met yet: a full
-// 100-house train split measures 183 distinct words (see docs/DECISIONS.md). Kept, disabled, so the
-// target stays visible: run with --gtest_also_run_disabled_tests.
+// 100-house train split measures 255 distinct words (was 194; see docs/DECISIONS.md). Kept, disabled, so
+// the target stays visible: run with --gtest_also_run_disabled_tests.
 TEST(EpisodeGeneratorIntegration, DISABLED_TrainSplitHas400DistinctWords) {
   EXPECT_GE(train().instructions.distinct_words, 400);
 }
