@@ -230,7 +230,8 @@ class Composer {
     }
     int windows = room_window_count(scene_, room_id);
     double u = rng_.uniform();
-    if (!floor_adj.empty() && u < 0.08) {
+    // "the wooden kitchen" reads as a kitchen made of wood: wood floors only as "with the wooden floor".
+    if (!floor_adj.empty() && pattern != Pattern::kWoodPlanks && u < 0.08) {
       t.scene(floor_adj).scene(name);
       add_fact(Kind::kRoomFloor, room_id, static_cast<int>(pattern));
     } else if (!floor_adj.empty() && u < 0.13) {
