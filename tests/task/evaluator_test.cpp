@@ -134,3 +134,28 @@ TEST(EpisodeFigure, DrawsPlanPathsAndCaption) {
   EXPECT_GT(dark, 500);
   EXPECT_GT(blue, 50);
 }
+
+TEST(Evaluator, ObjectNavExpertStopsInsideTheViewPointRegion) {
+  // View points on a 0.1 m grid in front of the kitchen counter (x in [6.6, 7.4], y in [0.6, 3.4]); success
+  // means STOP within 0.1 m of one of them, so the expert must stop at 0.1 m, not VLN's 0.25 m.
+  std::vector<Vec3> view_points;
+  for (double x = 6.6; x <= 7.4 + 1e-9; x += 0.1)
+    for (double y = 0.6; y <= 3.4 + 1e-9; y += 0.1) view_points.push_back(test::at(x, y));
+  std::vector<EvalEpisode> eps;
+  for (const EvalEpisode& v : fixture().episodes) {
+    EvalEpisode e = v;
+    e.task = TaskKind::kObjectNav;
+    e.goals = view_points;
+    e.success_distance = kObjectNavSuccessDistance;
+    e.reference.clear();
+    eps.push_back(e);
+  }
+  SimConfig cfg;
+  cfg.num_views = 1;
+  cfg.stop_radius = kObjectNavSuccessDistance;
+  Simulator sim(cfg);
+  ExpertAgent expert;
+  EvalResult r = evaluate(expert, eps, sim, config(3));
+  EXPECT_DOUBLE_EQ(*r.aggregate.success, 1.0);
+  EXPECT_LE(*r.aggregate.distance_to_success, 1e-9);
+}
