@@ -13,16 +13,27 @@
 
 namespace rvinav {
 
+namespace {
+
+// The fields every task's episode shares.
+template <class Episode>
+EvalEpisode eval_episode_base(const Episode& ep, TaskKind task) {
+  EvalEpisode e;
+  e.episode_id = ep.episode_id;
+  e.task = task;
+  e.scene_id = ep.scene_id;
+  e.start_position = ep.start_position;
+  e.start_heading = heading_from_quat(ep.start_rotation);
+  return e;
+}
+
+}  // namespace
+
 std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt) {
   std::vector<EvalEpisode> out;
   out.reserve(set.episodes.size());
   for (const auto& ep : set.episodes) {
-    EvalEpisode e;
-    e.episode_id = ep.episode_id;
-    e.task = TaskKind::kVln;
-    e.scene_id = ep.scene_id;
-    e.start_position = ep.start_position;
-    e.start_heading = heading_from_quat(ep.start_rotation);
+    EvalEpisode e = eval_episode_base(ep, TaskKind::kVln);
     if (ep.goals.empty()) fail("", "episode " + ep.episode_id, "goals", "no goal");
     e.goals = {ep.goals.front().position};
     e.success_distance = ep.success_distance();
@@ -43,12 +54,7 @@ std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTru
 std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
   std::vector<EvalEpisode> out;
   for (const auto& ep : set.episodes) {
-    EvalEpisode e;
-    e.episode_id = ep.episode_id;
-    e.task = TaskKind::kObjectNav;
-    e.scene_id = ep.scene_id;
-    e.start_position = ep.start_position;
-    e.start_heading = heading_from_quat(ep.start_rotation);
+    EvalEpisode e = eval_episode_base(ep, TaskKind::kObjectNav);
     e.goals = set.view_points_for(ep);
     e.success_distance = kObjectNavSuccessDistance;
     e.instruction_text = "Please navigate to " + ep.object_category + " and stay within 1 m of it.";
