@@ -1,19 +1,15 @@
 #include "test_scenes.h"
 
 #include "scene/mpcat40.h"
+#include "test_scene_parts.h"
 
 namespace rvinav::test {
 
 void add_planar_box(Scene& s, const char* name, int category, Vec2 lo, Vec2 hi, double y0, double y1, int instance,
                     int room) {
   if (s.materials.empty()) s.materials.push_back(Material{"gray", {0.5f, 0.5f, 0.5f}, Pattern::kPlain, 0.5f});
-  Surface surf;
-  surf.name = name;
-  surf.category = category;
-  surf.instance_id = instance;
-  surf.room_id = room;
   size_t first = s.vertices.size();
-  s.add_box(surf, Aabb{{lo.x, y0, -hi.y}, {hi.x, y1, -lo.y}});  // planar y -> habitat -z
+  s.add_box(surf(name, category, instance, room), planar_box(lo.x, lo.y, hi.x, hi.y, y0, y1));
   // The .glb stores float32 positions; rounding here keeps save -> load exact.
   for (size_t i = first; i < s.vertices.size(); ++i) {
     Vec3& v = s.vertices[i];

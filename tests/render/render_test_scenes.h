@@ -2,34 +2,9 @@
 // Tiny hand-built scenes for the render tests (planar boxes: x, y in planar world metres, heights in y).
 #include "scene/mpcat40.h"
 #include "scene/scene.h"
+#include "test_scene_parts.h"
 
 namespace rvinav::test {
-
-inline Aabb planar_box(double x0, double y0, double x1, double y1, double h0, double h1) {
-  Aabb b;
-  b.extend(Vec3{x0, h0, -y1});
-  b.extend(Vec3{x1, h1, -y0});
-  return b;
-}
-
-inline Surface surf(const std::string& name, int cat, int inst, int room, int mat) {
-  Surface s;
-  s.name = name;
-  s.category = cat;
-  s.instance_id = inst;
-  s.room_id = room;
-  s.material = mat;
-  return s;
-}
-
-inline Material material(const std::string& name, float r, float g, float b, Pattern p, float scale) {
-  Material m;
-  m.name = name;
-  m.albedo = {r, g, b};
-  m.pattern = p;
-  m.pattern_scale = scale;
-  return m;
-}
 
 // A single wall: an infinite-looking plane x = `distance` (planar), facing -x, wide and tall.
 inline Scene wall_scene(double distance) {

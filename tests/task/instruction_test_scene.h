@@ -8,15 +8,9 @@
 
 #include "scene/mpcat40.h"
 #include "scene/scene.h"
+#include "test_scene_parts.h"
 
 namespace rvinav::test {
-
-inline Aabb planar_aabb(double x0, double y0, double x1, double y1, double h0, double h1) {
-  Aabb b;
-  b.extend(Vec3{x0, h0, -y1});
-  b.extend(Vec3{x1, h1, -y0});
-  return b;
-}
 
 inline Scene three_room_house(const std::string& id = "three_rooms") {
   Scene s;
@@ -24,14 +18,6 @@ inline Scene three_room_house(const std::string& id = "three_rooms") {
   s.materials.push_back(Material{"oak floor", {0.55f, 0.36f, 0.2f}, Pattern::kWoodPlanks, 1.0f});
   s.materials.push_back(Material{"white paint", {0.85f, 0.85f, 0.8f}, Pattern::kPlain, 1.0f});
   s.materials.push_back(Material{"gray fabric", {0.4f, 0.4f, 0.42f}, Pattern::kFabric, 0.5f});
-  auto surface = [](const std::string& name, int cat, int inst, int room) {
-    Surface f;
-    f.name = name;
-    f.category = cat;
-    f.instance_id = inst;
-    f.room_id = room;
-    return f;
-  };
   struct R {
     const char* type;
     double x0, y0, x1, y1;
@@ -43,15 +29,15 @@ inline Scene three_room_house(const std::string& id = "three_rooms") {
     r.type = rooms[i].type;
     r.polygon = {{rooms[i].x0, rooms[i].y0}, {rooms[i].x1, rooms[i].y0}, {rooms[i].x1, rooms[i].y1}, {rooms[i].x0, rooms[i].y1}};
     s.rooms.push_back(r);
-    s.add_box(surface("room" + std::to_string(i) + "_floor", kMpcatFloor, -1, i),
-              planar_aabb(rooms[i].x0, rooms[i].y0, rooms[i].x1, rooms[i].y1, -0.1, 0.0));
+    s.add_box(surf("room" + std::to_string(i) + "_floor", kMpcatFloor, -1, i),
+              planar_box(rooms[i].x0, rooms[i].y0, rooms[i].x1, rooms[i].y1, -0.1, 0.0));
   }
   const double t = 0.05, h = 2.6;
   auto wall_x = [&](double x, double y0, double y1) {  // wall along the line x = const
-    s.add_box(surface("wall", kMpcatWall, -1, -1), planar_aabb(x - t, y0, x + t, y1, 0, h));
+    s.add_box(surf("wall", kMpcatWall, -1, -1), planar_box(x - t, y0, x + t, y1, 0, h));
   };
   auto wall_y = [&](double y, double x0, double x1) {
-    s.add_box(surface("wall", kMpcatWall, -1, -1), planar_aabb(x0, y - t, x1, y + t, 0, h));
+    s.add_box(surf("wall", kMpcatWall, -1, -1), planar_box(x0, y - t, x1, y + t, 0, h));
   };
   // Bedroom.
   wall_y(0, 0, 4);
@@ -80,17 +66,17 @@ inline Scene three_room_house(const std::string& id = "three_rooms") {
     o.room_id = room;
     o.bbox = box;
     o.yaw = yaw;
-    s.add_box(surface(std::string("obj_") + name, cat, o.instance_id, room), box);
+    s.add_box(surf(std::string("obj_") + name, cat, o.instance_id, room), box);
     s.objects.push_back(o);
   };
-  object("bed", "white", kMpcatBed, 0, planar_aabb(0.1, 2.0, 2.1, 3.9, 0, 0.6), 0);
-  object("dresser", "brown", kMpcatChestOfDrawers, 0, planar_aabb(3.0, 3.4, 3.9, 3.9, 0, 1.0), -kPi / 2);
-  object("plant", "green", kMpcatPlant, 1, planar_aabb(9.4, 0.1, 9.9, 0.6, 0, 1.2), kPi);
-  object("picture", "blue", kMpcatPicture, 1, planar_aabb(5.5, 0.06, 6.5, 0.1, 1.2, 1.8), kPi / 2);
-  object("table", "brown", kMpcatTable, 2, planar_aabb(8.0, 3.5, 9.2, 4.5, 0, 0.8), 0);
-  object("counter", "white", kMpcatCounter, 2, planar_aabb(6.1, 2.4, 6.7, 5.4, 0, 0.9), 0);
-  object("chair", "gray", kMpcatChair, 2, planar_aabb(7.4, 3.7, 7.8, 4.1, 0, 0.9), 0);
-  object("chair", "gray", kMpcatChair, 2, planar_aabb(9.4, 3.7, 9.8, 4.1, 0, 0.9), kPi);
+  object("bed", "white", kMpcatBed, 0, planar_box(0.1, 2.0, 2.1, 3.9, 0, 0.6), 0);
+  object("dresser", "brown", kMpcatChestOfDrawers, 0, planar_box(3.0, 3.4, 3.9, 3.9, 0, 1.0), -kPi / 2);
+  object("plant", "green", kMpcatPlant, 1, planar_box(9.4, 0.1, 9.9, 0.6, 0, 1.2), kPi);
+  object("picture", "blue", kMpcatPicture, 1, planar_box(5.5, 0.06, 6.5, 0.1, 1.2, 1.8), kPi / 2);
+  object("table", "brown", kMpcatTable, 2, planar_box(8.0, 3.5, 9.2, 4.5, 0, 0.8), 0);
+  object("counter", "white", kMpcatCounter, 2, planar_box(6.1, 2.4, 6.7, 5.4, 0, 0.9), 0);
+  object("chair", "gray", kMpcatChair, 2, planar_box(7.4, 3.7, 7.8, 4.1, 0, 0.9), 0);
+  object("chair", "gray", kMpcatChair, 2, planar_box(9.4, 3.7, 9.8, 4.1, 0, 0.9), kPi);
   return s;
 }
 
