@@ -21,6 +21,7 @@ PACKAGES=(
   libembree-dev librecast-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   liblmdb-dev liblink-grammar-dev link-grammar libgloo-dev zlib1g-dev libcairo2-dev libpng-dev libstb-dev
   libgtest-dev libbenchmark-dev
+  fonts-dejavu-core  # cairo draws figure text with it
 )
 
 if [ "$install" = 1 ]; then
