@@ -4,6 +4,7 @@
 
 #include "cli/command_registry.h"
 #include "core/error.h"
+#include "task/evaluator.h"
 
 namespace rvinav::cli {
 
@@ -26,12 +27,7 @@ std::string default_dataset_dir(const std::string& data, TaskKind task) {
 }
 
 SimConfig sim_config_for(TaskKind task) {
-  SimConfig s;
-  if (task == TaskKind::kObjectNav) {
-    s.num_views = 1;
-    // The expert must stop inside ObjectNav's success region (0.1 m of a view point), not VLN's 0.25 m.
-    s.stop_radius = kObjectNavSuccessDistance;
-  }
+  SimConfig s = task_sim_config(task);
   Config c = resolved_config();
   if (c.has("sim")) {
     Json merged = s;

@@ -16,8 +16,7 @@ Config resolved_config();
 TaskKind parse_task(const std::string& name);
 // <data>/datasets/r2r_synth or <data>/datasets/objectnav_synth.
 std::string default_dataset_dir(const std::string& data, TaskKind task);
-// The simulator settings of a task (K = 12 for VLN; K = 1 and the expert stopping within 0.1 m for ObjectNav),
-// then the config's `sim` section.
+// task_sim_config(task), then the config's `sim` section.
 SimConfig sim_config_for(TaskKind task);
 // Reference agents here; `ckpt:PATH` agents are added by the training layer's CLI hook when built.
 std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task);

@@ -29,6 +29,14 @@ EvalEpisode eval_episode_base(const Episode& ep, TaskKind task) {
 
 }  // namespace
 
+SimConfig task_sim_config(TaskKind task, SimConfig base) {
+  if (task == TaskKind::kObjectNav) {
+    base.num_views = 1;
+    base.stop_radius = kObjectNavSuccessDistance;
+  }
+  return base;
+}
+
 std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt) {
   std::vector<EvalEpisode> out;
   out.reserve(set.episodes.size());

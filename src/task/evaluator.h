@@ -33,6 +33,10 @@ struct EvalResult {
   double seconds = 0;
 };
 
+// The simulator settings a task needs on top of `base`: VLN keeps K views; ObjectNav sees one forward view
+// (K = 1) and its expert stops within ObjectNav's 0.1 m success distance instead of VLN's 0.25 m.
+SimConfig task_sim_config(TaskKind task, SimConfig base = {});
+
 // Episodes of a VLN-CE file with their _gt expert paths (the dense reference for nDTW).
 std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt);
 std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set);

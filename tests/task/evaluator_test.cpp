@@ -150,9 +150,9 @@ TEST(Evaluator, ObjectNavExpertStopsInsideTheViewPointRegion) {
     e.reference.clear();
     eps.push_back(e);
   }
-  SimConfig cfg;
-  cfg.num_views = 1;
-  cfg.stop_radius = kObjectNavSuccessDistance;
+  SimConfig cfg = task_sim_config(TaskKind::kObjectNav);
+  EXPECT_EQ(cfg.num_views, 1);
+  EXPECT_DOUBLE_EQ(cfg.stop_radius, kObjectNavSuccessDistance);
   Simulator sim(cfg);
   ExpertAgent expert;
   EvalResult r = evaluate(expert, eps, sim, config(3));
