@@ -189,6 +189,28 @@ void write_episode_stats(const std::string& path, const std::vector<EpisodeMetri
   write_json(path, episode_stats_json(eps), 2);
 }
 
+std::vector<EpisodeMetrics> episode_stats_from_json(const Json& j, const std::string& file) {
+  detail::JsonChecker top(file, "");
+  top.expect_object(j, "");
+  std::vector<EpisodeMetrics> out;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    detail::JsonChecker c(file, "episode " + it.key());
+    c.expect_object(it.value(), "");
+    EpisodeMetrics m;
+    m.episode_id = it.key();
+    for (const MetricKey& k : kMetricKeys)
+      if (const Json* v = c.optional(it.value(), k.name)) m.*(k.field) = c.number(*v, k.name);
+    if (const Json* f = c.optional(it.value(), "failure")) m.failures.push_back(c.string(*f, "failure"));
+    m.task = m.distance_to_success ? TaskKind::kObjectNav : TaskKind::kVln;
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::vector<EpisodeMetrics> read_episode_stats(const std::string& path) {
+  return episode_stats_from_json(detail::read_dataset_json(path), path);
+}
+
 double vlnce_heading_from_planar(double planar_heading) { return wrap_angle(planar_heading - kPi / 2); }
 double planar_heading_from_vlnce(double vlnce_heading) { return wrap_angle(vlnce_heading + kPi / 2); }
 

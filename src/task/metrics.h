@@ -90,6 +90,11 @@ Json stats_json(const AggregateMetrics& agg);
 Json episode_stats_json(const std::vector<EpisodeMetrics>& episodes);
 void write_stats(const std::string& path, const AggregateMetrics& agg);                     // atomic
 void write_episode_stats(const std::string& path, const std::vector<EpisodeMetrics>& eps);  // atomic
+// The inverse of episode_stats_json (for comparing runs): episodes in id order, "failure" as the one
+// failure line; the task is ObjectNav when an episode has distance_to_success, else VLN. Unknown keys are
+// ignored (ETPNav's files carry more); a metric that is not a finite number is an Error naming the episode.
+std::vector<EpisodeMetrics> episode_stats_from_json(const Json& j, const std::string& file);
+std::vector<EpisodeMetrics> read_episode_stats(const std::string& path);
 
 // VLN-CE's inference output: {episode_id: [{"position": [x, y, z], "heading": h, "stop": bool}, ...]},
 // the start state first, then one entry per action. VLN-CE's heading is the yaw about +y (radians, as
