@@ -10,6 +10,7 @@
 #include "core/rng.h"
 #include "sim/agent_state.h"
 #include "sim/simulator.h"
+#include "task/episode.h"
 #include "task/metrics.h"
 
 namespace rvinav {
@@ -26,6 +27,8 @@ struct EvalEpisode {
   std::vector<Vec3> reference;      // VLN: dense expert locations (nDTW); may be empty for ObjectNav
   std::string instruction_text;
   std::vector<int> instruction_tokens;  // vocabulary ids, padded
+  std::vector<Component> component_labels;       // one per non-pad token when the file has gold labels
+  std::vector<SubInstruction> sub_instructions;  // gold sub-instruction alignment (may be empty)
   int expert_steps = 0;             // length of the expert's action sequence when known (0: unknown)
 };
 
@@ -50,6 +53,12 @@ class Agent {
   virtual void reset(size_t slot, const EvalEpisode& episode) = 0;
   // One action (0 STOP, 1 FORWARD, 2 LEFT, 3 RIGHT) per step, in the order given.
   virtual void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) = 0;
+  // The episode in `slot` has ended (STOP or the step limit) with these metrics; called before the slot
+  // is reused. Recording agents (trajectory collection, DAgger) finalise the episode's record here.
+  virtual void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) {}
+  // True: the evaluator starts new episodes only once every slot is free, so that all episodes in flight
+  // started together (for policies whose batched state cannot reset one row).
+  virtual bool refill_together() const { return false; }
 };
 
 // Samples actions with fixed probabilities (VLN-CE's random baseline samples from the training split's

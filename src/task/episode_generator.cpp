@@ -193,12 +193,6 @@ std::vector<VlnSample> sample_vln_episodes(const SceneModel& model, const std::s
 
 namespace {
 
-std::string category_words(int category) {
-  std::string s(mpcat40_name(category));
-  std::replace(s.begin(), s.end(), '_', ' ');
-  return s;
-}
-
 double footprint_distance(const Aabb& b, const Vec2& p) {
   double x0 = b.lo.x, x1 = b.hi.x, y0 = -b.hi.z, y1 = -b.lo.z;
   double dx = std::max({x0 - p.x, 0.0, p.x - x1});
@@ -291,8 +285,7 @@ std::vector<ObjectNavEpisode> sample_objectnav_episodes(const SceneModel& model,
       ep.info.geodesic_distance = g;
       ep.info.euclidean_distance = distance(start, closest->position);
       ep.info.closest_goal_object_id = closest->object_id;
-      ep.extra["instruction"] = Json{{"instruction_text", "Please navigate to " + category_words(*mpcat40_index(category)) +
-                                                              " and stay within 1 m of it."}};
+      ep.extra["instruction"] = Json{{"instruction_text", objectnav_instruction(category)}};
       out.push_back(std::move(ep));
       ok = true;
     }

@@ -54,6 +54,8 @@ std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTru
     }
     e.instruction_text = ep.instruction.instruction_text;
     e.instruction_tokens = ep.instruction.instruction_tokens;
+    e.component_labels = ep.info.component_labels;
+    e.sub_instructions = ep.info.sub_instructions;
     out.push_back(std::move(e));
   }
   return out;
@@ -65,7 +67,8 @@ std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
     EvalEpisode e = eval_episode_base(ep, TaskKind::kObjectNav);
     e.goals = set.view_points_for(ep);
     e.success_distance = kObjectNavSuccessDistance;
-    e.instruction_text = "Please navigate to " + ep.object_category + " and stay within 1 m of it.";
+    e.instruction_text = objectnav_instruction(ep.object_category);
+    e.instruction_tokens = objectnav_vocab().encode(e.instruction_text, Vocab::kVlnceLength);
     out.push_back(std::move(e));
   }
   return out;
@@ -136,6 +139,7 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
     const std::vector<Vec3>& goals = ep.goals;
     result.episodes[s.episode] =
         compute_metrics(out, [&](const Vec3& p) { return mesh.geodesic_distance(p, goals); });
+    agent.finish(static_cast<size_t>(&s - slots.data()), s.state, result.episodes[s.episode]);
     result.predictions[ep.episode_id] = std::move(s.trace);
     s.trace.clear();
     s.active = false;
@@ -145,9 +149,10 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
   };
 
   for (;;) {
-    // Refill free slots with the next episodes.
+    // Refill free slots with the next episodes (all at once for agents that need it).
+    bool any_active = std::any_of(slots.begin(), slots.end(), [](const Slot& s) { return s.active; });
     for (auto& s : slots) {
-      if (s.active || next >= n) continue;
+      if (s.active || next >= n || (agent.refill_together() && any_active)) continue;
       s.episode = order[next++];
       const EvalEpisode& ep = input[s.episode];
       s.scene = cache.get(ep.scene_id);

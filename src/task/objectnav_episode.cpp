@@ -1,9 +1,11 @@
 #include "task/objectnav_episode.h"
 
+#include <algorithm>
 #include <set>
 
 #include "core/error.h"
 #include "core/json_io.h"
+#include "scene/mpcat40.h"
 #include "task/detail/episode_json.h"
 
 namespace rvinav {
@@ -228,6 +230,21 @@ ObjectNavEpisodeSet load_objectnav_episodes(const std::string& path) {
 
 void save_objectnav_episodes(const std::string& path, const ObjectNavEpisodeSet& set) {
   write_json(path, objectnav_episodes_to_json(set));
+}
+
+std::string objectnav_instruction(const std::string& category) {
+  std::string words = category;
+  std::replace(words.begin(), words.end(), '_', ' ');
+  return "Please navigate to " + words + " and stay within 1 m of it.";
+}
+
+const Vocab& objectnav_vocab() {
+  static const Vocab vocab = [] {
+    std::vector<std::string> texts;
+    for (int c : objectnav_goal_categories()) texts.push_back(objectnav_instruction(std::string(mpcat40_name(c))));
+    return Vocab::build(texts);
+  }();
+  return vocab;
 }
 
 }  // namespace rvinav

@@ -10,6 +10,7 @@
 
 #include "core/config.h"
 #include "core/geometry.h"
+#include "lang/vocab.h"
 
 namespace rvinav {
 
@@ -72,6 +73,13 @@ struct ObjectNavEpisodeSet {
   std::vector<Vec3> view_points_for(const ObjectNavEpisode& ep) const;
   const ObjectNavEpisode* find(const std::string& episode_id) const;
 };
+
+// DESIGN §4's goal instruction: "Please navigate to chest of drawers and stay within 1 m of it." for
+// "chest_of_drawers" (underscores become spaces so that the words are real words).
+std::string objectnav_instruction(const std::string& category);
+// The vocabulary of those instructions over the 21 goal categories (ObjectNav files carry none), so that
+// instruction tokens are a fixed function of the category.
+const Vocab& objectnav_vocab();
 
 // Loads and validates (errors name file, episode or goals key, and field): positions, rotations, ids,
 // every episode's goals_key present in goals_by_category with at least one view point, its category in
