@@ -38,6 +38,17 @@ SimConfig sim_config_for(TaskKind task) {
   return s;
 }
 
-std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind) { return make_reference_agent(name); }
+AgentFactory& checkpoint_agent_factory() {
+  static AgentFactory f;
+  return f;
+}
+
+std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task, const Simulator& sim,
+                                  const std::string& encoders) {
+  const std::string prefix = "ckpt:";
+  if (name.rfind(prefix, 0) != 0) return make_reference_agent(name);
+  if (!checkpoint_agent_factory()) fail("--agent", "", "", "this rvinav was built without LibTorch: no checkpoints");
+  return checkpoint_agent_factory()(name.substr(prefix.size()), task, sim, encoders);
+}
 
 }  // namespace rvinav::cli

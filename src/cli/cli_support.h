@@ -1,5 +1,6 @@
 #pragma once
 // Small pieces several subcommands share: the resolved config, task names, dataset locations, agents.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -18,7 +19,13 @@ TaskKind parse_task(const std::string& name);
 std::string default_dataset_dir(const std::string& data, TaskKind task);
 // task_sim_config(task), then the config's `sim` section.
 SimConfig sim_config_for(TaskKind task);
-// Reference agents here; `ckpt:PATH` agents are added by the training layer's CLI hook when built.
-std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task);
+// Makes `ckpt:PATH` agents; set by the LibTorch CLI files (empty in a build without LibTorch).
+using AgentFactory = std::function<std::unique_ptr<Agent>(const std::string& checkpoint, TaskKind task,
+                                                          const Simulator& sim, const std::string& encoders)>;
+AgentFactory& checkpoint_agent_factory();
+// Reference agents (random | forward | expert) or `ckpt:PATH` (a trained checkpoint, with the frozen
+// encoders file `encoders`).
+std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task, const Simulator& sim,
+                                  const std::string& encoders);
 
 }  // namespace rvinav::cli

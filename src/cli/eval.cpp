@@ -19,6 +19,7 @@ struct EvalArgs {
   std::string dataset;  // default: <data>/datasets/r2r_synth or objectnav_synth
   std::string run;      // default: the agent name
   std::string tag = "0";
+  std::string encoders;  // default: <data>/encoders/encoders.pt
   int episodes = -1;
   int batch = 16;
   uint64_t seed = 0;
@@ -28,18 +29,11 @@ void run_eval(const EvalArgs& a) {
   TaskKind task = cli::parse_task(a.task);
   std::string dataset = !a.dataset.empty() ? a.dataset : cli::default_dataset_dir(a.data, task);
   std::string episodes_path = (fs::path(dataset) / a.split / (a.split + ".json.gz")).string();
-  std::vector<EvalEpisode> episodes;
-  if (task == TaskKind::kVln) {
-    std::string gt_path = (fs::path(dataset) / a.split / (a.split + "_gt.json.gz")).string();
-    VlnEpisodeSet set = load_vln_episodes(episodes_path);
-    GroundTruthSet gt = fs::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
-    episodes = eval_episodes(set, gt);
-  } else {
-    episodes = eval_episodes(load_objectnav_episodes(episodes_path));
-  }
+  std::vector<EvalEpisode> episodes = load_eval_episodes(dataset, a.split, task);
   SimConfig sim_cfg = cli::sim_config_for(task);
   Simulator sim(sim_cfg);
-  std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task);
+  std::string encoders = !a.encoders.empty() ? a.encoders : (fs::path(a.data) / "encoders" / "encoders.pt").string();
+  std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task, sim, encoders);
   EvalConfig cfg;
   cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
   cfg.batch_size = a.batch;
@@ -65,6 +59,7 @@ const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, results/)");
   cmd->add_option("--dataset", a->dataset, "dataset folder holding <split>/<split>.json.gz");
   cmd->add_option("--run", a->run, "results go to <data>/results/<run> (default: the agent name)");
+  cmd->add_option("--encoders", a->encoders, "frozen encoders of ckpt: agents (default <data>/encoders/encoders.pt)");
   cmd->add_option("--tag", a->tag, "checkpoint tag N in stats_ckpt_<N>_<split>.json");
   cmd->add_option("--episodes", a->episodes, "evaluate only the first N episodes");
   cmd->add_option("--batch", a->batch, "episodes in flight")->check(CLI::Range(1, 4096));

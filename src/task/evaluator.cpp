@@ -74,6 +74,16 @@ std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
   return out;
 }
 
+std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task) {
+  namespace fs = std::filesystem;
+  std::string path = (fs::path(dataset_dir) / split / (split + ".json.gz")).string();
+  if (task == TaskKind::kObjectNav) return eval_episodes(load_objectnav_episodes(path));
+  std::string gt_path = (fs::path(dataset_dir) / split / (split + "_gt.json.gz")).string();
+  VlnEpisodeSet set = load_vln_episodes(path);
+  GroundTruthSet gt = fs::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
+  return eval_episodes(set, gt);
+}
+
 std::string SceneCache::path_of(const std::string& scene_id) const {
   return (std::filesystem::path(dir_) / scene_id).string();
 }

@@ -41,6 +41,9 @@ SimConfig task_sim_config(TaskKind task, SimConfig base = {});
 std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt);
 std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set);
 
+// The episodes of <dataset_dir>/<split>/<split>.json.gz (VLN: with the _gt file's dense paths when present).
+std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task);
+
 EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& episodes, const Simulator& sim,
                     const EvalConfig& cfg);
 

@@ -1,0 +1,41 @@
+#include "cli/torch_support.h"
+
+#include <filesystem>
+
+#include "cli/cli_support.h"
+#include "task/evaluator.h"
+#include "train/validation.h"
+
+namespace rvinav::cli {
+
+namespace fs = std::filesystem;
+
+std::string encoders_path(const std::string& data) { return (fs::path(data) / "encoders" / "encoders.pt").string(); }
+std::string store_path(const std::string& data, const std::string& name) {
+  return (fs::path(data) / "trajectories" / (name + ".lmdb")).string();
+}
+std::string run_path(const std::string& data, const std::string& run) {
+  return (fs::path(data) / "checkpoints" / run).string();
+}
+std::string scenes_path(const std::string& data) { return (fs::path(data) / "scene_datasets").string(); }
+
+model::PolicyOptions policy_options(const std::string& preset) {
+  Config c = resolved_config();
+  Json section = c.has("model") ? c.at("model") : Json::object();
+  if (!preset.empty()) section["preset"] = preset;
+  return model::resolve_policy_options(section, "config model");
+}
+
+Validator split_validator(const std::string& data, TaskKind task, const std::string& split, int episodes,
+                          const Simulator& sim, const FrozenEncoders& encoders, uint64_t seed) {
+  if (episodes <= 0) return {};
+  std::vector<EvalEpisode> eps = load_eval_episodes(default_dataset_dir(data, task), split, task);
+  if (static_cast<int>(eps.size()) > episodes) eps.resize(static_cast<size_t>(episodes));
+  PolicyEvalConfig pc;
+  pc.scenes_dir = scenes_path(data);
+  pc.seed = seed;
+  pc.progress = false;
+  return make_validator(std::move(eps), sim, encoders, pc, split);
+}
+
+}  // namespace rvinav::cli

@@ -1,0 +1,30 @@
+#pragma once
+// Pieces the training subcommands share (collect, train bc / dagger, demo): DESIGN §3 paths, the policy
+// options of the config's `model` section, and a validator over a split.
+#include <memory>
+#include <string>
+
+#include "model/policy_options.h"
+#include "task/metrics.h"
+#include "train/frozen_encoders.h"
+#include "train/trainer.h"
+
+namespace rvinav {
+class Simulator;
+}
+
+namespace rvinav::cli {
+
+std::string encoders_path(const std::string& data);                       // <data>/encoders/encoders.pt
+std::string store_path(const std::string& data, const std::string& name);  // <data>/trajectories/<name>.lmdb
+std::string run_path(const std::string& data, const std::string& run);     // <data>/checkpoints/<run>
+std::string scenes_path(const std::string& data);                         // <data>/scene_datasets
+
+// resolve_policy_options over the config's `model` section, with --preset when given.
+model::PolicyOptions policy_options(const std::string& preset = "");
+
+// Validation on the first `episodes` episodes of `split` (0: none → an empty Validator).
+Validator split_validator(const std::string& data, TaskKind task, const std::string& split, int episodes,
+                          const Simulator& sim, const FrozenEncoders& encoders, uint64_t seed);
+
+}  // namespace rvinav::cli

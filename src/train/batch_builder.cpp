@@ -1,0 +1,88 @@
+#include "train/batch_builder.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+#include "lang/component.h"
+
+namespace rvinav {
+
+namespace {
+
+// Copies `src` (n steps of `per_step` elements) into row b of `dst` [B, T, ...].
+template <class T>
+void copy_steps(torch::Tensor& dst, int64_t b, const std::vector<T>& src, int64_t n, int64_t per_step) {
+  auto row = dst[b].view({-1});
+  std::memcpy(static_cast<char*>(row.data_ptr()), src.data(), static_cast<size_t>(n * per_step) * sizeof(T));
+}
+
+}  // namespace
+
+model::TrajectoryBatch make_trajectory_batch(const std::vector<const TrajectoryRecord*>& records, int max_steps) {
+  if (records.empty()) fail("trajectories", "", "batch", "no records");
+  const TrajectoryRecord& r0 = *records.front();
+  const int64_t B = static_cast<int64_t>(records.size());
+  const int64_t K = r0.views, R = r0.rgb_dim, D = r0.depth_dim, H = r0.map_size, C = r0.vsp_categories;
+  int64_t T = 0, L = 1;
+  for (const TrajectoryRecord* r : records) {
+    if (r->views != K || r->rgb_dim != R || r->depth_dim != D || r->map_size != H || r->vsp_categories != C)
+      fail("trajectories", "record " + r->key, "dimensions", "differ from record " + r0.key + " in the same batch");
+    int64_t steps = max_steps > 0 ? std::min<int64_t>(r->steps, max_steps) : r->steps;
+    T = std::max(T, steps);
+    L = std::max<int64_t>(L, static_cast<int64_t>(r->instruction.size()));
+  }
+  auto f32 = torch::TensorOptions().dtype(torch::kFloat32);
+  auto f16 = torch::TensorOptions().dtype(torch::kHalf);
+  auto i64 = torch::TensorOptions().dtype(torch::kLong);
+  model::TrajectoryBatch b;
+  b.rgb = torch::zeros({B, T, K, R}, f16);
+  b.depth = torch::zeros({B, T, K, D}, f16);
+  b.view_heading = torch::zeros({B, T, K}, f32);
+  b.pose = torch::zeros({B, T, 4}, f32);
+  b.position = torch::zeros({B, T, 2}, f32);
+  b.progress = torch::zeros({B, T}, f32);
+  b.pano_rgb = torch::zeros({B, T, R}, f16);
+  b.vsp_area = torch::zeros({B, T, K, C}, f16);
+  auto vsp_presence = torch::zeros({B, T, K, C}, torch::kUInt8);
+  auto ego = torch::full({B, T, H, H}, -1, torch::kInt8);
+  auto prev = torch::full({B, T}, -1, torch::kInt8);
+  auto expert = torch::zeros({B, T}, torch::kInt8);
+  b.step_mask = torch::zeros({B, T}, torch::kBool);
+  b.instruction = torch::zeros({B, L}, i64);
+  auto comp = torch::full({B, L}, -1, i64);
+  for (int64_t i = 0; i < B; ++i) {
+    const TrajectoryRecord& r = *records[static_cast<size_t>(i)];
+    int64_t n = max_steps > 0 ? std::min<int64_t>(r.steps, max_steps) : r.steps;
+    copy_steps(b.rgb, i, r.rgb, n, K * R);
+    copy_steps(b.depth, i, r.depth, n, K * D);
+    copy_steps(b.view_heading, i, r.view_heading, n, K);
+    copy_steps(b.pose, i, r.pose, n, 4);
+    copy_steps(b.position, i, r.position, n, 2);
+    copy_steps(b.progress, i, r.progress, n, 1);
+    copy_steps(b.pano_rgb, i, r.pano_rgb, n, R);
+    copy_steps(b.vsp_area, i, r.vsp_area, n, K * C);
+    copy_steps(vsp_presence, i, r.vsp_presence, n, K * C);
+    copy_steps(ego, i, r.ego_map, n, H * H);
+    copy_steps(prev, i, r.prev_action, n, 1);
+    copy_steps(expert, i, r.expert_action, n, 1);
+    b.step_mask[i].narrow(0, 0, n).fill_(true);
+    for (size_t w = 0; w < r.instruction.size(); ++w) {
+      b.instruction[i][static_cast<int64_t>(w)] = r.instruction[w];
+      comp[i][static_cast<int64_t>(w)] = r.components[w];
+    }
+  }
+  b.vsp_presence = vsp_presence.to(torch::kFloat32);
+  b.ego_map = ego.to(torch::kLong);
+  b.prev_action = prev.to(torch::kLong);
+  b.expert_action = expert.to(torch::kLong);
+  auto label = [&](Component c) { return (comp == static_cast<int64_t>(c)).to(torch::kFloat32); };
+  b.label_landmark = label(Component::kLandmark);
+  b.label_scene = label(Component::kScene);
+  b.label_action = label(Component::kAction);
+  b.label_orientation = label(Component::kOrientation);
+  b.label_other = label(Component::kOther);
+  return b;
+}
+
+}  // namespace rvinav

@@ -1,0 +1,94 @@
+#include "train/collector.h"
+
+#include <chrono>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "model/policy.h"
+#include "model/torch_threads.h"
+#include "render/vsp_labels.h"
+#include "train/rollout_agent.h"
+#include "train/trajectory_store.h"
+
+namespace rvinav {
+
+void to_json(Json& j, const CollectConfig& c) {
+  j = Json{{"scenes_dir", c.scenes_dir}, {"labels", c.labels},   {"batch", c.batch},
+           {"commit_every", c.commit_every}, {"max_episodes", c.max_episodes}, {"seed", c.seed},
+           {"expert_probability", c.expert_probability}, {"key_prefix", c.key_prefix}, {"ego_map", c.ego_map}};
+}
+
+void from_json(const Json& j, CollectConfig& c) {
+  CollectConfig d;
+  c.scenes_dir = j.value("scenes_dir", d.scenes_dir);
+  c.labels = j.value("labels", d.labels);
+  c.batch = j.value("batch", d.batch);
+  c.commit_every = j.value("commit_every", d.commit_every);
+  c.max_episodes = j.value("max_episodes", d.max_episodes);
+  c.seed = j.value("seed", d.seed);
+  c.expert_probability = j.value("expert_probability", d.expert_probability);
+  c.key_prefix = j.value("key_prefix", d.key_prefix);
+  if (j.contains("ego_map")) c.ego_map = j["ego_map"].get<EgoMapSpec>();
+}
+
+CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const Simulator& sim,
+                                    const FrozenEncoders& encoders, const std::string& store_path,
+                                    const CollectConfig& cfg, std::shared_ptr<model::Policy> policy,
+                                    const Json& producer) {
+  auto t0 = std::chrono::steady_clock::now();
+  model::apply_torch_threads();
+  StoreSchema schema;
+  schema.task = all.empty() ? 0 : static_cast<int>(all.front().task);
+  schema.views = sim.config().num_views;
+  schema.rgb_dim = static_cast<int>(encoders.rgb_dim());
+  schema.depth_dim = static_cast<int>(encoders.depth_dim());
+  schema.map_size = cfg.ego_map.size;
+  schema.vsp_categories = kVspCategories;
+  Json header = producer;
+  header["collect"] = cfg;
+  header["sim"] = sim.config();
+  header["encoders"] = encoders.info();
+  TrajectoryStore store = TrajectoryStore::open_for_write(store_path, schema, header, cfg.commit_every);
+
+  CollectSummary sum;
+  size_t n = all.size();
+  if (cfg.max_episodes >= 0) n = std::min(n, static_cast<size_t>(cfg.max_episodes));
+  std::vector<EvalEpisode> todo;
+  for (size_t i = 0; i < n; ++i) {
+    if (store.contains(cfg.key_prefix + all[i].episode_id)) {
+      ++sum.skipped;
+      continue;
+    }
+    todo.push_back(all[i]);
+  }
+  sum.episodes = static_cast<int64_t>(n);
+  if (sum.skipped > 0) spdlog::info("collect: {} of {} episodes already in {}", sum.skipped, n, store_path);
+  if (!todo.empty()) {
+    RolloutOptions ro;
+    ro.expert_probability = cfg.expert_probability;
+    ro.sample = true;
+    ro.record = true;
+    ro.labels = cfg.labels;
+    ro.key_prefix = cfg.key_prefix;
+    ro.batch = cfg.batch;
+    ro.ego_map = cfg.ego_map;
+    RolloutAgent agent(sim, encoders, cfg.expert_probability < 1 ? policy : nullptr, ro,
+                       [&](TrajectoryRecord&& r) {
+                         sum.steps += r.steps;
+                         ++sum.collected;
+                         store.put(r);
+                       });
+    EvalConfig ec;
+    ec.scenes_dir = cfg.scenes_dir;
+    ec.batch_size = cfg.batch;
+    ec.seed = cfg.seed;
+    ec.progress = cfg.progress;
+    EvalResult r = evaluate(agent, todo, sim, ec);
+    sum.metrics = r.aggregate;
+  }
+  store.commit();
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+}  // namespace rvinav

@@ -1,0 +1,244 @@
+#include "train/rollout_agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "core/threads.h"
+#include "lang/decoupler.h"
+#include "model/policy.h"
+#include "render/vsp_labels.h"
+#include "sim/scene_model.h"
+
+namespace rvinav {
+
+struct RolloutAgent::SlotState {
+  const EvalEpisode* episode = nullptr;
+  EgoMapBuilder maps;
+  EgoMap map;
+  TrajectoryRecord record;
+  double d0 = -1;  // geodesic start → goal, set at the first step
+  explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
+};
+
+namespace {
+
+std::vector<int32_t> unpadded_tokens(const std::vector<int>& tokens) {
+  std::vector<int32_t> out;
+  for (int t : tokens) {
+    if (t == 0) break;
+    out.push_back(t);
+  }
+  return out;
+}
+
+// Appends the fp16 bit patterns of a float tensor.
+void append_half(std::vector<uint16_t>& out, const torch::Tensor& t) {
+  auto h = t.to(torch::kHalf).contiguous();
+  size_t n = static_cast<size_t>(h.numel());
+  size_t at = out.size();
+  out.resize(at + n);
+  std::memcpy(out.data() + at, h.data_ptr<at::Half>(), n * sizeof(uint16_t));
+}
+
+}  // namespace
+
+std::vector<uint8_t> instruction_components(const EvalEpisode& ep, const std::string& mode) {
+  size_t n = unpadded_tokens(ep.instruction_tokens).size();
+  std::vector<uint8_t> out(n, static_cast<uint8_t>(Component::kOther));
+  if (mode == "other") return out;
+  if (mode != "gold" && mode != "parser")
+    fail("rollout", "", "labels", "unknown label source '" + mode + "' (gold|parser|other)");
+  if (mode == "gold" && !ep.component_labels.empty()) {
+    if (ep.component_labels.size() != n)
+      fail("", "episode " + ep.episode_id, "info.component_labels",
+           std::to_string(ep.component_labels.size()) + " labels for " + std::to_string(n) + " tokens");
+    for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(ep.component_labels[i]);
+    return out;
+  }
+  // One decoupler per thread: link-grammar state is not thread-safe.
+  thread_local Decoupler decoupler;
+  Decoupled d = decoupler.decouple(ep.instruction_text);
+  for (size_t i = 0; i < n && i < d.components.size(); ++i) out[i] = static_cast<uint8_t>(d.components[i]);
+  return out;
+}
+
+RolloutAgent::RolloutAgent(const Simulator& sim, const FrozenEncoders& encoders,
+                           std::shared_ptr<model::Policy> policy, RolloutOptions options, Sink sink)
+    : sim_(sim), encoders_(encoders), policy_(std::move(policy)), options_(std::move(options)), sink_(std::move(sink)) {
+  if (!policy_ && options_.expert_probability < 1)
+    fail("rollout", "", "policy", "an agent without a policy must follow the expert (expert_probability = 1)");
+  if (options_.expert_probability < 0 || options_.expert_probability > 1)
+    fail("rollout", "", "expert_probability", "must be in [0, 1]");
+  if (options_.record && !sim_.config().render_semantic)
+    fail("rollout", "", "sim.render_semantic", "recording needs semantic images for the map and VSP targets");
+  if (options_.record && !sink_) fail("rollout", "", "sink", "recording needs a sink");
+  if (options_.batch < 1) fail("rollout", "", "batch", "must be >= 1");
+  options_.ego_map.validate("rollout.ego_map");
+}
+
+RolloutAgent::~RolloutAgent() = default;
+
+std::string RolloutAgent::name() const {
+  if (!policy_) return "expert";
+  return options_.expert_probability > 0 ? "dagger" : policy_->options().type;
+}
+
+void RolloutAgent::reset(size_t slot, const EvalEpisode& episode) {
+  auto& s = slots_[slot];
+  if (!s) s = std::make_unique<SlotState>(options_.ego_map);
+  s->episode = &episode;
+  s->maps.reset();
+  s->d0 = -1;
+  if (policy_) {
+    if (!wave_pending_) wave_.clear();
+    wave_pending_ = true;
+    wave_.push_back(slot);
+  }
+  if (!options_.record) return;
+  TrajectoryRecord& r = s->record;
+  r = TrajectoryRecord{};
+  r.key = options_.key_prefix + episode.episode_id;
+  r.episode_id = episode.episode_id;
+  r.scene_id = episode.scene_id;
+  r.task = static_cast<int>(episode.task);
+  r.views = sim_.config().num_views;
+  r.rgb_dim = static_cast<int>(encoders_.rgb_dim());
+  r.depth_dim = static_cast<int>(encoders_.depth_dim());
+  r.map_size = options_.ego_map.size;
+  r.vsp_categories = kVspCategories;
+  r.instruction = unpadded_tokens(episode.instruction_tokens);
+  r.components = instruction_components(episode, options_.labels);
+  for (const SubInstruction& si : episode.sub_instructions)
+    r.sub_instructions.insert(r.sub_instructions.end(), {si.token_start, si.token_end, si.step_start, si.step_end});
+}
+
+std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& steps, const torch::Tensor& rgb,
+                                              const torch::Tensor& depth) {
+  const int64_t B = static_cast<int64_t>(wave_.size());
+  const int64_t K = rgb.size(1);
+  if (wave_pending_) {
+    // A new wave of episodes: reset the policy with all their instructions at once.
+    size_t L = 1;
+    for (size_t slot : wave_) L = std::max(L, unpadded_tokens(slots_.at(slot)->episode->instruction_tokens).size());
+    auto instr = torch::zeros({B, static_cast<int64_t>(L)}, torch::kLong);
+    for (int64_t b = 0; b < B; ++b) {
+      auto tok = unpadded_tokens(slots_.at(wave_[static_cast<size_t>(b)])->episode->instruction_tokens);
+      for (size_t i = 0; i < tok.size(); ++i) instr[b][static_cast<int64_t>(i)] = tok[i];
+    }
+    policy_->reset(instr);
+    wave_pending_ = false;
+  }
+  // Rows of episodes that already ended get zeros; their outputs are ignored.
+  model::StepObservation obs;
+  obs.rgb = torch::zeros({B, K, rgb.size(2)});
+  obs.depth = torch::zeros({B, K, depth.size(2)});
+  obs.view_heading = torch::zeros({B, K});
+  obs.pose = torch::zeros({B, 4});
+  obs.pose.select(1, 3).fill_(1.0);
+  obs.prev_action = torch::full({B}, -1, torch::kLong);
+  std::vector<int64_t> rows(steps.size());
+  for (size_t k = 0; k < steps.size(); ++k) {
+    auto it = std::find(wave_.begin(), wave_.end(), steps[k].slot);
+    if (it == wave_.end()) fail("rollout", "", "slot", "an episode outside the policy's current batch");
+    int64_t row = it - wave_.begin();
+    rows[k] = row;
+    const AgentState& st = *steps[k].state;
+    obs.rgb[row] = rgb[static_cast<int64_t>(k)];
+    obs.depth[row] = depth[static_cast<int64_t>(k)];
+    const auto& vh = steps[k].observation->panorama.view_headings;
+    for (int64_t v = 0; v < K; ++v) obs.view_heading[row][v] = wrap_angle(vh[static_cast<size_t>(v)] - st.heading);
+    auto p = st.pose_vector();
+    for (int i = 0; i < 4; ++i) obs.pose[row][i] = p[static_cast<size_t>(i)];
+    obs.prev_action[row] = st.prev_action;
+  }
+  torch::NoGradGuard no_grad;
+  auto logits = policy_->act(obs).logits.to(torch::kCPU).to(torch::kFloat).contiguous();
+  std::vector<int> out(steps.size());
+  for (size_t k = 0; k < steps.size(); ++k) {
+    auto row = logits[rows[k]];
+    if (!options_.sample) {
+      out[k] = static_cast<int>(row.argmax().item<int64_t>());
+      continue;
+    }
+    auto prob = torch::softmax(row, 0);
+    std::vector<double> w(static_cast<size_t>(prob.numel()));
+    for (size_t a = 0; a < w.size(); ++a) w[a] = prob[static_cast<int64_t>(a)].item<float>();
+    out[k] = static_cast<int>(steps[k].rng->weighted(w));
+  }
+  return out;
+}
+
+void RolloutAgent::record_step(SlotState& s, const AgentStep& step, const torch::Tensor& rgb,
+                               const torch::Tensor& depth, int64_t row, int expert, int taken) {
+  const AgentState& st = *step.state;
+  const Panorama& pano = step.observation->panorama;
+  TrajectoryRecord& r = s.record;
+  const NavMesh& mesh = st.scene->navmesh();
+  double d = mesh.geodesic_distance(st.position, s.episode->goals);
+  if (s.d0 < 0) s.d0 = d;
+  if (!std::isfinite(d) || !std::isfinite(s.d0))
+    fail("", "episode " + s.episode->episode_id, "goals", "unreachable from the agent's position");
+  r.progress.push_back(s.d0 > 1e-6 ? static_cast<float>(std::clamp(d / s.d0, 0.0, 1.0)) : 0.0f);
+  append_half(r.rgb, rgb[row]);
+  append_half(r.depth, depth[row]);
+  append_half(r.pano_rgb, rgb[row].mean(0));
+  for (double vh : pano.view_headings) r.view_heading.push_back(static_cast<float>(wrap_angle(vh - st.heading)));
+  auto p = st.pose_vector();
+  r.pose.insert(r.pose.end(), p.begin(), p.end());
+  Pose2 rel = st.relative_pose();
+  r.position.push_back(static_cast<float>(rel.x));
+  r.position.push_back(static_cast<float>(rel.y));
+  r.prev_action.push_back(static_cast<int8_t>(st.prev_action));
+  r.expert_action.push_back(static_cast<int8_t>(expert));
+  r.taken_action.push_back(static_cast<int8_t>(taken));
+  s.maps.observe(pano, st.position, sim_.config().camera);
+  s.maps.map(st.position, st.heading, s.map);
+  for (int16_t c : s.map.cells) r.ego_map.push_back(static_cast<int8_t>(c));
+  for (const Frame& f : pano.views) {
+    VspLabels v = vsp_labels(f.semantic);
+    std::vector<float> area(kVspCategories);
+    for (int c = 0; c < kVspCategories; ++c) {
+      r.vsp_presence.push_back(v.present[static_cast<size_t>(c + 1)]);
+      area[static_cast<size_t>(c)] = v.fraction[static_cast<size_t>(c + 1)];
+    }
+    append_half(r.vsp_area, torch::from_blob(area.data(), {kVspCategories}, torch::kFloat));
+  }
+  r.steps += 1;
+}
+
+void RolloutAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& actions) {
+  std::vector<const Panorama*> panos(steps.size());
+  for (size_t k = 0; k < steps.size(); ++k) panos[k] = &steps[k].observation->panorama;
+  auto [rgb, depth] = encoders_.encode(panos);
+
+  bool need_expert = options_.record || options_.expert_probability > 0;
+  std::vector<int> expert(steps.size(), -1);
+  if (need_expert)
+    parallel_for(steps.size(), [&](size_t k) { expert[k] = sim_.expert_action(*steps[k].state, steps[k].episode->goals); });
+  std::vector<int> policy;
+  if (policy_ && options_.expert_probability < 1) policy = policy_actions(steps, rgb, depth);
+
+  actions.resize(steps.size());
+  for (size_t k = 0; k < steps.size(); ++k) {
+    bool use_expert = options_.expert_probability >= 1 ||
+                      (options_.expert_probability > 0 && steps[k].rng->uniform() < options_.expert_probability);
+    actions[k] = use_expert ? expert[k] : policy[k];
+  }
+  if (!options_.record) return;
+  // The labels (map projection, VSP counts, geodesics) are per-episode work: spread over the cores.
+  parallel_for(steps.size(), [&](size_t k) {
+    record_step(*slots_.at(steps[k].slot), steps[k], rgb, depth, static_cast<int64_t>(k), expert[k], actions[k]);
+  });
+}
+
+void RolloutAgent::finish(size_t slot, const AgentState&, const EpisodeMetrics&) {
+  if (!options_.record) return;
+  SlotState& s = *slots_.at(slot);
+  if (s.record.steps == 0) return;
+  sink_(std::move(s.record));
+  s.record = TrajectoryRecord{};
+}
+
+}  // namespace rvinav

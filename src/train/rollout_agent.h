@@ -1,0 +1,70 @@
+#pragma once
+// The agent that joins a trained policy, the frozen encoders and the simulator's expert (DESIGN §6.12):
+// one class for evaluation (policy argmax), trajectory collection (expert only, recording), and DAgger
+// rollouts (expert with probability p, else a sample from the policy, recording the expert's label from
+// the agent's current state). Recording builds one TrajectoryRecord per episode with every training target
+// (egocentric semantic map, VSP labels, progress) and hands it to a sink when the episode ends.
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/ego_map.h"
+#include "task/agent.h"
+#include "train/frozen_encoders.h"
+#include "train/trajectory_record.h"
+
+namespace rvinav {
+namespace model {
+class Policy;
+}
+
+struct RolloutOptions {
+  double expert_probability = 0;  // per step: execute the expert's action with this probability
+  bool sample = false;            // policy actions sampled from softmax(logits) instead of the argmax
+  bool record = false;            // build TrajectoryRecords (needs the semantic images)
+  std::string labels = "gold";    // instruction components: gold (parser when absent) | parser | other
+  std::string key_prefix;         // record key = key_prefix + episode_id
+  int batch = 16;                 // episodes in flight
+  EgoMapSpec ego_map;
+};
+
+class RolloutAgent final : public Agent {
+ public:
+  using Sink = std::function<void(TrajectoryRecord&&)>;
+  // `policy` may be null only when expert_probability == 1. `sim` gives the expert and the camera; the
+  // encoders and policy must outlive the agent.
+  RolloutAgent(const Simulator& sim, const FrozenEncoders& encoders, std::shared_ptr<model::Policy> policy,
+               RolloutOptions options, Sink sink = nullptr);
+  ~RolloutAgent() override;
+
+  std::string name() const override;
+  size_t max_batch() const override { return static_cast<size_t>(options_.batch); }
+  bool refill_together() const override { return policy_ != nullptr; }
+  void reset(size_t slot, const EvalEpisode& episode) override;
+  void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) override;
+  void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
+
+ private:
+  struct SlotState;
+  std::vector<int> policy_actions(const std::vector<AgentStep>& steps, const torch::Tensor& rgb,
+                                  const torch::Tensor& depth);
+  void record_step(SlotState& s, const AgentStep& step, const torch::Tensor& rgb, const torch::Tensor& depth,
+                   int64_t row, int expert, int taken);
+
+  const Simulator& sim_;
+  const FrozenEncoders& encoders_;
+  std::shared_ptr<model::Policy> policy_;
+  RolloutOptions options_;
+  Sink sink_;
+  std::map<size_t, std::unique_ptr<SlotState>> slots_;
+  std::vector<size_t> wave_;  // slots of the policy's current batch, in row order
+  bool wave_pending_ = false;
+};
+
+// Component labels of an episode's non-pad tokens by `mode` (gold | parser | other); gold falls back to
+// the parser when the episode has no gold labels. Error naming the episode when the counts disagree.
+std::vector<uint8_t> instruction_components(const EvalEpisode& episode, const std::string& mode);
+
+}  // namespace rvinav

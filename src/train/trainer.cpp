@@ -1,0 +1,361 @@
+#include "train/trainer.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <regex>
+#include <sstream>
+#include <cstring>
+#include <algorithm>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/rng.h"
+#include "model/checkpoint.h"
+#include "model/policy.h"
+#include "model/torch_threads.h"
+#include "train/batch_builder.h"
+#include "train/trajectory_store.h"
+
+namespace rvinav {
+
+namespace fs = std::filesystem;
+
+void TrainConfig::validate(const std::string& source) const {
+  if (run_dir.empty()) fail(source, "", "run_dir", "empty");
+  if (stores.empty()) fail(source, "", "stores", "no trajectory store given");
+  if (stage != 1 && stage != 2) fail(source, "", "stage", "must be 1 or 2");
+  check_range(source, "epochs", epochs, 0, 1e6);
+  check_range(source, "batch", batch, 0, 1e6);
+  check_range(source, "lr", lr, 0, 1);
+  check_range(source, "grad_clip", grad_clip, 0, 1e9);
+  check_range(source, "max_steps", max_steps, 0, 1e6);
+  check_range(source, "checkpoint_every", checkpoint_every, 0, 1e9);
+  check_range(source, "keep_checkpoints", keep_checkpoints, 1, 1e6);
+  check_range(source, "max_bad_batches", max_bad_batches, 1, 1e6);
+  check_range(source, "validate_every", validate_every, 0, 1e6);
+}
+
+void to_json(Json& j, const TrainConfig& c) {
+  j = Json{{"run_dir", c.run_dir},
+           {"stores", c.stores},
+           {"stage", c.stage},
+           {"epochs", c.epochs},
+           {"batch", c.batch},
+           {"lr", c.lr},
+           {"grad_clip", c.grad_clip},
+           {"max_steps", c.max_steps},
+           {"checkpoint_every", c.checkpoint_every},
+           {"keep_checkpoints", c.keep_checkpoints},
+           {"max_bad_batches", c.max_bad_batches},
+           {"validate_every", c.validate_every},
+           {"seed", c.seed},
+           {"dagger_iteration", c.dagger_iteration},
+           {"resume", c.resume},
+           {"init_checkpoint", c.init_checkpoint},
+           {"log_name", c.log_name}};
+}
+
+void from_json(const Json& j, TrainConfig& c) {
+  TrainConfig d;
+  c.run_dir = j.value("run_dir", d.run_dir);
+  c.stores = j.value("stores", d.stores);
+  c.stage = j.value("stage", d.stage);
+  c.epochs = j.value("epochs", d.epochs);
+  c.batch = j.value("batch", d.batch);
+  c.lr = j.value("lr", d.lr);
+  c.grad_clip = j.value("grad_clip", d.grad_clip);
+  c.max_steps = j.value("max_steps", d.max_steps);
+  c.checkpoint_every = j.value("checkpoint_every", d.checkpoint_every);
+  c.keep_checkpoints = j.value("keep_checkpoints", d.keep_checkpoints);
+  c.max_bad_batches = j.value("max_bad_batches", d.max_bad_batches);
+  c.validate_every = j.value("validate_every", d.validate_every);
+  c.seed = j.value("seed", d.seed);
+  c.dagger_iteration = j.value("dagger_iteration", d.dagger_iteration);
+  c.resume = j.value("resume", d.resume);
+  c.init_checkpoint = j.value("init_checkpoint", d.init_checkpoint);
+  c.log_name = j.value("log_name", d.log_name);
+}
+
+std::string latest_checkpoint(const std::string& run_dir) {
+  if (!fs::is_directory(run_dir)) return "";
+  static const std::regex name(R"(ckpt\.([0-9]+)\.pt)");
+  int64_t best = -1;
+  std::string path;
+  for (const auto& e : fs::directory_iterator(run_dir)) {
+    std::smatch m;
+    std::string f = e.path().filename().string();
+    if (!std::regex_match(f, m, name)) continue;
+    int64_t n = std::stoll(m[1].str());
+    if (n > best) best = n, path = e.path().string();
+  }
+  return path;
+}
+
+namespace {
+
+// The torch CPU generator (dropout, VI query sampling) as bytes, for bit-equal resumes.
+std::string torch_rng_state() {
+  auto gen = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  auto st = gen.get_state().contiguous();
+  return std::string(static_cast<const char*>(st.data_ptr()), static_cast<size_t>(st.numel()));
+}
+
+void set_torch_rng_state(const std::string& bytes, const std::string& source) {
+  if (bytes.empty()) return;
+  auto gen = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  auto st = torch::empty({static_cast<int64_t>(bytes.size())}, torch::kUInt8);
+  std::memcpy(st.data_ptr(), bytes.data(), bytes.size());
+  try {
+    gen.set_state(st);
+  } catch (const c10::Error& e) {
+    fail(source, "checkpoint", "rng_state", e.what_without_backtrace());
+  }
+}
+
+// A fresh policy of `options` carrying the weights of `from` (same architecture).
+std::shared_ptr<model::Policy> with_weights(const model::PolicyOptions& options, model::Policy& from) {
+  auto to = model::make_policy(options);
+  torch::serialize::OutputArchive out;
+  from.save(out);
+  std::stringstream buf;
+  out.save_to(buf);
+  torch::serialize::InputArchive in;
+  in.load_from(buf);
+  to->load(in);
+  return to;
+}
+
+// Keeps the log consistent with a resumed checkpoint: lines of updates after it (and a torn last line)
+// are dropped, so that the log of a resumed run equals that of an uninterrupted one.
+void truncate_log(const std::string& path, int64_t step) {
+  if (!fs::exists(path)) return;
+  std::ifstream in(path);
+  std::string line, kept;
+  while (std::getline(in, line)) {
+    Json j;
+    try {
+      j = Json::parse(line);
+    } catch (const nlohmann::json::exception&) {
+      continue;
+    }
+    if (j.value("step", int64_t{0}) > step) continue;
+    kept += line + "\n";
+  }
+  write_file_atomic(path, kept);
+}
+
+struct Item {
+  size_t store;
+  std::string key;
+};
+
+}  // namespace
+
+TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& options_in, const Validator& validator) {
+  TrainConfig cfg = cfg_in;
+  cfg.validate();
+  model::apply_torch_threads();
+  fs::create_directories(cfg.run_dir);
+  const std::string log_path = (fs::path(cfg.run_dir) / cfg.log_name).string();
+
+  // The data: every record key of every store, in a fixed order.
+  std::vector<TrajectoryStore> stores;
+  std::vector<Item> items;
+  for (size_t s = 0; s < cfg.stores.size(); ++s) {
+    stores.push_back(TrajectoryStore::open_for_read(cfg.stores[s]));
+    for (auto& k : stores.back().keys()) items.push_back({s, k});
+  }
+  if (items.empty()) fail(cfg.stores.front(), "", "", "no trajectories to train on");
+
+  // The policy, optimiser and counters: resumed, initialised from a checkpoint, or fresh.
+  std::shared_ptr<model::Policy> policy;
+  std::unique_ptr<torch::optim::AdamW> optimizer;
+  model::TrainCounters counters;
+  std::string resume_from = cfg.resume ? latest_checkpoint(cfg.run_dir) : "";
+  if (!resume_from.empty()) {
+    auto ck = model::load_checkpoint(resume_from);
+    policy = ck.policy;
+    optimizer = std::move(ck.optimizer);
+    counters = ck.counters;
+    set_torch_rng_state(ck.rng_state, resume_from);
+    truncate_log(log_path, counters.step);
+    spdlog::info("resuming {} at update {} (epoch {})", resume_from, counters.step, counters.epoch);
+  } else {
+    model::PolicyOptions options = options_in;
+    std::shared_ptr<model::Policy> init;
+    if (!cfg.init_checkpoint.empty()) {
+      auto ck = model::load_checkpoint(cfg.init_checkpoint);
+      options = ck.options;
+      init = ck.policy;
+    }
+    options.loss.stage = cfg.stage;
+    if (cfg.lr > 0) options.lr = cfg.lr;
+    if (cfg.batch > 0) options.batch = cfg.batch;
+    torch::manual_seed(cfg.seed);
+    policy = init ? with_weights(options, *init) : model::make_policy(options);
+    optimizer = model::make_optimizer(*policy);
+    counters.stage = cfg.stage;
+    counters.dagger_iteration = cfg.dagger_iteration;
+    counters.extra = Json{{"batch_in_epoch", 0}, {"best_spl", -1.0}, {"best_checkpoint", ""}, {"bad_in_a_row", 0},
+                          {"skipped", 0}, {"train_seconds", 0.0}};
+    if (fs::exists(log_path)) fs::remove(log_path);
+    write_json((fs::path(cfg.run_dir) / "config.json").string(),
+               Json{{"train", cfg}, {"model", policy->options()}}, 2);
+  }
+  const int64_t B = policy->options().batch;
+  const int64_t batches_per_epoch = (static_cast<int64_t>(items.size()) + B - 1) / B;
+
+  TrainResult result;
+  double train_seconds = counters.extra.value("train_seconds", 0.0);
+  int64_t trained_steps = 0;
+  double run_train_seconds = 0;  // this process only (train_seconds accumulates over resumes)
+  std::FILE* log = std::fopen(log_path.c_str(), "a");
+  if (!log) fail(log_path, "", "", "cannot open the training log for writing");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log_guard(log, std::fclose);
+  auto log_line = [&](const Json& j) {
+    std::string s = j.dump() + "\n";
+    std::fwrite(s.data(), 1, s.size(), log);
+    std::fflush(log);
+  };
+
+  auto save = [&](bool best) {
+    std::string path = (fs::path(cfg.run_dir) / ("ckpt." + std::to_string(counters.step) + ".pt")).string();
+    counters.extra["train_seconds"] = train_seconds;
+    model::save_checkpoint(path, *policy, optimizer.get(), counters, torch_rng_state());
+    result.last_checkpoint = path;
+    if (best) {
+      std::string best_path = (fs::path(cfg.run_dir) / "ckpt.best.pt").string();
+      model::save_checkpoint(best_path, *policy, optimizer.get(), counters, torch_rng_state());
+    }
+    // Keep the newest keep_checkpoints numbered files.
+    std::vector<std::pair<int64_t, fs::path>> all;
+    static const std::regex name(R"(ckpt\.([0-9]+)\.pt)");
+    for (const auto& e : fs::directory_iterator(cfg.run_dir)) {
+      std::smatch m;
+      std::string f = e.path().filename().string();
+      if (std::regex_match(f, m, name)) all.emplace_back(std::stoll(m[1].str()), e.path());
+    }
+    std::sort(all.begin(), all.end());
+    for (size_t i = 0; i + static_cast<size_t>(cfg.keep_checkpoints) < all.size(); ++i) fs::remove(all[i].second);
+  };
+
+  auto run_validation = [&]() -> bool {
+    if (!validator) return false;
+    std::string rng = torch_rng_state();  // validation must not shift the training's random stream
+    policy->eval();
+    Json v = validator(*policy);
+    policy->train();
+    set_torch_rng_state(rng, "validation");
+    if (v.is_null()) return false;
+    result.last_validation = v;
+    log_line(Json{{"type", "val"}, {"step", counters.step}, {"epoch", counters.epoch}, {"stage", counters.stage},
+                  {"dagger_iteration", counters.dagger_iteration}, {"metrics", v},
+                  {"episodes", v.value("episodes", 0)}, {"split", v.value("split", "val_unseen")}});
+    double spl = v.value("spl", 0.0);
+    spdlog::info("validation after epoch {}: SR {:.1f}% SPL {:.1f}%", counters.epoch, 100 * v.value("success", 0.0),
+                 100 * spl);
+    if (spl > counters.extra.value("best_spl", -1.0)) {
+      counters.extra["best_spl"] = spl;
+      counters.extra["best_checkpoint"] = (fs::path(cfg.run_dir) / "ckpt.best.pt").string();
+      return true;
+    }
+    return false;
+  };
+
+  policy->train();
+  auto run_start = std::chrono::steady_clock::now();
+  int64_t total_batches = batches_per_epoch * cfg.epochs;
+  int64_t done_batches = counters.epoch * batches_per_epoch + counters.extra.value("batch_in_epoch", int64_t{0});
+  Progress progress("train stage " + std::to_string(cfg.stage), std::max<int64_t>(total_batches - done_batches, 0),
+                    "batch");
+  while (counters.epoch < cfg.epochs) {
+    std::vector<size_t> order(items.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    Rng rng = Rng::derive(cfg.seed, "bc_epoch", static_cast<uint64_t>(counters.epoch));
+    rng.shuffle(order);
+    for (int64_t bi = counters.extra.value("batch_in_epoch", int64_t{0}); bi < batches_per_epoch; ++bi) {
+      auto t0 = std::chrono::steady_clock::now();
+      std::vector<TrajectoryRecord> recs;
+      for (int64_t i = bi * B; i < std::min<int64_t>((bi + 1) * B, static_cast<int64_t>(order.size())); ++i) {
+        const Item& it = items[order[static_cast<size_t>(i)]];
+        recs.push_back(stores[it.store].get(it.key));
+      }
+      std::vector<const TrajectoryRecord*> ptrs;
+      int64_t steps = 0;
+      for (const auto& r : recs) ptrs.push_back(&r), steps += cfg.max_steps > 0 ? std::min(r.steps, cfg.max_steps) : r.steps;
+      model::TrajectoryBatch batch = make_trajectory_batch(ptrs, cfg.max_steps);
+
+      optimizer->zero_grad();
+      model::LossResult loss = policy->forward_loss(batch);
+      double total = loss.total.item<double>();
+      double grad_norm = std::nan("");
+      if (std::isfinite(total)) {
+        loss.total.backward();
+        grad_norm = torch::nn::utils::clip_grad_norm_(policy->parameters(), cfg.grad_clip);
+      }
+      counters.extra["batch_in_epoch"] = bi + 1;
+      if (!std::isfinite(total) || !std::isfinite(grad_norm)) {
+        // Skip: no update from a batch with a NaN/inf loss or gradient.
+        optimizer->zero_grad();
+        int bad = counters.extra.value("bad_in_a_row", 0) + 1;
+        counters.extra["bad_in_a_row"] = bad;
+        counters.extra["skipped"] = counters.extra.value("skipped", int64_t{0}) + 1;
+        std::string keys;
+        for (const auto& r : recs) keys += (keys.empty() ? "" : ",") + r.key;
+        log_line(Json{{"type", "skip"}, {"step", counters.step}, {"epoch", counters.epoch},
+                      {"reason", std::isfinite(total) ? "non-finite gradient" : "non-finite loss"}, {"records", keys}});
+        spdlog::warn("skipped a batch with a non-finite {} (records {})", std::isfinite(total) ? "gradient" : "loss",
+                     keys);
+        if (bad >= cfg.max_bad_batches)
+          fail(cfg.stores.front(), "records " + keys, "loss",
+               std::to_string(bad) + " consecutive batches with a non-finite loss or gradient; stopping");
+        progress.tick();
+        continue;
+      }
+      optimizer->step();
+      counters.extra["bad_in_a_row"] = 0;
+      counters.step += 1;
+      counters.samples += steps;
+      trained_steps += steps;
+      double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      train_seconds += dt;
+      run_train_seconds += dt;
+      Json terms = Json::object();
+      for (const auto& t : loss.terms) terms[t.name] = t.value;
+      log_line(Json{{"type", "train"}, {"step", counters.step}, {"epoch", counters.epoch}, {"stage", counters.stage},
+                    {"dagger_iteration", counters.dagger_iteration}, {"lr", policy->options().lr},
+                    {"samples", counters.samples}, {"time_s", train_seconds}, {"grad_norm", grad_norm},
+                    {"loss", terms}});
+      progress.tick();
+      bool last_of_epoch = bi + 1 == batches_per_epoch;
+      if (!last_of_epoch && cfg.checkpoint_every > 0 && counters.step % cfg.checkpoint_every == 0) save(false);
+    }
+    counters.epoch += 1;
+    counters.extra["batch_in_epoch"] = 0;
+    bool best = cfg.validate_every > 0 && counters.epoch % cfg.validate_every == 0 && run_validation();
+    save(best);
+  }
+  progress.finish();
+  result.updates = counters.step;
+  result.skipped = counters.extra.value("skipped", int64_t{0});
+  result.best_spl = counters.extra.value("best_spl", -1.0);
+  std::string best_path = counters.extra.value("best_checkpoint", std::string());
+  result.best_checkpoint = fs::exists(best_path) ? best_path : "";
+  if (result.last_checkpoint.empty()) result.last_checkpoint = latest_checkpoint(cfg.run_dir);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+  result.steps_per_second = run_train_seconds > 0 ? trained_steps / run_train_seconds : 0;
+  return result;
+}
+
+}  // namespace rvinav

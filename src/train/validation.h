@@ -1,0 +1,32 @@
+#pragma once
+// Closed-loop evaluation of a policy in the real simulator, for periodic validation during training,
+// best-checkpoint selection and `rvinav eval --agent ckpt:PATH`: the policy takes the argmax action over
+// frozen-encoder features of what it sees.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "task/evaluator.h"
+#include "train/frozen_encoders.h"
+#include "train/trainer.h"
+
+namespace rvinav {
+
+struct PolicyEvalConfig {
+  std::string scenes_dir = "data/scene_datasets";
+  int batch = 16;
+  int max_episodes = -1;
+  uint64_t seed = 0;
+  bool progress = true;
+};
+
+EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEncoders& encoders,
+                           const std::vector<EvalEpisode>& episodes, const Simulator& sim,
+                           const PolicyEvalConfig& cfg);
+
+// A Validator over `episodes` (copied) that returns {success, spl, oracle_success, distance_to_goal, ndtw,
+// distance_to_success, episodes, split}. The simulator and encoders must outlive it.
+Validator make_validator(std::vector<EvalEpisode> episodes, const Simulator& sim, const FrozenEncoders& encoders,
+                         PolicyEvalConfig cfg, std::string split);
+
+}  // namespace rvinav

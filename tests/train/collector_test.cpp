@@ -1,0 +1,184 @@
+#include "train/collector.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "lang/vocab.h"
+#include "model/policy.h"
+#include "scene/scene_io.h"
+#include "test_scenes.h"
+#include "test_support.h"
+#include "train/batch_builder.h"
+#include "train/rollout_agent.h"
+#include "train/trajectory_store.h"
+#include "train/validation.h"
+
+using namespace rvinav;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The two-room scene on disk, three bedroom → kitchen episodes, a 4-view 32 px simulator and randomly
+// initialised (frozen) encoders: everything collection needs, small enough for a unit test.
+struct Fixture {
+  fs::path root;
+  std::vector<EvalEpisode> episodes;
+  SimConfig sim_cfg;
+  std::unique_ptr<FrozenEncoders> encoders;
+};
+
+const Fixture& fixture() {
+  static Fixture f = [] {
+    Fixture x;
+    x.root = test::scratch_dir("collector");
+    save_scene(test::two_room_scene(), (x.root / "scene_datasets" / "test").string());
+    std::string text = "Walk out of the bedroom and turn right. Stop next to the counter in the kitchen.";
+    Vocab vocab = Vocab::build({text});
+    const double starts[][3] = {{1.0, 1.0, 0.0}, {2.5, 0.6, 1.5}, {2.0, 2.0, -2.0}};
+    const double goals[][2] = {{7.0, 2.0}, {6.5, 3.5}, {6.0, 0.8}};
+    for (int i = 0; i < 3; ++i) {
+      EvalEpisode e;
+      e.episode_id = std::to_string(i + 1);
+      e.scene_id = "test/test_two_rooms/test_two_rooms.glb";
+      e.start_position = test::at(starts[i][0], starts[i][1]);
+      e.start_heading = starts[i][2];
+      e.goals = {test::at(goals[i][0], goals[i][1])};
+      e.success_distance = 0.5;
+      e.reference = {e.start_position, e.goals[0]};
+      e.instruction_text = text;
+      e.instruction_tokens = vocab.encode(text, 200);
+      x.episodes.push_back(e);
+    }
+    x.sim_cfg.num_views = 4;
+    x.sim_cfg.camera.width = x.sim_cfg.camera.height = 32;
+    torch::manual_seed(0);
+    model::CnnEncoderOptions rgb{3, 16, 8}, depth{1, 8, 8};
+    x.encoders = std::make_unique<FrozenEncoders>(std::make_unique<model::CnnImageEncoder>(rgb),
+                                                  std::make_unique<model::CnnImageEncoder>(depth));
+    return x;
+  }();
+  return f;
+}
+
+CollectConfig config() {
+  CollectConfig c;
+  c.scenes_dir = (fixture().root / "scene_datasets").string();
+  c.batch = 2;
+  c.commit_every = 2;
+  c.progress = false;
+  c.ego_map.size = 8;
+  return c;
+}
+
+}  // namespace
+
+TEST(Collector, RecordsTheExpertWithEveryTarget) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  std::string path = (f.root / "expert.lmdb").string();
+  CollectSummary s = collect_trajectories(f.episodes, sim, *f.encoders, path, config());
+  EXPECT_EQ(s.collected, 3);
+  EXPECT_EQ(s.skipped, 0);
+  ASSERT_TRUE(s.metrics.success.has_value());
+  EXPECT_DOUBLE_EQ(*s.metrics.success, 1.0);  // the expert reaches every goal
+
+  auto store = TrajectoryStore::open_for_read(path);
+  ASSERT_EQ(store.size(), 3u);
+  EXPECT_EQ(store.schema().views, 4);
+  EXPECT_EQ(store.schema().rgb_dim, 16);
+  int64_t steps = 0;
+  for (const auto& key : store.keys()) {
+    TrajectoryRecord r = store.get(key);
+    steps += r.steps;
+    EXPECT_GT(r.steps, 5);
+    EXPECT_EQ(r.expert_action, r.taken_action);  // pure expert
+    EXPECT_EQ(r.expert_action.back(), 0);        // ends with STOP
+    EXPECT_EQ(r.prev_action.front(), -1);
+    for (int t = 1; t < r.steps; ++t) EXPECT_EQ(r.prev_action[static_cast<size_t>(t)], r.taken_action[static_cast<size_t>(t - 1)]);
+    EXPECT_FLOAT_EQ(r.progress.front(), 1.0f);
+    EXPECT_LT(r.progress.back(), 0.2f);
+    // The map at the last step has seen free floor; walls come within its 1.6 m on the way.
+    auto last = r.ego_map.end() - 64;
+    EXPECT_GT(std::count(last, r.ego_map.end(), 0), 0);
+    EXPECT_GT(std::count(r.ego_map.begin(), r.ego_map.end(), 1), 0);
+    // Some view sees a wall (category 1 at index 0).
+    bool wall = false;
+    for (size_t i = 0; i < r.vsp_presence.size(); i += 40) wall |= r.vsp_presence[i] == 1;
+    EXPECT_TRUE(wall);
+    EXPECT_EQ(r.components.size(), r.instruction.size());
+    EXPECT_FLOAT_EQ(r.pose[0], 0.0f);  // start-relative
+    EXPECT_FLOAT_EQ(r.pose[3], 1.0f);
+  }
+  EXPECT_EQ(steps, s.steps);
+
+  // Collecting again skips everything: nothing duplicated.
+  CollectSummary again = collect_trajectories(f.episodes, sim, *f.encoders, path, config());
+  EXPECT_EQ(again.skipped, 3);
+  EXPECT_EQ(again.collected, 0);
+  EXPECT_EQ(TrajectoryStore::open_for_read(path).size(), 3u);
+
+  // The records make a valid training batch.
+  std::vector<TrajectoryRecord> recs;
+  for (const auto& key : store.keys()) recs.push_back(store.get(key));
+  auto batch = make_trajectory_batch({&recs[0], &recs[1], &recs[2]});
+  model::validate_batch(batch, 16, 8, true);
+}
+
+TEST(Collector, DaggerMixtureRecordsExpertLabelsFromTheAgentsState) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  auto o = model::preset_options("tiny");
+  o.rgb_dim = 16;
+  o.depth_dim = 8;
+  torch::manual_seed(1);
+  auto policy = model::make_policy(o);
+  policy->eval();
+  CollectConfig c = config();
+  c.expert_probability = 0.3;
+  c.key_prefix = "dagger1/";
+  std::string path = (f.root / "dagger.lmdb").string();
+  CollectSummary s = collect_trajectories(f.episodes, sim, *f.encoders, path, c, policy);
+  EXPECT_EQ(s.collected, 3);
+  auto store = TrajectoryStore::open_for_read(path);
+  int differ = 0;
+  for (const auto& key : store.keys()) {
+    EXPECT_EQ(key.rfind("dagger1/", 0), 0u);
+    TrajectoryRecord r = store.get(key);
+    for (int t = 0; t < r.steps; ++t) differ += r.expert_action[static_cast<size_t>(t)] != r.taken_action[static_cast<size_t>(t)];
+  }
+  EXPECT_GT(differ, 0);  // an untrained policy disagrees with the expert
+}
+
+TEST(Collector, PolicyEvaluationRunsInWaves) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  auto o = model::preset_options("tiny");
+  o.rgb_dim = 16;
+  o.depth_dim = 8;
+  auto policy = model::make_policy(o);
+  PolicyEvalConfig pc;
+  pc.scenes_dir = (f.root / "scene_datasets").string();
+  pc.batch = 2;
+  pc.progress = false;
+  EvalResult a = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
+  ASSERT_EQ(a.episodes.size(), 3u);
+  for (const auto& e : a.episodes) EXPECT_FALSE(e.failed());
+  // Deterministic: the same policy gives the same paths.
+  EvalResult b = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(a.episodes[i].steps_taken, b.episodes[i].steps_taken);
+}
+
+TEST(Collector, LabelSources) {
+  EvalEpisode e = fixture().episodes[0];
+  auto parsed = instruction_components(e, "parser");
+  auto other = instruction_components(e, "other");
+  ASSERT_EQ(parsed.size(), other.size());
+  EXPECT_GT(std::count(parsed.begin(), parsed.end(), static_cast<uint8_t>(Component::kScene)), 0);  // bedroom
+  EXPECT_EQ(std::count(other.begin(), other.end(), static_cast<uint8_t>(Component::kOther)),
+            static_cast<long>(other.size()));
+  e.component_labels.assign(3, Component::kLandmark);  // wrong count
+  EXPECT_THROW(instruction_components(e, "gold"), Error);
+  EXPECT_THROW(instruction_components(e, "nonsense"), Error);
+}

@@ -1,0 +1,169 @@
+#include "train/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/threads.h"
+#include "model/checkpoint.h"
+#include "model/policy.h"
+#include "test_support.h"
+#include "train/batch_builder.h"
+#include "train/trajectory_store.h"
+#include "train_test_records.h"
+
+using namespace rvinav;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path& root() {
+  static const fs::path r = test::scratch_dir("trainer");
+  return r;
+}
+
+StoreSchema schema() {
+  StoreSchema s;
+  s.views = test::kViews;
+  s.rgb_dim = test::kRgb;
+  s.depth_dim = test::kDepth;
+  s.map_size = test::kMap;
+  s.vsp_categories = 40;
+  return s;
+}
+
+// A store of `n` synthetic trajectories (the `nan` first ones carry a NaN feature).
+std::string make_store(const std::string& name, int n, int nan = 0) {
+  std::string path = (root() / (name + ".lmdb")).string();
+  auto store = TrajectoryStore::open_for_write(path, schema(), Json::object(), 4);
+  for (int i = 0; i < n; ++i)
+    store.put(test::synthetic_record("ep" + std::to_string(i), 6 + i % 4, 1, i < nan));
+  store.commit();
+  return path;
+}
+
+TrainConfig config(const std::string& run, const std::string& store, int epochs) {
+  TrainConfig c;
+  c.run_dir = (root() / run).string();
+  c.stores = {store};
+  c.epochs = epochs;
+  c.seed = 3;
+  c.validate_every = 0;
+  return c;
+}
+
+std::vector<torch::Tensor> parameters(const std::string& checkpoint) {
+  std::vector<torch::Tensor> out;
+  for (const auto& p : model::load_checkpoint(checkpoint).policy->parameters()) out.push_back(p.detach().clone());
+  return out;
+}
+
+bool bit_equal(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!torch::equal(a[i], b[i])) return false;
+  return true;
+}
+
+int count_lines(const std::string& path, const std::string& type) {
+  std::ifstream in(path);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += Json::parse(line).value("type", "") == type;
+  return n;
+}
+
+}  // namespace
+
+TEST(BatchBuilder, PadsRecordsIntoAValidBatch) {
+  auto a = test::synthetic_record("a", 5, 0), b = test::synthetic_record("b", 8, 0);
+  auto batch = make_trajectory_batch({&a, &b});
+  model::validate_batch(batch, test::kRgb, test::kDepth, true);
+  EXPECT_EQ(batch.steps(), 8);
+  EXPECT_EQ(batch.step_mask.sum().item<int64_t>(), 13);
+  EXPECT_EQ(batch.expert_action[0][4].item<int64_t>(), 0);  // a's STOP
+  EXPECT_EQ(batch.ego_map[0][6].eq(-1).all().item<bool>(), true);  // padding is unobserved
+  EXPECT_EQ(batch.label_landmark.sum().item<float>() + batch.label_other.sum().item<float>(), 6.0f);
+  auto cut = make_trajectory_batch({&a, &b}, 3);
+  EXPECT_EQ(cut.steps(), 3);
+}
+
+TEST(Trainer, TrainsLogsAndCheckpoints) {
+  std::string store = make_store("plain", 6);
+  auto cfg = config("plain_run", store, 2);
+  TrainResult r = train_bc(cfg, test::tiny_options());
+  EXPECT_EQ(r.updates, 6);  // 3 batches of 2 per epoch
+  EXPECT_EQ(r.skipped, 0);
+  EXPECT_TRUE(fs::exists(r.last_checkpoint));
+  EXPECT_EQ(count_lines((fs::path(cfg.run_dir) / "train_log.jsonl").string(), "train"), 6);
+  auto ck = model::load_checkpoint(r.last_checkpoint);
+  EXPECT_EQ(ck.counters.step, 6);
+  EXPECT_EQ(ck.counters.epoch, 2);
+  EXPECT_TRUE(ck.optimizer_restored);
+  // The loss went down on data it saw twice.
+  std::ifstream in((fs::path(cfg.run_dir) / "train_log.jsonl").string());
+  std::string line;
+  std::vector<double> loss;
+  while (std::getline(in, line)) loss.push_back(Json::parse(line)["loss"]["total"].get<double>());
+  EXPECT_LT(loss.back(), loss.front());
+}
+
+TEST(Trainer, ResumeReachesTheUninterruptedParameters) {
+  set_num_threads(1);
+  std::string store = make_store("resume", 7);
+  auto full = config("resume_full", store, 3);
+  full.checkpoint_every = 1;
+  TrainResult a = train_bc(full, test::tiny_options());
+
+  // The same run "killed" after update 5 (mid-epoch): its later checkpoints never happened.
+  auto part = config("resume_part", store, 3);
+  part.checkpoint_every = 1;
+  part.keep_checkpoints = 100;
+  train_bc(part, test::tiny_options());
+  for (const auto& e : fs::directory_iterator(part.run_dir)) {
+    std::string f = e.path().filename().string();
+    if (f.rfind("ckpt.", 0) == 0 && f != "ckpt.1.pt" && f != "ckpt.2.pt" && f != "ckpt.3.pt" && f != "ckpt.4.pt" &&
+        f != "ckpt.5.pt")
+      fs::remove(e.path());
+  }
+  ASSERT_EQ(latest_checkpoint(part.run_dir), (fs::path(part.run_dir) / "ckpt.5.pt").string());
+  part.resume = true;
+  TrainResult b = train_bc(part, test::tiny_options());
+  EXPECT_EQ(b.updates, a.updates);
+  EXPECT_TRUE(bit_equal(parameters(a.last_checkpoint), parameters(b.last_checkpoint)));
+  // The resumed log has each update once.
+  EXPECT_EQ(count_lines((fs::path(part.run_dir) / "train_log.jsonl").string(), "train"), a.updates);
+  set_num_threads(2);
+}
+
+TEST(Trainer, NonFiniteBatchesAreSkippedThenStopTheRun) {
+  std::string some = make_store("some_nan", 4, 1);
+  auto cfg = config("nan_some", some, 1);
+  cfg.batch = 1;
+  TrainResult r = train_bc(cfg, test::tiny_options());
+  EXPECT_EQ(r.skipped, 1);
+  EXPECT_EQ(r.updates, 3);
+  EXPECT_EQ(count_lines((fs::path(cfg.run_dir) / "train_log.jsonl").string(), "skip"), 1);
+  for (const auto& p : model::load_checkpoint(r.last_checkpoint).policy->parameters())
+    EXPECT_TRUE(torch::isfinite(p).all().item<bool>());
+
+  std::string all = make_store("all_nan", 4, 4);
+  auto bad = config("nan_all", all, 1);
+  bad.batch = 1;
+  bad.max_bad_batches = 3;
+  try {
+    train_bc(bad, test::tiny_options());
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("consecutive"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Trainer, BadInputIsAnError) {
+  auto cfg = config("missing", (root() / "nope.lmdb").string(), 1);
+  EXPECT_THROW(train_bc(cfg, test::tiny_options()), Error);
+  cfg.stage = 3;
+  EXPECT_THROW(cfg.validate(), Error);
+}
