@@ -1,0 +1,144 @@
+#include "train/encoder_pretraining.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/json_io.h"
+#include "scene/house_set.h"
+#include "sim/scene_model.h"
+#include "test_support.h"
+#include "train/frozen_encoders.h"
+
+namespace rvinav {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Small houses, few views, one epoch, narrow networks: the whole pipeline in a few seconds.
+EncoderPretrainConfig tiny_config(const fs::path& root) {
+  EncoderPretrainConfig c;
+  c.scenes_dir = (root / "synth_encoders").string();
+  c.num_scenes = 2;
+  c.house.min_rooms = c.house.max_rooms = 3;
+  c.views_per_scene = 24;
+  c.epochs = 1;
+  c.batch = 16;
+  c.width = 8;
+  c.rgb_dim = 32;
+  c.depth_dim = 16;
+  c.probe_views_per_scene = 16;
+  c.probe_iters = 30;
+  c.seed = 5;
+  // One probe house generated with another seed into its own folder, as val_unseen scenes would be.
+  HouseGeneratorConfig probe_house = c.house;
+  probe_house.seed = 77;
+  generate_house_set(HouseGenerator(probe_house), (root / "probe").string(), 0, 1);
+  c.probe_scenes_dir = root.string();
+  c.probe_scene_ids = {"probe/synth_000000/synth_000000.glb"};
+  return c;
+}
+
+std::pair<torch::Tensor, torch::Tensor> features_of(const FrozenEncoders& enc, const fs::path& root) {
+  auto model = SceneModel::load((root / "probe" / "synth_000000" / "synth_000000.glb").string(), SimConfig{});
+  Rng rng(3);
+  Vec3 p = model->navmesh().random_point(rng);
+  Panorama pano = model->renderer().render_panorama(p, 0.3, CameraSpec{}, 3, RenderFlags{});
+  return enc.encode({&pano});
+}
+
+TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
+  const fs::path root = test::scratch_dir("enc_pretrain");
+  const EncoderPretrainConfig cfg = tiny_config(root);
+  const std::string out_a = (root / "a" / "encoders.pt").string();
+  EncoderPretrainReport r = run_encoder_pretraining(cfg, out_a);
+
+  EXPECT_EQ(r.train_views, 48);
+  EXPECT_EQ(r.probe_views, 16);
+  ASSERT_EQ(r.encoder_scene_ids.size(), 2u);
+  EXPECT_EQ(r.encoder_scene_ids[0], "synth_900000");
+  EXPECT_TRUE(fs::exists(fs::path(cfg.scenes_dir) / "synth_900001" / "synth_900001.glb"));
+  ASSERT_EQ(r.rgb_loss.size(), 1u);
+  EXPECT_GT(r.rgb_loss[0], 0.0);
+  ASSERT_EQ(r.probes.size(), 2u);
+  EXPECT_EQ(r.probes[0].classes, static_cast<int64_t>(encoder_room_types().size()));
+  EXPECT_EQ(r.probes[1].classes, 2);
+  for (const auto& p : r.probes) {
+    for (double v : {p.accuracy, p.random_init_accuracy, p.majority_rate}) {
+      EXPECT_GE(v, 0.0) << p.task;
+      EXPECT_LE(v, 1.0) << p.task;
+    }
+    EXPECT_GT(p.majority_rate, 0.0) << p.task;  // at least one probe view has some class
+    EXPECT_EQ(p.eval_views, 16);
+  }
+
+  // The encoders load, carry the report, and the report JSON lies beside them.
+  FrozenEncoders a = FrozenEncoders::load(out_a);
+  EXPECT_EQ(a.rgb_dim(), 32);
+  EXPECT_EQ(a.depth_dim(), 16);
+  ASSERT_TRUE(a.info().contains("report"));
+  EXPECT_EQ(a.info()["report"]["probes"].size(), 2u);
+  EXPECT_EQ(r.report_path, (root / "a" / "encoders.report.json").string());
+  Json rep = read_json(r.report_path);
+  EXPECT_EQ(rep["train_views"], 48);
+  EXPECT_EQ(rep["config"].get<EncoderPretrainConfig>().views_per_scene, 24);
+
+  // Same seed (and the houses now already on disk): identical weights, hence identical features.
+  const std::string out_b = (root / "b" / "encoders.pt").string();
+  EncoderPretrainReport r2 = run_encoder_pretraining(cfg, out_b);
+  EXPECT_EQ(r2.rgb_loss, r.rgb_loss);
+  EXPECT_EQ(r2.probes[0].accuracy, r.probes[0].accuracy);
+  FrozenEncoders b = FrozenEncoders::load(out_b);
+  auto fa = features_of(a, root), fb = features_of(b, root);
+  EXPECT_TRUE(torch::equal(fa.first, fb.first));
+  EXPECT_TRUE(torch::equal(fa.second, fb.second));
+
+  // Another seed trains other weights (so the equality above is not vacuous).
+  EncoderPretrainConfig other = cfg;
+  other.seed = 6;
+  other.probe_scene_ids.clear();
+  const std::string out_c = (root / "c" / "encoders.pt").string();
+  EncoderPretrainReport r3 = run_encoder_pretraining(other, out_c);
+  EXPECT_TRUE(r3.probes.empty());
+  auto fc = features_of(FrozenEncoders::load(out_c), root);
+  EXPECT_FALSE(torch::equal(fa.first, fc.first));
+
+  // Houses generated with other settings in the same folder are refused, not silently used.
+  EncoderPretrainConfig stale = other;
+  stale.house.seed = 123;
+  try {
+    run_encoder_pretraining(stale, (root / "d" / "encoders.pt").string());
+    ADD_FAILURE() << "no error for houses of another generator config";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("other settings"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EncoderPretraining, ConfigValidatesAndRoundTripsThroughJson) {
+  EncoderPretrainConfig c;
+  c.views_per_scene = 7;
+  c.house.seed = 42;
+  c.probe_scene_ids = {"synth/x/x.glb"};
+  EncoderPretrainConfig back = Json(c).get<EncoderPretrainConfig>();
+  EXPECT_EQ(Json(back), Json(c));
+  EXPECT_EQ(Json::object().get<EncoderPretrainConfig>().num_scenes, EncoderPretrainConfig{}.num_scenes);
+  EXPECT_NO_THROW(c.validate());
+  c.epochs = -1;
+  try {
+    c.validate("enc");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("epochs"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EncoderPretraining, RoomTypesEndWithOther) {
+  const auto& t = encoder_room_types();
+  ASSERT_GE(t.size(), 5u);
+  EXPECT_EQ(t.back(), "other");
+  EXPECT_EQ(t.front(), "living room");
+}
+
+}  // namespace
+}  // namespace rvinav
