@@ -110,8 +110,13 @@ void run_train_bc(TrainArgs& a) {
   a.cfg.stores = store_paths(a);
   a.cfg.seed = a.seed;
   Simulator sim(cli::sim_config_for(task));
-  FrozenEncoders enc = FrozenEncoders::load(a.encoders_file());
-  Validator v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, enc, a.seed);
+  // Encoders are only needed to validate in the simulator (training reads stored features).
+  std::unique_ptr<FrozenEncoders> enc;
+  Validator v;
+  if (a.val_episodes > 0 && a.cfg.validate_every > 0) {
+    enc = std::make_unique<FrozenEncoders>(FrozenEncoders::load(a.encoders_file()));
+    v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, *enc, a.seed);
+  }
   print_result(train_bc(a.cfg, cli::policy_options(a.preset), v));
 }
 

@@ -1,5 +1,6 @@
 #include "train/collector.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/error.h"
@@ -48,6 +49,15 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
   header["collect"] = cfg;
   header["sim"] = sim.config();
   header["encoders"] = encoders.info();
+  // The policy's embedding and instruction length must cover the data (the trainer reads these).
+  int max_token = 1, max_length = 1;
+  for (const auto& e : all) {
+    int len = 0;
+    for (int t : e.instruction_tokens) max_token = std::max(max_token, t), len += t != 0;
+    max_length = std::max(max_length, len);
+  }
+  header["vocab_size"] = std::max(header.value("vocab_size", 0), max_token + 1);
+  header["instruction_length"] = std::max(header.value("instruction_length", 0), max_length);
   TrajectoryStore store = TrajectoryStore::open_for_write(store_path, schema, header, cfg.commit_every);
 
   CollectSummary sum;

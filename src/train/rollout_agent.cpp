@@ -119,13 +119,16 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
   const int64_t B = static_cast<int64_t>(wave_.size());
   const int64_t K = rgb.size(1);
   if (wave_pending_) {
-    // A new wave of episodes: reset the policy with all their instructions at once.
+    // A new wave of episodes: reset the policy with all their instructions at once (cut to the policy's L,
+    // as an instruction longer than any seen in training has no position embedding).
+    const size_t max_len = static_cast<size_t>(policy_->options().max_instruction_len);
     size_t L = 1;
     for (size_t slot : wave_) L = std::max(L, unpadded_tokens(slots_.at(slot)->episode->instruction_tokens).size());
+    L = std::min(L, max_len);
     auto instr = torch::zeros({B, static_cast<int64_t>(L)}, torch::kLong);
     for (int64_t b = 0; b < B; ++b) {
       auto tok = unpadded_tokens(slots_.at(wave_[static_cast<size_t>(b)])->episode->instruction_tokens);
-      for (size_t i = 0; i < tok.size(); ++i) instr[b][static_cast<int64_t>(i)] = tok[i];
+      for (size_t i = 0; i < tok.size() && i < L; ++i) instr[b][static_cast<int64_t>(i)] = tok[i];
     }
     policy_->reset(instr);
     wave_pending_ = false;

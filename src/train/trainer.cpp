@@ -199,6 +199,31 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       options = ck.options;
       init = ck.policy;
     }
+    if (!init) {
+      // A fresh model must cover every token id and instruction length the stores hold.
+      int vocab = 0, length = 0;
+      for (const auto& st : stores) {
+        vocab = std::max(vocab, st.producer().value("vocab_size", 0));
+        length = std::max(length, st.producer().value("instruction_length", 0));
+      }
+      if (vocab > options.vocab_size) {
+        spdlog::info("model vocab_size {} -> {} (the trajectories' vocabulary)", options.vocab_size, vocab);
+        options.vocab_size = vocab;
+      }
+      if (length > options.max_instruction_len) {
+        spdlog::info("model max_instruction_len {} -> {} (the trajectories' longest instruction)",
+                     options.max_instruction_len, length);
+        options.max_instruction_len = length;
+      }
+    }
+    if (!init) {
+      // Feature sizes and the SLI map size are the data's.
+      const StoreSchema& sc = stores.front().schema();
+      options.rgb_dim = sc.rgb_dim;
+      options.depth_dim = sc.depth_dim;
+      options.map_size = sc.map_size;
+      options.vsp_categories = sc.vsp_categories;
+    }
     options.loss.stage = cfg.stage;
     if (cfg.lr > 0) options.lr = cfg.lr;
     if (cfg.batch > 0) options.batch = cfg.batch;
@@ -212,6 +237,19 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     if (fs::exists(log_path)) fs::remove(log_path);
     write_json((fs::path(cfg.run_dir) / "config.json").string(),
                Json{{"train", cfg}, {"model", policy->options()}}, 2);
+  }
+  for (size_t i = 0; i < stores.size(); ++i) {
+    const StoreSchema& sc = stores[i].schema();
+    const auto& o = policy->options();
+    auto need = [&](const char* field, int have, int want) {
+      if (have != want)
+        fail(cfg.stores[i], "schema", field,
+             "the store has " + std::to_string(want) + " but the model " + std::to_string(have));
+    };
+    need("rgb_dim", o.rgb_dim, sc.rgb_dim);
+    need("depth_dim", o.depth_dim, sc.depth_dim);
+    need("map_size", o.map_size, sc.map_size);
+    need("vsp_categories", o.vsp_categories, sc.vsp_categories);
   }
   const int64_t B = policy->options().batch;
   const int64_t batches_per_epoch = (static_cast<int64_t>(items.size()) + B - 1) / B;
