@@ -1,12 +1,14 @@
-// `rvinav demo`: the embedded default dataset end to end on a laptop CPU — generate houses, build their
-// navmeshes, generate R2R-style episodes, render what the agent sees at the first episode's start (RGB,
-// depth, semantics, the egocentric semantic map), evaluate the reference agents on val_unseen and draw
-// the expert's episodes from above. Everything lands under --out in DESIGN §3's data layout.
+// `rvinav demo`: the main job on the embedded default dataset, end to end on a laptop CPU — generate houses
+// and R2R-style episodes, render what the agent sees at the first episode's start, pretrain the frozen
+// encoders, collect expert trajectories, train the RVI + ALG policy (stage 1, then stage 2), evaluate it
+// next to the reference agents on val_unseen, and draw its episodes and training curves. Everything lands
+// under --out in DESIGN §3's data layout.
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
+#include "cli/torch_support.h"
 #include "core/json_io.h"
 #include "core/log.h"
 #include "render/ego_map.h"
@@ -15,6 +17,13 @@
 #include "task/episode_figure.h"
 #include "task/episode_generator.h"
 #include "task/evaluator.h"
+#include "eval/training_plot.h"
+#include "model/checkpoint.h"
+#include "model/policy.h"
+#include "train/collector.h"
+#include "train/encoder_pretraining.h"
+#include "train/trainer.h"
+#include "train/validation.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -26,7 +35,17 @@ struct DemoArgs {
   int per_scene = 12;
   uint64_t seed = 0;
   int figures = 3;
+  std::string preset = "cpu";
+  int stage1_epochs = 4;
+  int stage2_epochs = 2;
+  int batch = 4;       // trajectories per update: more updates from the demo's 96 trajectories
+  double lr = 5e-4;    // above the paper's 1e-4, which needs far more updates than a demo can make
+  int encoder_scenes = 8;
+  int encoder_views = 100;
+  int encoder_epochs = 3;
 };
+
+constexpr int kSteps = 8;
 
 // What the agent sees at an episode's start: the panorama strips and the egocentric map after it.
 void render_start_view(const EvalEpisode& ep, SceneCache& cache, const SimConfig& sim, const std::string& dir) {
@@ -47,14 +66,14 @@ void run_demo(const DemoArgs& a) {
   std::string dataset_dir = cli::default_dataset_dir(a.out, TaskKind::kVln);
   std::string demo_dir = (root / "demo").string();
 
-  spdlog::info("1/5 generating {} houses into {}", a.scenes, scenes_dir);
+  spdlog::info("1/{} generating {} houses into {}", kSteps, a.scenes, scenes_dir);
   HouseGeneratorConfig house;
   house.seed = a.seed;
   HouseSetSummary hs = generate_house_set(HouseGenerator(house), scenes_dir, 0, a.scenes);
   std::printf("houses: %lld (%.1f rooms, %.1f objects each)\n", static_cast<long long>(hs.scenes), hs.mean_rooms,
               hs.mean_objects);
 
-  spdlog::info("2/5 generating episodes into {}", dataset_dir);
+  spdlog::info("2/{} generating episodes into {}", kSteps, dataset_dir);
   EpisodeGeneratorConfig epcfg;
   epcfg.seed = a.seed;
   epcfg.per_scene = a.per_scene;
@@ -71,17 +90,71 @@ void run_demo(const DemoArgs& a) {
   SimConfig sim_cfg = cli::sim_config_for(TaskKind::kVln);
   SceneCache cache((root / "scene_datasets").string(), sim_cfg);
 
-  spdlog::info("3/5 rendering the first {} episode's start view into {}", split, demo_dir);
+  spdlog::info("3/{} rendering the first {} episode's start view into {}", kSteps, split, demo_dir);
   render_start_view(episodes.front(), cache, sim_cfg, demo_dir);
   std::printf("instruction of episode %s: %s\n", episodes.front().episode_id.c_str(),
               episodes.front().instruction_text.c_str());
 
-  spdlog::info("4/5 evaluating the reference agents on {} ({} episodes)", split, episodes.size());
+  spdlog::info("4/{} pretraining the frozen encoders", kSteps);
+  EncoderPretrainConfig ecfg_enc;
+  ecfg_enc.scenes_dir = (root / "scene_datasets" / "synth_encoders").string();
+  ecfg_enc.num_scenes = a.encoder_scenes;
+  ecfg_enc.views_per_scene = a.encoder_views;
+  ecfg_enc.epochs = a.encoder_epochs;
+  ecfg_enc.seed = a.seed;
+  ecfg_enc.probe_scenes_dir = (root / "scene_datasets").string();
+  ecfg_enc.probe_scene_ids = episode_split_scene_ids(ep_path);
+  ecfg_enc.sim = sim_cfg;
+  EncoderPretrainReport enc_report = run_encoder_pretraining(ecfg_enc, cli::encoders_path(a.out));
+  std::printf("%s", format_probe_table(enc_report).c_str());
+  FrozenEncoders encoders = FrozenEncoders::load(cli::encoders_path(a.out));
+
+  spdlog::info("5/{} collecting expert trajectories of the train split", kSteps);
   Simulator sim(sim_cfg);
+  std::vector<EvalEpisode> train_eps = load_eval_episodes(dataset_dir, "train", TaskKind::kVln);
+  CollectConfig ccfg;
+  ccfg.scenes_dir = (root / "scene_datasets").string();
+  ccfg.seed = a.seed;
+  std::string store = cli::store_path(a.out, "vln_train");
+  CollectSummary cs = collect_trajectories(train_eps, sim, encoders, store, ccfg, nullptr, Json{{"split", "train"}});
+  std::printf("collected %lld trajectories, %lld steps (%lld already there) in %.0f s\n",
+              static_cast<long long>(cs.collected), static_cast<long long>(cs.steps),
+              static_cast<long long>(cs.skipped), cs.seconds);
+
+  spdlog::info("6/{} behaviour cloning, stage 1 ({} epochs) and stage 2 ({} epochs), {} preset", kSteps,
+               a.stage1_epochs, a.stage2_epochs, a.preset);
+  TrainConfig t1;
+  t1.run_dir = cli::run_path(a.out, "demo_stage1");
+  t1.stores = {store};
+  t1.stage = 1;
+  t1.epochs = a.stage1_epochs;
+  t1.seed = a.seed;
+  t1.batch = a.batch;
+  t1.lr = a.lr;
+  t1.validate_every = 0;  // the demo evaluates once, at the end
+  TrainResult r1 = train_bc(t1, cli::policy_options(a.preset));
+  TrainConfig t2 = t1;
+  t2.run_dir = cli::run_path(a.out, "demo_stage2");
+  t2.stage = 2;
+  t2.epochs = a.stage2_epochs;
+  t2.init_checkpoint = r1.last_checkpoint;
+  TrainResult r2 = train_bc(t2, cli::policy_options(a.preset));
+  std::printf("stage 1: %lld updates, stage 2: %lld updates, %.0f trajectory steps/s\n",
+              static_cast<long long>(r1.updates), static_cast<long long>(r2.updates), r2.steps_per_second);
+
+  spdlog::info("7/{} evaluating the trained policy and the reference agents on {} ({} episodes)", kSteps, split,
+               episodes.size());
   EvalConfig ecfg;
   ecfg.scenes_dir = (root / "scene_datasets").string();
   ecfg.seed = a.seed;
   std::vector<std::pair<std::string, AggregateMetrics>> rows;
+  PolicyEvalConfig pcfg;
+  pcfg.scenes_dir = ecfg.scenes_dir;
+  pcfg.seed = a.seed;
+  auto policy = model::load_checkpoint(r2.last_checkpoint).policy;
+  EvalResult pr = evaluate_policy(policy, encoders, episodes, sim, pcfg);
+  write_eval_outputs(pr, (root / "results" / "demo_policy").string(), "0", split, TaskKind::kVln);
+  rows.emplace_back("RVI+ALG (" + a.preset + ", demo)", pr.aggregate);
   for (const char* name : {"random", "forward", "expert"}) {
     auto agent = make_reference_agent(name);
     EvalResult r = evaluate(*agent, episodes, sim, ecfg);
@@ -90,8 +163,8 @@ void run_demo(const DemoArgs& a) {
   }
   std::string table = metrics_markdown_table(rows, TaskKind::kVln);
 
-  spdlog::info("5/5 drawing {} episodes from above", a.figures);
-  Predictions expert = read_predictions((root / "results" / "expert" / ("predictions_" + split + ".json")).string());
+  spdlog::info("8/{} drawing {} of the policy's episodes from above and the training curves", kSteps, a.figures);
+  Predictions expert = read_predictions((root / "results" / "demo_policy" / ("predictions_" + split + ".json")).string());
   for (int i = 0; i < a.figures && i < static_cast<int>(episodes.size()); ++i) {
     const EvalEpisode& ep = episodes[static_cast<size_t>(i)];
     EpisodeFigure fig;
@@ -103,26 +176,39 @@ void run_demo(const DemoArgs& a) {
     fig.success_radius = ep.success_distance;
     fig.reference = ep.reference;
     for (const auto& s : expert.at(ep.episode_id)) append_if_moved(fig.agent_path, s.position);
-    fig.agent_label = "expert";
+    fig.agent_label = "RVI+ALG policy";
     draw_episode_figure(cache.get(ep.scene_id)->scene(), fig,
                         (fs::path(demo_dir) / ("episode_" + ep.episode_id + ".png")).string());
   }
+  for (const auto& [run, r] : {std::pair{"stage1", &r1}, std::pair{"stage2", &r2}}) {
+    std::string log = (fs::path(r->last_checkpoint).parent_path() / "train_log.jsonl").string();
+    draw_training_curves(read_train_log(log), (fs::path(demo_dir) / (std::string("training_") + run + ".png")).string());
+  }
   write_json((fs::path(demo_dir) / "config.json").string(),
              {{"scenes", a.scenes}, {"per_scene", a.per_scene}, {"seed", a.seed}, {"house", house},
-              {"episodes", epcfg}, {"sim", sim_cfg}},
+              {"episodes", epcfg}, {"sim", sim_cfg}, {"encoders", ecfg_enc}, {"collect", ccfg}, {"stage1", t1},
+              {"stage2", t2}, {"model", policy->options()}},
              2);
   std::printf("\n%s\nresults in %s, pictures in %s\n", table.c_str(), (root / "results").string().c_str(),
               demo_dir.c_str());
 }
 
 const cli::CommandRegistrar reg(5, [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("demo", "houses -> episodes -> renders -> evaluation -> pictures, end to end");
+  auto* cmd = app.add_subcommand("demo", "houses -> episodes -> encoders -> trajectories -> BC stages 1, 2 -> evaluation -> pictures");
   auto a = std::make_shared<DemoArgs>();
   cmd->add_option("--out", a->out, "data root to write into")->capture_default_str();
   cmd->add_option("--scenes", a->scenes, "houses to generate")->check(CLI::Range(int64_t{3}, int64_t{100000}));
   cmd->add_option("--per-scene", a->per_scene, "episodes per scene and split")->check(CLI::Range(1, 10000));
   cmd->add_option("--seed", a->seed, "seed of houses, episodes and evaluation");
   cmd->add_option("--figures", a->figures, "episodes to draw")->check(CLI::Range(0, 1000));
+  cmd->add_option("--preset", a->preset, "policy preset tiny | cpu | paper")->capture_default_str();
+  cmd->add_option("--stage1-epochs", a->stage1_epochs, "behaviour-cloning epochs of stage 1")->capture_default_str();
+  cmd->add_option("--stage2-epochs", a->stage2_epochs, "epochs of stage 2")->capture_default_str();
+  cmd->add_option("--batch", a->batch, "trajectories per update")->capture_default_str();
+  cmd->add_option("--lr", a->lr, "learning rate of both stages")->capture_default_str();
+  cmd->add_option("--encoder-scenes", a->encoder_scenes, "encoder pretraining houses")->capture_default_str();
+  cmd->add_option("--encoder-views", a->encoder_views, "pretraining views per house")->capture_default_str();
+  cmd->add_option("--encoder-epochs", a->encoder_epochs, "pretraining epochs")->capture_default_str();
   cmd->callback([a] { run_demo(*a); });
 });
 

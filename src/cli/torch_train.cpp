@@ -144,7 +144,7 @@ void run_train_dagger(TrainArgs& a) {
 const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   cli::checkpoint_agent_factory() = [](const std::string& ckpt, TaskKind, const Simulator& sim,
                                        const std::string& encoders) {
-    return make_checkpoint_agent(ckpt, encoders, sim);
+    return make_checkpoint_agent(ckpt, encoders, sim, 64);  // `eval --batch` caps the episodes in flight
   };
 
   auto* collect = app.add_subcommand("collect", "expert trajectories with frozen features and every target into LMDB");

@@ -10,7 +10,9 @@
 #include "scene/scene_io.h"
 #include "test_scenes.h"
 #include "test_support.h"
+#include "model/checkpoint.h"
 #include "train/batch_builder.h"
+#include "train/dagger.h"
 #include "train/rollout_agent.h"
 #include "train/trajectory_store.h"
 #include "train/validation.h"
@@ -181,4 +183,82 @@ TEST(Collector, LabelSources) {
   e.component_labels.assign(3, Component::kLandmark);  // wrong count
   EXPECT_THROW(instruction_components(e, "gold"), Error);
   EXPECT_THROW(instruction_components(e, "nonsense"), Error);
+}
+
+TEST(Dagger, IterationsRollOutAggregateRetrainAndResume) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  // A stage-2 starting point: one epoch of BC on the expert's trajectories.
+  std::string expert = (f.root / "dagger_base.lmdb").string();
+  collect_trajectories(f.episodes, sim, *f.encoders, expert, config());
+  TrainConfig tc;
+  tc.run_dir = (f.root / "dagger_init").string();
+  tc.stores = {expert};
+  tc.stage = 2;
+  tc.epochs = 1;
+  tc.validate_every = 0;
+  auto o = model::preset_options("tiny");
+  TrainResult init = train_bc(tc, o);
+
+  DaggerConfig dc;
+  dc.iterations = 2;
+  dc.episodes_per_iteration = 2;
+  dc.epochs = 1;
+  dc.store = (f.root / "dagger_rollouts.lmdb").string();
+  TrainConfig base = tc;
+  base.run_dir = (f.root / "dagger_run").string();
+  DaggerResult r = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config());
+  ASSERT_EQ(r.iterations.size(), 2u);
+  EXPECT_TRUE(fs::exists(r.final_checkpoint));
+  EXPECT_TRUE(fs::exists(fs::path(base.run_dir) / "iter2" / "done.json"));
+  auto store = TrajectoryStore::open_for_read(dc.store);
+  EXPECT_EQ(store.size(), 4u);  // 2 rollouts per iteration, keys dagger1/… and dagger2/…
+  EXPECT_EQ(store.keys().front().rfind("dagger1/", 0), 0u);
+  EXPECT_EQ(store.keys().back().rfind("dagger2/", 0), 0u);
+  auto ck = model::load_checkpoint(r.final_checkpoint);
+  EXPECT_EQ(ck.counters.dagger_iteration, 2);
+  EXPECT_EQ(ck.options.loss.stage, 2);
+  EXPECT_DOUBLE_EQ(ck.options.lr, 5e-5);
+  // A rerun finds both iterations done and changes nothing.
+  DaggerResult again = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config());
+  EXPECT_TRUE(again.iterations.empty());
+  EXPECT_EQ(again.final_checkpoint, r.final_checkpoint);
+}
+
+TEST(Collector, ObjectNavEpisodesWithOneForwardView) {
+  const auto& f = fixture();
+  SimConfig cfg = task_sim_config(TaskKind::kObjectNav, f.sim_cfg);
+  ASSERT_EQ(cfg.num_views, 1);
+  Simulator sim(cfg);
+  EvalEpisode e = f.episodes[0];
+  e.task = TaskKind::kObjectNav;
+  e.episode_id = "on1";
+  e.instruction_text = objectnav_instruction("counter");
+  e.instruction_tokens = objectnav_vocab().encode(e.instruction_text, 200);
+  e.goals = {test::at(7.2, 1.5), test::at(7.2, 2.0), test::at(7.2, 2.5)};  // view points by the counter
+  e.success_distance = kObjectNavSuccessDistance;
+  std::string path = (f.root / "objectnav.lmdb").string();
+  CollectSummary s = collect_trajectories({e}, sim, *f.encoders, path, config());
+  ASSERT_EQ(s.collected, 1);
+  EXPECT_DOUBLE_EQ(s.metrics.success.value_or(0), 1.0);
+  auto store = TrajectoryStore::open_for_read(path);
+  EXPECT_EQ(store.schema().views, 1);
+  EXPECT_EQ(store.schema().task, static_cast<int>(TaskKind::kObjectNav));
+  TrajectoryRecord r = store.get("on1");
+  EXPECT_EQ(r.views, 1);
+  EXPECT_EQ(r.instruction.size(), r.components.size());
+  // The policy trains on it and evaluates with one view.
+  TrainConfig tc;
+  tc.run_dir = (f.root / "objectnav_run").string();
+  tc.stores = {path};
+  tc.epochs = 1;
+  tc.validate_every = 0;
+  TrainResult tr = train_bc(tc, model::preset_options("tiny"));
+  EXPECT_EQ(tr.updates, 1);
+  PolicyEvalConfig pc;
+  pc.scenes_dir = (f.root / "scene_datasets").string();
+  pc.progress = false;
+  EvalResult er = evaluate_policy(model::load_checkpoint(tr.last_checkpoint).policy, *f.encoders, {e}, sim, pc);
+  ASSERT_EQ(er.episodes.size(), 1u);
+  EXPECT_TRUE(er.episodes[0].distance_to_success.has_value());
 }
