@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 D=${D:-data}
 B=${B:-build/rvinav}
 TRAIN_EPISODES=${TRAIN_EPISODES:-1200}
-S1_EPOCHS=${S1_EPOCHS:-3}
+S1_EPOCHS=${S1_EPOCHS:-1}
 S2_EPOCHS=${S2_EPOCHS:-1}
 BATCH=${BATCH:-4}     # trajectories per update
 LR=${LR:-5e-4}       # above the paper's 1e-4: this budget allows only ~1,000 updates
@@ -26,11 +26,11 @@ for agent in random forward; do
 done
 latest() { ls "$D/checkpoints/$1"/ckpt.[0-9]*.pt | sort -V | tail -1; }
 log stage1; $B train bc --data "$D" --run cpu_stage1 --store vln_train --stage 1 --epochs "$S1_EPOCHS" --val-episodes 0 \
-  --batch "$BATCH" --lr "$LR" --resume
+  --batch "$BATCH" --lr "$LR" --checkpoint-every 50 --resume
 [ -f "$D/results/cpu_stage1/stats_ckpt_0_val_unseen.json" ] ||
   $B eval --data "$D" --agent "ckpt:$(latest cpu_stage1)" --split val_unseen --run cpu_stage1 --batch 32
 log stage2; $B train bc --data "$D" --run cpu_stage2 --store vln_train --stage 2 --epochs "$S2_EPOCHS" --val-episodes 0 \
-  --batch "$BATCH" --lr "$LR" \
+  --batch "$BATCH" --lr "$LR" --checkpoint-every 50 \
   --init "$(latest cpu_stage1)" --resume
 [ -f "$D/results/cpu_stage2/stats_ckpt_0_val_unseen.json" ] ||
   $B eval --data "$D" --agent "ckpt:$(latest cpu_stage2)" --split val_unseen --run cpu_stage2 --batch 32
