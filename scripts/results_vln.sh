@@ -3,7 +3,8 @@
 # episodes per scene and split → 2,520 train and 540 val_unseen episodes), encoders, expert trajectories of
 # the first TRAIN_EPISODES train episodes, behaviour cloning stage 1 then stage 2, evaluation on every
 # val_unseen episode after each stage, next to the reference agents. Every step resumes: rerun the script
-# after an interruption (collection skips stored episodes, training continues from its newest checkpoint).
+# after an interruption (collection skips stored episodes, training continues from its newest checkpoint,
+# DAgger from its last finished iteration). DAGGER=0 stops after stage 2.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 D=${D:-data}
@@ -39,4 +40,13 @@ for run in cpu_stage1 cpu_stage2; do
     $B compare "$D/results/$run/stats_ep_ckpt_0_val_unseen.json" "$D/results/$ref/stats_ep_ckpt_0_val_unseen.json" --header
   done
 done
+if [ "${DAGGER:-1}" = 1 ]; then
+  log dagger
+  $B train dagger --data "$D" --run cpu_dagger --store vln_train --init "$(latest cpu_stage2)" \
+    --iterations "${DAGGER_ITERATIONS:-4}" --episodes-per-iteration "${DAGGER_EPISODES:-500}" --epochs 1 \
+    --batch "$BATCH" --checkpoint-every 50 --val-episodes 0
+  final=$(ls "$D"/checkpoints/cpu_dagger/iter*/ckpt.[0-9]*.pt | sort -V | tail -1)
+  [ -f "$D/results/cpu_dagger/stats_ckpt_0_val_unseen.json" ] ||
+    $B eval --data "$D" --agent "ckpt:$final" --split val_unseen --run cpu_dagger --batch 32
+fi
 log done
