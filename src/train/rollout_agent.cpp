@@ -110,8 +110,10 @@ void RolloutAgent::reset(size_t slot, const EvalEpisode& episode) {
   r.vsp_categories = kVspCategories;
   r.instruction = unpadded_tokens(episode.instruction_tokens);
   r.components = instruction_components(episode, options_.labels);
-  for (const SubInstruction& si : episode.sub_instructions)
-    r.sub_instructions.insert(r.sub_instructions.end(), {si.token_start, si.token_end, si.step_start, si.step_end});
+  // The gold alignment refers to the expert's steps: it describes only a pure expert trajectory.
+  if (options_.expert_probability >= 1)
+    for (const SubInstruction& si : episode.sub_instructions)
+      r.sub_instructions.insert(r.sub_instructions.end(), {si.token_start, si.token_end, si.step_start, si.step_end});
 }
 
 std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& steps, const torch::Tensor& rgb,
