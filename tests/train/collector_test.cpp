@@ -141,7 +141,10 @@ TEST(Collector, DaggerMixtureRecordsExpertLabelsFromTheAgentsState) {
   c.expert_probability = 0.3;
   c.key_prefix = "dagger1/";
   std::string path = (f.root / "dagger.lmdb").string();
-  CollectSummary s = collect_trajectories(f.episodes, sim, *f.encoders, path, c, policy);
+  // A gold alignment of the expert's steps, which a mixed rollout must not inherit.
+  std::vector<EvalEpisode> eps = f.episodes;
+  for (auto& e : eps) e.sub_instructions = {SubInstruction{0, 5, 0, 3}};
+  CollectSummary s = collect_trajectories(eps, sim, *f.encoders, path, c, policy);
   EXPECT_EQ(s.collected, 3);
   auto store = TrajectoryStore::open_for_read(path);
   int differ = 0;
@@ -149,6 +152,7 @@ TEST(Collector, DaggerMixtureRecordsExpertLabelsFromTheAgentsState) {
     EXPECT_EQ(key.rfind("dagger1/", 0), 0u);
     TrajectoryRecord r = store.get(key);
     for (int t = 0; t < r.steps; ++t) differ += r.expert_action[static_cast<size_t>(t)] != r.taken_action[static_cast<size_t>(t)];
+    EXPECT_TRUE(r.sub_instructions.empty());
   }
   EXPECT_GT(differ, 0);  // an untrained policy disagrees with the expert
 }
