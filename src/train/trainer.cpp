@@ -85,19 +85,27 @@ void from_json(const Json& j, TrainConfig& c) {
   c.log_name = j.value("log_name", d.log_name);
 }
 
-std::string latest_checkpoint(const std::string& run_dir) {
-  if (!fs::is_directory(run_dir)) return "";
+namespace {
+
+// The numbered checkpoints ckpt.<N>.pt of a run, by N.
+std::vector<std::pair<int64_t, fs::path>> numbered_checkpoints(const std::string& run_dir) {
+  std::vector<std::pair<int64_t, fs::path>> all;
+  if (!fs::is_directory(run_dir)) return all;
   static const std::regex name(R"(ckpt\.([0-9]+)\.pt)");
-  int64_t best = -1;
-  std::string path;
   for (const auto& e : fs::directory_iterator(run_dir)) {
     std::smatch m;
     std::string f = e.path().filename().string();
-    if (!std::regex_match(f, m, name)) continue;
-    int64_t n = std::stoll(m[1].str());
-    if (n > best) best = n, path = e.path().string();
+    if (std::regex_match(f, m, name)) all.emplace_back(std::stoll(m[1].str()), e.path());
   }
-  return path;
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+}  // namespace
+
+std::string latest_checkpoint(const std::string& run_dir) {
+  auto all = numbered_checkpoints(run_dir);
+  return all.empty() ? "" : all.back().second.string();
 }
 
 namespace {
@@ -277,14 +285,7 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       model::save_checkpoint(best_path, *policy, optimizer.get(), counters, torch_rng_state());
     }
     // Keep the newest keep_checkpoints numbered files.
-    std::vector<std::pair<int64_t, fs::path>> all;
-    static const std::regex name(R"(ckpt\.([0-9]+)\.pt)");
-    for (const auto& e : fs::directory_iterator(cfg.run_dir)) {
-      std::smatch m;
-      std::string f = e.path().filename().string();
-      if (std::regex_match(f, m, name)) all.emplace_back(std::stoll(m[1].str()), e.path());
-    }
-    std::sort(all.begin(), all.end());
+    auto all = numbered_checkpoints(cfg.run_dir);
     for (size_t i = 0; i + static_cast<size_t>(cfg.keep_checkpoints) < all.size(); ++i) fs::remove(all[i].second);
   };
 

@@ -97,6 +97,18 @@ bool get_value(MDB_txn* txn, MDB_dbi dbi, const std::string& key, std::string& o
   return true;
 }
 
+// The JSON header stored under `key` (null when absent); Error naming the file and key when unreadable.
+Json read_header(MDB_txn* txn, MDB_dbi dbi, const char* key, const std::string& path, const char* what) {
+  std::string text;
+  if (!get_value(txn, dbi, key, text, path)) return Json();
+  try {
+    return Json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    fail(path, key, "", std::string("unreadable ") + what + " header: " + e.what());
+  }
+}
+
+
 }  // namespace
 
 void to_json(Json& j, const StoreSchema& s) {
@@ -220,11 +232,11 @@ TrajectoryStore TrajectoryStore::open_for_write(const std::string& path, const S
 
   Txn txn(impl->env.get(), 0, path);
   impl->open_dbi(txn);
-  std::string stored;
-  if (get_value(txn.get(), impl->dbi, kSchemaKey, stored, path)) {
+  Json stored = read_header(txn.get(), impl->dbi, kSchemaKey, path, "schema");
+  if (!stored.is_null()) {
     StoreSchema have;
     try {
-      have = Json::parse(stored).get<StoreSchema>();
+      have = stored.get<StoreSchema>();
     } catch (const nlohmann::json::exception& e) {
       fail(path, kSchemaKey, "", std::string("unreadable schema header: ") + e.what());
     }
@@ -245,15 +257,8 @@ TrajectoryStore TrajectoryStore::open_for_write(const std::string& path, const S
       }
     }
     impl->schema = have;
-    std::string prod;
-    impl->producer = Json::object();
-    if (get_value(txn.get(), impl->dbi, kProducerKey, prod, path)) {
-      try {
-        impl->producer = Json::parse(prod);
-      } catch (const nlohmann::json::exception& e) {
-        fail(path, kProducerKey, "", std::string("unreadable producer header: ") + e.what());
-      }
-    }
+    impl->producer = read_header(txn.get(), impl->dbi, kProducerKey, path, "producer");
+    if (impl->producer.is_null()) impl->producer = Json::object();
   } else {
     impl->schema = schema;
     impl->producer = producer;
@@ -281,12 +286,10 @@ TrajectoryStore TrajectoryStore::open_for_read(const std::string& path) {
 
   Txn txn(impl->env.get(), MDB_RDONLY, path);
   impl->open_dbi(txn);
-  std::string stored;
-  if (!get_value(txn.get(), impl->dbi, kSchemaKey, stored, path)) {
-    fail(path, "", kSchemaKey, "no schema header: not a trajectory store");
-  }
+  Json stored = read_header(txn.get(), impl->dbi, kSchemaKey, path, "schema");
+  if (stored.is_null()) fail(path, "", kSchemaKey, "no schema header: not a trajectory store");
   try {
-    impl->schema = Json::parse(stored).get<StoreSchema>();
+    impl->schema = stored.get<StoreSchema>();
   } catch (const nlohmann::json::exception& e) {
     fail(path, kSchemaKey, "", std::string("unreadable schema header: ") + e.what());
   }
@@ -295,15 +298,8 @@ TrajectoryStore TrajectoryStore::open_for_read(const std::string& path) {
          "is " + std::to_string(impl->schema.format_version) + ", this build reads " +
              std::to_string(TrajectoryRecord::kFormatVersion));
   }
-  std::string prod;
-  impl->producer = Json::object();
-  if (get_value(txn.get(), impl->dbi, kProducerKey, prod, path)) {
-    try {
-      impl->producer = Json::parse(prod);
-    } catch (const nlohmann::json::exception& e) {
-      fail(path, kProducerKey, "", std::string("unreadable producer header: ") + e.what());
-    }
-  }
+  impl->producer = read_header(txn.get(), impl->dbi, kProducerKey, path, "producer");
+  if (impl->producer.is_null()) impl->producer = Json::object();
   // Committing (not aborting) the read transaction keeps the database handle open for the store's life.
   int rc = txn.commit();
   if (rc != 0) fail_mdb(path, "", "cannot finish reading the store header", rc);
