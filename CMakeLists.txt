@@ -69,7 +69,18 @@ set(RVINAV_CLI_LIBS rvinav_task)
 if(RVINAV_WITH_TORCH)
   # Torch headers are precompiled per layer: LibTorch translation units are slow to compile on 2 cores.
   rvinav_layer(model DEPS rvinav_lang ${TORCH_LIBRARIES} PCH <torch/torch.h>)
-  rvinav_layer(train DEPS rvinav_model rvinav_task PkgConfig::LMDB PCH <torch/torch.h>)
+  rvinav_layer(train DEPS rvinav_model rvinav_task PkgConfig::LMDB PRIVATE_DEPS gloo PCH <torch/torch.h>)
+  # Data-parallel training through c10d: Gloo always (Debian's libtorch ships ProcessGroupGloo; libgloo-dev
+  # has its headers); NCCL only when this LibTorch was built with CUDA and NCCL's header is installed.
+  # USE_C10D_GLOO / USE_C10D_NCCL are defined in communicator.cpp itself, after the precompiled torch
+  # header, so the layer's PCH (and every other translation unit's ccache entry) stays the same.
+  if(TORCH_CUDA_LIBRARIES)
+    find_path(NCCL_INCLUDE_DIR nccl.h)
+    if(NCCL_INCLUDE_DIR)
+      set_source_files_properties(${CMAKE_SOURCE_DIR}/src/train/communicator.cpp PROPERTIES COMPILE_DEFINITIONS RVINAV_WITH_NCCL)
+      message(STATUS "rvinav: NCCL backend enabled (${NCCL_INCLUDE_DIR})")
+    endif()
+  endif()
   rvinav_layer(eval DEPS rvinav_train PCH <torch/torch.h>)
   list(APPEND RVINAV_CLI_LIBS rvinav_eval)
 endif()

@@ -42,6 +42,7 @@ rvinav_tests(lang DEPS rvinav_lang)
 rvinav_tests(task DEPS rvinav_task EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
 if(RVINAV_WITH_TORCH)
   rvinav_tests(model DEPS rvinav_model)
-  rvinav_tests(train DEPS rvinav_train EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
+  # The distributed test finds free ports and drives `rvinav launch` through the CLI's launcher.
+  rvinav_tests(train DEPS rvinav_train EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp ${CMAKE_SOURCE_DIR}/src/cli/launcher.cpp)
   rvinav_tests(eval DEPS rvinav_eval EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
 endif()

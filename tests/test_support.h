@@ -1,7 +1,11 @@
 #pragma once
 // Helpers shared by every test binary: where the real data lives, scratch folders.
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace rvinav::test {
 
@@ -15,5 +19,16 @@ std::filesystem::path scratch_dir(const std::string& name);
 
 // Path of the built rvinav binary, for tests that drive the CLI.
 std::string rvinav_binary();
+
+// Starts args[0] with args and the extra environment; stdout and stderr go to `output` (/dev/null when
+// empty). For tests that kill or race processes.
+pid_t spawn(const std::vector<std::string>& args, const std::vector<std::pair<std::string, std::string>>& env = {},
+            const std::string& output = "");
+// The exit status, or -signal when killed by one.
+int wait_exit(pid_t pid);
+// Same, but kills the process and returns -SIGKILL - 1000 when it is still running after `seconds`.
+int wait_exit_within(pid_t pid, double seconds);
+// The whole file ("" when missing).
+std::string read_text(const std::filesystem::path& path);
 
 }  // namespace rvinav::test

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   auto& g = cli::global_options();
   app.add_option("--threads", g.threads, "threads for LibTorch, OpenBLAS, Embree and the simulator")
-      ->check(CLI::Range(1, 256));
+      ->check(CLI::Range(1, 256))
+      ->envname("RVINAV_THREADS");  // `rvinav launch` gives each local rank its share of the cores
   app.add_option("--log-level", g.log_level, "trace|debug|info|warn|error|off");
   app.add_option("--config", g.config_file, "JSON config file merged under the overrides");
   app.add_option("--set", g.overrides, "config override key=value (repeatable)");

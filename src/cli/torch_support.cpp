@@ -26,8 +26,18 @@ model::PolicyOptions policy_options(const std::string& preset) {
   return model::resolve_policy_options(section, "config model");
 }
 
+void add_distributed_options(CLI::App* cmd, DistConfig& d) {
+  cmd->add_option("--world-size", d.world_size, "processes training together")->envname("WORLD_SIZE")->capture_default_str();
+  cmd->add_option("--rank", d.rank, "this process's rank in [0, world size)")->envname("RANK")->capture_default_str();
+  cmd->add_option("--local-rank", d.local_rank, "rank on this machine")->envname("LOCAL_RANK");
+  cmd->add_option("--master-addr", d.master_addr, "address of rank 0 (its TCPStore)")->envname("MASTER_ADDR")->capture_default_str();
+  cmd->add_option("--master-port", d.master_port, "port of rank 0's TCPStore")->envname("MASTER_PORT")->capture_default_str();
+  cmd->add_option("--dist-timeout", d.timeout_s, "seconds before a missing or silent rank is an error")->capture_default_str();
+  cmd->add_option("--backend", d.backend, "gloo | nccl (CUDA builds)")->capture_default_str();
+}
+
 Validator split_validator(const std::string& data, TaskKind task, const std::string& split, int episodes,
-                          const Simulator& sim, const FrozenEncoders& encoders, uint64_t seed) {
+                          const Simulator& sim, const FrozenEncoders& encoders, uint64_t seed, Communicator* comm) {
   if (episodes <= 0) return {};
   std::vector<EvalEpisode> eps = load_eval_episodes(default_dataset_dir(data, task), split, task);
   if (static_cast<int>(eps.size()) > episodes) eps.resize(static_cast<size_t>(episodes));
@@ -35,7 +45,7 @@ Validator split_validator(const std::string& data, TaskKind task, const std::str
   pc.scenes_dir = scenes_path(data);
   pc.seed = seed;
   pc.progress = false;
-  return make_validator(std::move(eps), sim, encoders, pc, split);
+  return make_validator(std::move(eps), sim, encoders, pc, split, comm);
 }
 
 }  // namespace rvinav::cli

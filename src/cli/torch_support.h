@@ -4,8 +4,11 @@
 #include <memory>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "model/policy_options.h"
 #include "task/metrics.h"
+#include "train/communicator.h"
 #include "train/frozen_encoders.h"
 #include "train/trainer.h"
 
@@ -20,11 +23,17 @@ std::string store_path(const std::string& data, const std::string& name);  // <d
 std::string run_path(const std::string& data, const std::string& run);     // <data>/checkpoints/<run>
 std::string scenes_path(const std::string& data);                         // <data>/scene_datasets
 
+// --world-size, --rank, --local-rank, --master-addr, --master-port (torchrun's variables WORLD_SIZE, RANK,
+// LOCAL_RANK, MASTER_ADDR, MASTER_PORT fill what the command line leaves out), --dist-timeout, --backend.
+void add_distributed_options(CLI::App* cmd, DistConfig& d);
+
 // resolve_policy_options over the config's `model` section, with --preset when given.
 model::PolicyOptions policy_options(const std::string& preset = "");
 
-// Validation on the first `episodes` episodes of `split` (0: none → an empty Validator).
+// Validation on the first `episodes` episodes of `split` (0: none → an empty Validator), split over the
+// ranks of `comm` when it is distributed.
 Validator split_validator(const std::string& data, TaskKind task, const std::string& split, int episodes,
-                          const Simulator& sim, const FrozenEncoders& encoders, uint64_t seed);
+                          const Simulator& sim, const FrozenEncoders& encoders, uint64_t seed,
+                          Communicator* comm = nullptr);
 
 }  // namespace rvinav::cli

@@ -12,6 +12,7 @@
 #include "task/evaluator.h"
 #include "train/checkpoint_agent.h"
 #include "train/collector.h"
+#include "train/communicator.h"
 #include "train/dagger.h"
 #include "train/trainer.h"
 
@@ -70,6 +71,7 @@ struct TrainArgs : CommonArgs {
   std::string dagger_store;
   std::string train_split = "train";
   CollectConfig collect;
+  DistConfig dist;
 };
 
 void add_train_options(CLI::App* cmd, TrainArgs& a) {
@@ -87,6 +89,7 @@ void add_train_options(CLI::App* cmd, TrainArgs& a) {
   cmd->add_option("--val-split", a.val_split, "validation split")->capture_default_str();
   cmd->add_option("--init", a.cfg.init_checkpoint, "start from this checkpoint's weights");
   cmd->add_flag("--resume", a.cfg.resume, "continue from the newest checkpoint of the run");
+  cli::add_distributed_options(cmd, a.dist);
 }
 
 std::vector<std::string> store_paths(const TrainArgs& a) {
@@ -95,7 +98,8 @@ std::vector<std::string> store_paths(const TrainArgs& a) {
   return out;
 }
 
-void print_result(const TrainResult& r) {
+void print_result(const TrainResult& r, const Communicator& comm) {
+  if (!comm.is_root()) return;
   std::printf("%lld updates (%lld batches skipped), %.0f trajectory steps/s, %.1f s; last %s", static_cast<long long>(r.updates),
               static_cast<long long>(r.skipped), r.steps_per_second, r.seconds, r.last_checkpoint.c_str());
   if (!r.best_checkpoint.empty()) std::printf(", best %s (SPL %.1f%%)", r.best_checkpoint.c_str(), 100 * r.best_spl);
@@ -110,14 +114,15 @@ void run_train_bc(TrainArgs& a) {
   a.cfg.stores = store_paths(a);
   a.cfg.seed = a.seed;
   Simulator sim(cli::sim_config_for(task));
+  Communicator comm(a.dist);
   // Encoders are only needed to validate in the simulator (training reads stored features).
   std::unique_ptr<FrozenEncoders> enc;
   Validator v;
   if (a.val_episodes > 0 && a.cfg.validate_every > 0) {
     enc = std::make_unique<FrozenEncoders>(FrozenEncoders::load(a.encoders_file()));
-    v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, *enc, a.seed);
+    v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, *enc, a.seed, &comm);
   }
-  print_result(train_bc(a.cfg, cli::policy_options(a.preset), v));
+  print_result(train_bc(a.cfg, cli::policy_options(a.preset), v, &comm), comm);
 }
 
 void run_train_dagger(TrainArgs& a) {
@@ -130,13 +135,15 @@ void run_train_dagger(TrainArgs& a) {
   a.dagger.store = cli::store_path(a.data, a.dagger_store.empty() ? a.run + "_rollouts" : a.dagger_store);
   Simulator sim(cli::sim_config_for(task));
   FrozenEncoders enc = FrozenEncoders::load(a.encoders_file());
-  Validator v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, enc, a.seed);
+  Communicator comm(a.dist);
+  Validator v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, enc, a.seed, &comm);
   auto episodes = load_eval_episodes(cli::default_dataset_dir(a.data, task), a.train_split, task);
   a.collect.scenes_dir = cli::scenes_path(a.data);
-  DaggerResult r = run_dagger(a.dagger, a.cfg, a.cfg.init_checkpoint, episodes, sim, enc, a.collect, v);
+  DaggerResult r = run_dagger(a.dagger, a.cfg, a.cfg.init_checkpoint, episodes, sim, enc, a.collect, v, &comm);
+  if (!comm.is_root()) return;
   for (size_t i = 0; i < r.iterations.size(); ++i) {
     std::printf("iteration %zu: rollout SR %.1f%%, ", i + 1, 100 * r.rollouts[i].metrics.success.value_or(0.0));
-    print_result(r.iterations[i]);
+    print_result(r.iterations[i], comm);
   }
   std::printf("final checkpoint %s\n", r.final_checkpoint.c_str());
 }

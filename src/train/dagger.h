@@ -33,8 +33,17 @@ struct DaggerResult {
 
 // `train` gives run_dir, the base stores, batch, clipping and validation cadence; its stage, epochs and
 // lr are replaced per iteration. `init_checkpoint` is the stage-2 policy DAgger starts from.
+//
+// With a distributed `comm`, rank r rolls out every world_size-th of the iteration's episodes into its own
+// store (`store` with ".rank<r>" before ".lmdb"), trains on its share of the base stores plus all of its
+// rollouts (train_bc), and rank 0 alone writes done.json; the ranks meet at a barrier after each iteration
+// so that every rank loads the same checkpoint (one machine, or a shared data folder).
 DaggerResult run_dagger(const DaggerConfig& cfg, const TrainConfig& train, const std::string& init_checkpoint,
                         const std::vector<EvalEpisode>& train_episodes, const Simulator& sim,
-                        const FrozenEncoders& encoders, const CollectConfig& collect, const Validator& validator = {});
+                        const FrozenEncoders& encoders, const CollectConfig& collect, const Validator& validator = {},
+                        Communicator* comm = nullptr);
+
+// `store` for rank r of a distributed run ("x.lmdb" -> "x.rank<r>.lmdb"); unchanged for one process.
+std::string rank_store_path(const std::string& store, int rank, int world_size);
 
 }  // namespace rvinav

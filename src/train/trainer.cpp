@@ -23,6 +23,8 @@
 #include "model/policy.h"
 #include "model/torch_threads.h"
 #include "train/batch_builder.h"
+#include "train/communicator.h"
+#include "train/gradient_averager.h"
 #include "train/trajectory_store.h"
 
 namespace rvinav {
@@ -31,7 +33,7 @@ namespace fs = std::filesystem;
 
 void TrainConfig::validate(const std::string& source) const {
   if (run_dir.empty()) fail(source, "", "run_dir", "empty");
-  if (stores.empty()) fail(source, "", "stores", "no trajectory store given");
+  if (stores.empty() && rank_stores.empty()) fail(source, "", "stores", "no trajectory store given");
   if (stage != 1 && stage != 2) fail(source, "", "stage", "must be 1 or 2");
   check_range(source, "epochs", epochs, 0, 1e6);
   check_range(source, "batch", batch, 0, 1e6);
@@ -47,6 +49,7 @@ void TrainConfig::validate(const std::string& source) const {
 void to_json(Json& j, const TrainConfig& c) {
   j = Json{{"run_dir", c.run_dir},
            {"stores", c.stores},
+           {"rank_stores", c.rank_stores},
            {"stage", c.stage},
            {"epochs", c.epochs},
            {"batch", c.batch},
@@ -68,6 +71,7 @@ void from_json(const Json& j, TrainConfig& c) {
   TrainConfig d;
   c.run_dir = j.value("run_dir", d.run_dir);
   c.stores = j.value("stores", d.stores);
+  c.rank_stores = j.value("rank_stores", d.rank_stores);
   c.stage = j.value("stage", d.stage);
   c.epochs = j.value("epochs", d.epochs);
   c.batch = j.value("batch", d.batch);
@@ -168,23 +172,50 @@ struct Item {
   std::string key;
 };
 
+// FNV-1a over the bytes of every parameter: equal on every rank exactly when the ranks hold bit-identical
+// weights (the data-parallel invariant, checked at each checkpoint).
+std::string parameters_checksum(model::Policy& policy) {
+  uint64_t h = 1469598103934665603ull;
+  for (const auto& p : policy.parameters()) {
+    auto c = p.detach().contiguous();
+    const auto* b = static_cast<const unsigned char*>(c.data_ptr());
+    for (size_t i = 0, n = static_cast<size_t>(c.nbytes()); i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
 }  // namespace
 
-TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& options_in, const Validator& validator) {
+TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& options_in, const Validator& validator,
+                     Communicator* comm_in) {
   TrainConfig cfg = cfg_in;
   cfg.validate();
   model::apply_torch_threads();
-  fs::create_directories(cfg.run_dir);
+  Communicator single;
+  Communicator& comm = comm_in ? *comm_in : single;
+  const bool root = comm.is_root();
+  const int world = comm.world_size();
+  if (root) fs::create_directories(cfg.run_dir);
   const std::string log_path = (fs::path(cfg.run_dir) / cfg.log_name).string();
 
-  // The data: every record key of every store, in a fixed order.
+  // The data: every record key of every store, in a fixed order; this rank's share of it.
+  std::vector<std::string> store_paths = cfg.stores;
+  store_paths.insert(store_paths.end(), cfg.rank_stores.begin(), cfg.rank_stores.end());
   std::vector<TrajectoryStore> stores;
   std::vector<Item> items;
-  for (size_t s = 0; s < cfg.stores.size(); ++s) {
-    stores.push_back(TrajectoryStore::open_for_read(cfg.stores[s]));
-    for (auto& k : stores.back().keys()) items.push_back({s, k});
+  size_t shared_index = 0;
+  for (size_t s = 0; s < store_paths.size(); ++s) {
+    stores.push_back(TrajectoryStore::open_for_read(store_paths[s]));
+    const bool sharded = s < cfg.stores.size();
+    for (auto& k : stores.back().keys())
+      if (!sharded || shared_index++ % static_cast<size_t>(world) == static_cast<size_t>(comm.rank()))
+        items.push_back({s, k});
   }
-  if (items.empty()) fail(cfg.stores.front(), "", "", "no trajectories to train on");
+  if (items.empty())
+    fail(store_paths.front(), "", "", world > 1 ? "no trajectories for rank " + std::to_string(comm.rank()) + " to train on"
+                                                : "no trajectories to train on");
 
   // The policy, optimiser and counters: resumed, initialised from a checkpoint, or fresh.
   std::shared_ptr<model::Policy> policy;
@@ -197,7 +228,7 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     optimizer = std::move(ck.optimizer);
     counters = ck.counters;
     set_torch_rng_state(ck.rng_state, resume_from);
-    truncate_log(log_path, counters.step);
+    if (root) truncate_log(log_path, counters.step);
     spdlog::info("resuming {} at update {} (epoch {})", resume_from, counters.step, counters.epoch);
   } else {
     model::PolicyOptions options = options_in;
@@ -242,16 +273,30 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     counters.dagger_iteration = cfg.dagger_iteration;
     counters.extra = Json{{"batch_in_epoch", 0}, {"best_spl", -1.0}, {"best_checkpoint", ""}, {"bad_in_a_row", 0},
                           {"skipped", 0}, {"train_seconds", 0.0}};
-    if (fs::exists(log_path)) fs::remove(log_path);
-    write_json((fs::path(cfg.run_dir) / "config.json").string(),
-               Json{{"train", cfg}, {"model", policy->options()}}, 2);
+    if (root) {
+      if (fs::exists(log_path)) fs::remove(log_path);
+      write_json((fs::path(cfg.run_dir) / "config.json").string(),
+                 Json{{"train", cfg}, {"model", policy->options()}, {"world_size", world}}, 2);
+    }
+  }
+  std::unique_ptr<GradientAverager> averager;
+  if (comm.distributed()) {
+    // Every rank starts from rank 0's parameters and buffers; each has its own random stream.
+    std::vector<torch::Tensor> state;
+    for (auto& p : policy->parameters()) state.push_back(p.data());
+    for (auto& b : policy->buffers()) state.push_back(b);
+    comm.broadcast(state, "initial parameters from rank 0");
+    torch::manual_seed(Rng::derive(cfg.seed, "bc_rank_torch", static_cast<uint64_t>(comm.rank()) * 1000003u +
+                                                                   static_cast<uint64_t>(counters.step))
+                           .next_u64());
+    averager = std::make_unique<GradientAverager>(comm, policy->parameters());
   }
   for (size_t i = 0; i < stores.size(); ++i) {
     const StoreSchema& sc = stores[i].schema();
     const auto& o = policy->options();
     auto need = [&](const char* field, int have, int want) {
       if (have != want)
-        fail(cfg.stores[i], "schema", field,
+        fail(store_paths[i], "schema", field,
              "the store has " + std::to_string(want) + " but the model " + std::to_string(have));
     };
     need("rgb_dim", o.rgb_dim, sc.rgb_dim);
@@ -259,17 +304,30 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     need("map_size", o.map_size, sc.map_size);
     need("vsp_categories", o.vsp_categories, sc.vsp_categories);
   }
-  const int64_t B = policy->options().batch;
-  const int64_t batches_per_epoch = (static_cast<int64_t>(items.size()) + B - 1) / B;
+  const int64_t global_batch = policy->options().batch;
+  if (global_batch % world != 0)
+    fail("train", "", "batch", "the batch of " + std::to_string(global_batch) + " trajectories does not split over " +
+                                   std::to_string(world) + " ranks");
+  const int64_t B = global_batch / world;  // this rank's part of every batch
+  int64_t batches_per_epoch = (static_cast<int64_t>(items.size()) + B - 1) / B;
+  if (comm.distributed()) {
+    // Every rank must run the same number of collectives: the epoch is the shortest rank's.
+    int64_t fewest = static_cast<int64_t>(comm.min(static_cast<double>(batches_per_epoch), "batches per epoch"));
+    if (fewest < batches_per_epoch)
+      spdlog::info("rank {}: {} of its {} batches per epoch (the shortest rank's count)", comm.rank(), fewest,
+                   batches_per_epoch);
+    batches_per_epoch = fewest;
+  }
 
   TrainResult result;
   double train_seconds = counters.extra.value("train_seconds", 0.0);
   int64_t trained_steps = 0;
   double run_train_seconds = 0;  // this process only (train_seconds accumulates over resumes)
-  std::FILE* log = std::fopen(log_path.c_str(), "a");
-  if (!log) fail(log_path, "", "", "cannot open the training log for writing");
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log_guard(log, std::fclose);
+  std::FILE* log = root ? std::fopen(log_path.c_str(), "a") : nullptr;
+  if (root && !log) fail(log_path, "", "", "cannot open the training log for writing");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log_guard(log, [](std::FILE* f) { return f ? std::fclose(f) : 0; });
   auto log_line = [&](const Json& j) {
+    if (!log) return;
     std::string s = j.dump() + "\n";
     std::fwrite(s.data(), 1, s.size(), log);
     std::fflush(log);
@@ -277,9 +335,18 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
 
   auto save = [&](bool best) {
     std::string path = (fs::path(cfg.run_dir) / ("ckpt." + std::to_string(counters.step) + ".pt")).string();
+    result.last_checkpoint = path;
+    if (comm.distributed()) {
+      auto sums = comm.all_gather(parameters_checksum(*policy), "parameter checksums");
+      log_line(Json{{"type", "sync"}, {"step", counters.step}, {"checksums", sums}});
+      for (const auto& c : sums)
+        if (c != sums.front())
+          fail("distributed", "update " + std::to_string(counters.step), "parameters",
+               "the ranks' parameters diverged (checksums " + Json(sums).dump() + ")");
+    }
+    if (!root) return;
     counters.extra["train_seconds"] = train_seconds;
     model::save_checkpoint(path, *policy, optimizer.get(), counters, torch_rng_state());
-    result.last_checkpoint = path;
     if (best) {
       std::string best_path = (fs::path(cfg.run_dir) / "ckpt.best.pt").string();
       model::save_checkpoint(best_path, *policy, optimizer.get(), counters, torch_rng_state());
@@ -316,12 +383,17 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
   auto run_start = std::chrono::steady_clock::now();
   int64_t total_batches = batches_per_epoch * cfg.epochs;
   int64_t done_batches = counters.epoch * batches_per_epoch + counters.extra.value("batch_in_epoch", int64_t{0});
-  Progress progress("train stage " + std::to_string(cfg.stage), std::max<int64_t>(total_batches - done_batches, 0),
-                    "batch");
+  std::unique_ptr<Progress> progress;
+  if (root)
+    progress = std::make_unique<Progress>("train stage " + std::to_string(cfg.stage),
+                                          std::max<int64_t>(total_batches - done_batches, 0), "batch");
+  auto tick = [&] {
+    if (progress) progress->tick();
+  };
   while (counters.epoch < cfg.epochs) {
     std::vector<size_t> order(items.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    Rng rng = Rng::derive(cfg.seed, "bc_epoch", static_cast<uint64_t>(counters.epoch));
+    Rng rng = Rng::derive(cfg.seed + static_cast<uint64_t>(comm.rank()), "bc_epoch", static_cast<uint64_t>(counters.epoch));
     rng.shuffle(order);
     for (int64_t bi = counters.extra.value("batch_in_epoch", int64_t{0}); bi < batches_per_epoch; ++bi) {
       auto t0 = std::chrono::steady_clock::now();
@@ -338,9 +410,14 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       optimizer->zero_grad();
       model::LossResult loss = policy->forward_loss(batch);
       double total = loss.total.item<double>();
+      // One rank's non-finite loss skips the batch everywhere (the ranks must take the same step).
+      if (comm.distributed() && comm.max(std::isfinite(total) ? 0.0 : 1.0, "loss check") > 0 && std::isfinite(total))
+        total = std::nan("");
       double grad_norm = std::nan("");
       if (std::isfinite(total)) {
+        if (averager) averager->begin();
         loss.total.backward();
+        if (averager) averager->finish();
         grad_norm = torch::nn::utils::clip_grad_norm_(policy->parameters(), cfg.grad_clip);
       }
       counters.extra["batch_in_epoch"] = bi + 1;
@@ -357,12 +434,26 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
         spdlog::warn("skipped a batch with a non-finite {} (records {})", std::isfinite(total) ? "gradient" : "loss",
                      keys);
         if (bad >= cfg.max_bad_batches)
-          fail(cfg.stores.front(), "records " + keys, "loss",
+          fail(store_paths.front(), "records " + keys, "loss",
                std::to_string(bad) + " consecutive batches with a non-finite loss or gradient; stopping");
-        progress.tick();
+        tick();
         continue;
       }
       optimizer->step();
+      Json terms = Json::object();
+      if (comm.distributed()) {
+        // The log shows the global batch: loss terms averaged over the ranks, steps summed.
+        std::vector<double> v;
+        for (const auto& t : loss.terms) v.push_back(t.value);
+        v.push_back(static_cast<double>(steps));
+        std::vector<torch::Tensor> one{torch::tensor(v, torch::kFloat64)};
+        comm.allreduce_sum(one, "loss terms for the log");
+        auto acc = one[0].accessor<double, 1>();
+        for (size_t i = 0; i < loss.terms.size(); ++i) terms[loss.terms[i].name] = acc[static_cast<int64_t>(i)] / world;
+        steps = static_cast<int64_t>(acc[static_cast<int64_t>(loss.terms.size())]);
+      } else {
+        for (const auto& t : loss.terms) terms[t.name] = t.value;
+      }
       counters.extra["bad_in_a_row"] = 0;
       counters.step += 1;
       counters.samples += steps;
@@ -370,13 +461,11 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       train_seconds += dt;
       run_train_seconds += dt;
-      Json terms = Json::object();
-      for (const auto& t : loss.terms) terms[t.name] = t.value;
       log_line(Json{{"type", "train"}, {"step", counters.step}, {"epoch", counters.epoch}, {"stage", counters.stage},
                     {"dagger_iteration", counters.dagger_iteration}, {"lr", policy->options().lr},
                     {"samples", counters.samples}, {"time_s", train_seconds}, {"grad_norm", grad_norm},
                     {"loss", terms}});
-      progress.tick();
+      tick();
       bool last_of_epoch = bi + 1 == batches_per_epoch;
       if (!last_of_epoch && cfg.checkpoint_every > 0 && counters.step % cfg.checkpoint_every == 0) save(false);
     }
@@ -385,7 +474,7 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     bool best = cfg.validate_every > 0 && counters.epoch % cfg.validate_every == 0 && run_validation();
     save(best);
   }
-  progress.finish();
+  if (progress) progress->finish();
   result.updates = counters.step;
   result.skipped = counters.extra.value("skipped", int64_t{0});
   result.best_spl = counters.extra.value("best_spl", -1.0);

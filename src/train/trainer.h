@@ -18,10 +18,12 @@ namespace rvinav {
 namespace model {
 class Policy;
 }
+class Communicator;
 
 struct TrainConfig {
   std::string run_dir;              // data/checkpoints/<run>
-  std::vector<std::string> stores;  // LMDB trajectory stores, read together
+  std::vector<std::string> stores;  // LMDB trajectory stores, read together (sharded over the ranks)
+  std::vector<std::string> rank_stores;  // stores only this rank reads, whole (its own DAgger rollouts)
   int stage = 1;                    // 1 | 2: which loss terms (DESIGN §6.11)
   int epochs = 10;
   int batch = 0;                    // trajectories per update (0: the model options' batch)
@@ -60,7 +62,17 @@ struct TrainResult {
 
 // Trains `options` (ignored when resuming or when init_checkpoint is set: the stored options are used,
 // with loss.stage, lr and batch from `cfg`). Error naming the store, record or checkpoint on bad input.
-TrainResult train_bc(const TrainConfig& cfg, const model::PolicyOptions& options, const Validator& validator = {});
+//
+// With a distributed `comm` (data parallel, DESIGN §1 train): the batch is the global batch, split evenly
+// over the ranks; rank r trains on every world_size-th record of `stores` (from r) plus all of
+// `rank_stores`; parameters start as rank 0's; gradients are averaged (GradientAverager) before clipping,
+// so every rank takes the same step; a non-finite loss on any rank skips the batch on all; an epoch is
+// the fewest batches any rank has; shuffling and the torch RNG are seeded with seed + rank; only rank 0
+// writes checkpoints and the log (loss terms averaged over ranks, steps summed). The validator is called
+// on every rank (make_validator splits the episodes). Resuming and --init need the checkpoint readable by
+// every rank (one machine, or a shared data folder).
+TrainResult train_bc(const TrainConfig& cfg, const model::PolicyOptions& options, const Validator& validator = {},
+                     Communicator* comm = nullptr);
 
 // The newest ckpt.<N>.pt in `run_dir` ("" when none).
 std::string latest_checkpoint(const std::string& run_dir);

@@ -1,6 +1,7 @@
 #include "train/validation.h"
 
 #include "model/policy.h"
+#include "train/communicator.h"
 #include "train/rollout_agent.h"
 
 namespace rvinav {
@@ -25,12 +26,35 @@ EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEn
   return r;
 }
 
+namespace {
+
+// Every rank's per-episode metrics, merged (through the per-episode JSON the result files use).
+AggregateMetrics gather_aggregate(Communicator& comm, const std::vector<EpisodeMetrics>& mine) {
+  Json all = Json::object();
+  for (const auto& part : comm.all_gather(episode_stats_json(mine).dump(), "validation results"))
+    all.update(Json::parse(part));
+  return aggregate_metrics(episode_stats_from_json(all, "validation results"));
+}
+
+}  // namespace
+
 Validator make_validator(std::vector<EvalEpisode> episodes, const Simulator& sim, const FrozenEncoders& encoders,
-                         PolicyEvalConfig cfg, std::string split) {
-  return [episodes = std::move(episodes), &sim, &encoders, cfg, split](model::Policy& policy) -> Json {
+                         PolicyEvalConfig cfg, std::string split, Communicator* comm) {
+  if (comm && comm->distributed()) {
+    if (cfg.max_episodes >= 0 && static_cast<size_t>(cfg.max_episodes) < episodes.size())
+      episodes.resize(static_cast<size_t>(cfg.max_episodes));
+    cfg.max_episodes = -1;
+    std::vector<EvalEpisode> share;
+    for (size_t i = static_cast<size_t>(comm->rank()); i < episodes.size(); i += static_cast<size_t>(comm->world_size()))
+      share.push_back(episodes[i]);
+    episodes = std::move(share);
+    cfg.progress = cfg.progress && comm->is_root();
+  }
+  return [episodes = std::move(episodes), &sim, &encoders, cfg, split, comm](model::Policy& policy) -> Json {
     // The trainer owns the policy; the agent only borrows it for this call.
     std::shared_ptr<model::Policy> borrowed(&policy, [](model::Policy*) {});
     EvalResult r = evaluate_policy(borrowed, encoders, episodes, sim, cfg);
+    if (comm && comm->distributed()) r.aggregate = gather_aggregate(*comm, r.episodes);
     Json j = stats_json(r.aggregate);
     j["episodes"] = r.aggregate.num_episodes;
     j["split"] = split;

@@ -24,9 +24,14 @@ EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEn
                            const std::vector<EvalEpisode>& episodes, const Simulator& sim,
                            const PolicyEvalConfig& cfg);
 
+class Communicator;
+
 // A Validator over `episodes` (copied) that returns {success, spl, oracle_success, distance_to_goal, ndtw,
-// distance_to_success, episodes, split}. The simulator and encoders must outlive it.
+// distance_to_success, episodes, split}. The simulator, encoders and `comm` must outlive it. With a
+// distributed `comm`, rank r runs every world_size-th episode (from r) and the per-episode metrics are
+// gathered, so every rank returns the aggregate over all episodes (evaluation randomness comes from
+// (seed, episode_id), so the split does not change any episode).
 Validator make_validator(std::vector<EvalEpisode> episodes, const Simulator& sim, const FrozenEncoders& encoders,
-                         PolicyEvalConfig cfg, std::string split);
+                         PolicyEvalConfig cfg, std::string split, Communicator* comm = nullptr);
 
 }  // namespace rvinav

@@ -2,9 +2,6 @@
 // parameters bit-equal to an uninterrupted run of the same seed (threads = 1).
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -31,27 +28,6 @@ std::vector<std::string> train_args(const fs::path& root, const std::string& run
   return a;
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-    argv.push_back(nullptr);
-    int devnull = open("/dev/null", O_WRONLY);
-    dup2(devnull, 1);
-    dup2(devnull, 2);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-}
-
 }  // namespace
 
 TEST(TrainResume, SigkillThenResumeIsBitEqualToAnUninterruptedRun) {
@@ -67,22 +43,22 @@ TEST(TrainResume, SigkillThenResumeIsBitEqualToAnUninterruptedRun) {
                                                  Json{{"vocab_size", 100}, {"instruction_length", 9}});
     for (int i = 0; i < 8; ++i) store.put(test::synthetic_record("ep" + std::to_string(i), 10 + i, 2));
   }
-  ASSERT_EQ(wait_exit(spawn(train_args(root, "full", false))), 0);
+  ASSERT_EQ(test::wait_exit(test::spawn(train_args(root, "full", false))), 0);
   std::string full = latest_checkpoint((root / "checkpoints" / "full").string());
   ASSERT_FALSE(full.empty());
 
   // Kill the second run as soon as its first checkpoint is on disk.
   fs::path killed_dir = root / "checkpoints" / "killed";
-  pid_t pid = spawn(train_args(root, "killed", false));
+  pid_t pid = test::spawn(train_args(root, "killed", false));
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (latest_checkpoint(killed_dir.string()).empty() && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   kill(pid, SIGKILL);
-  ASSERT_EQ(wait_exit(pid), -SIGKILL) << "the run finished before it could be killed";
+  ASSERT_EQ(test::wait_exit(pid), -SIGKILL) << "the run finished before it could be killed";
   std::string at_kill = latest_checkpoint(killed_dir.string());
   ASSERT_NE(fs::path(at_kill).filename(), fs::path(full).filename()) << "killed too late to test a resume";
 
-  ASSERT_EQ(wait_exit(spawn(train_args(root, "killed", true))), 0);
+  ASSERT_EQ(test::wait_exit(test::spawn(train_args(root, "killed", true))), 0);
   std::string resumed = latest_checkpoint(killed_dir.string());
   EXPECT_EQ(fs::path(resumed).filename(), fs::path(full).filename());
   auto a = model::load_checkpoint(full), b = model::load_checkpoint(resumed);

@@ -1,0 +1,27 @@
+#pragma once
+// `rvinav bench train`: training throughput (trajectory steps per second) of the data-parallel trainer's
+// inner loop — forward, backward with bucketed gradient all-reduce, clipping, AdamW — over synthetic
+// batches (model/synthetic_batch.h), so that world sizes and thread counts compare on equal work: the
+// global batch is the same for every world size and split evenly over the ranks.
+#include <string>
+
+#include "core/config.h"
+
+namespace rvinav {
+
+class Communicator;
+
+struct TrainBenchOptions {
+  std::string preset = "cpu";
+  int batch = 8;   // global: trajectories per update, over all ranks
+  int steps = 50;  // T (lengths drawn in [steps − 10, steps])
+  int views = 12;  // K
+  int iters = 5;   // timed updates after one warm-up
+  uint64_t seed = 0;
+};
+
+// Every rank runs it; the result (same on every rank) has the global steps per second over the slowest
+// rank's time, the world size and the threads per rank.
+Json run_train_bench(const TrainBenchOptions& o, Communicator& comm);
+
+}  // namespace rvinav
