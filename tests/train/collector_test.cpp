@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <thread>
 
 #include "core/error.h"
 #include "lang/vocab.h"
@@ -11,7 +12,10 @@
 #include "test_scenes.h"
 #include "test_support.h"
 #include "model/checkpoint.h"
+#include "cli/launcher.h"
+#include "core/json_io.h"
 #include "train/batch_builder.h"
+#include "train/communicator.h"
 #include "train/dagger.h"
 #include "train/rollout_agent.h"
 #include "train/trajectory_store.h"
@@ -227,6 +231,70 @@ TEST(Dagger, IterationsRollOutAggregateRetrainAndResume) {
   DaggerResult again = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config());
   EXPECT_TRUE(again.iterations.empty());
   EXPECT_EQ(again.final_checkpoint, r.final_checkpoint);
+}
+
+// Two ranks (threads of this process, each with its own process group): each rolls out its share of the
+// episodes into its own store, they train together, validation is split and gathered.
+TEST(Dagger, TwoRanksShareRolloutsTrainTogetherAndGatherValidation) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  std::string expert = (f.root / "dist_base.lmdb").string();
+  collect_trajectories(f.episodes, sim, *f.encoders, expert, config());
+  TrainConfig tc;
+  tc.run_dir = (f.root / "dist_init").string();
+  tc.stores = {expert};
+  tc.stage = 2;
+  tc.epochs = 1;
+  tc.validate_every = 0;
+  TrainResult init = train_bc(tc, model::preset_options("tiny"));
+
+  DaggerConfig dc;
+  dc.iterations = 2;
+  dc.episodes_per_iteration = 3;
+  dc.epochs = 1;
+  dc.store = (f.root / "dist_rollouts.lmdb").string();
+  TrainConfig base = tc;
+  base.run_dir = (f.root / "dist_run").string();
+  base.batch = 2;  // one trajectory per rank and update
+  base.validate_every = 1;
+  const int port = cli::free_local_port();
+  std::vector<std::string> errors(2);
+  std::vector<Json> validations(2);
+  std::vector<std::string> finals(2);
+  auto rank = [&](int r) {
+    try {
+      DistConfig d;
+      d.world_size = 2, d.rank = r, d.master_port = port, d.timeout_s = 60;
+      Communicator comm(d);
+      PolicyEvalConfig pc;
+      pc.scenes_dir = config().scenes_dir;
+      pc.progress = false;
+      Validator v = make_validator(f.episodes, sim, *f.encoders, pc, "val", &comm);
+      DaggerResult res = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config(), v, &comm);
+      validations[static_cast<size_t>(r)] = res.iterations.back().last_validation;
+      finals[static_cast<size_t>(r)] = res.final_checkpoint;
+    } catch (const std::exception& e) {
+      errors[static_cast<size_t>(r)] = e.what();
+    }
+  };
+  std::thread t0(rank, 0), t1(rank, 1);
+  t0.join();
+  t1.join();
+  ASSERT_EQ(errors[0], "");
+  ASSERT_EQ(errors[1], "");
+  // Episodes 0 and 2 of each iteration on rank 0, episode 1 on rank 1, each in its own store.
+  EXPECT_EQ(TrajectoryStore::open_for_read(rank_store_path(dc.store, 0, 2)).size(), 4u);
+  EXPECT_EQ(TrajectoryStore::open_for_read(rank_store_path(dc.store, 1, 2)).size(), 2u);
+  EXPECT_FALSE(fs::exists(dc.store));
+  // Validation covers all three episodes on both ranks, with the same numbers.
+  EXPECT_EQ(validations[0].value("episodes", 0), 3);
+  for (auto& v : validations) v.erase("seconds");  // each rank's own wall time
+  EXPECT_EQ(validations[0], validations[1]);
+  EXPECT_EQ(finals[0], finals[1]);
+  ASSERT_TRUE(fs::exists(finals[0]));
+  Json done = read_json((fs::path(base.run_dir) / "iter2" / "done.json").string());
+  EXPECT_EQ(done.value("world_size", 0), 2);
+  EXPECT_EQ(model::load_checkpoint(finals[0]).counters.dagger_iteration, 2);
 }
 
 TEST(Collector, ObjectNavEpisodesWithOneForwardView) {
