@@ -44,6 +44,7 @@ std::chrono::milliseconds millis(double seconds) {
 struct Communicator::Impl {
   c10::intrusive_ptr<c10d::Store> store;
   c10::intrusive_ptr<c10d::ProcessGroup> group;
+  torch::Device device = torch::kCPU;  // of the scalars this class reduces (NCCL: this rank's GPU)
 };
 
 namespace {
@@ -104,6 +105,7 @@ Communicator::Communicator(const DistConfig& cfg) : cfg_(cfg), impl_(std::make_u
       auto o = c10d::ProcessGroupNCCL::Options::create();
       o->timeout = millis(cfg_.timeout_s);
       impl_->group = c10::make_intrusive<c10d::ProcessGroupNCCL>(impl_->store, cfg_.rank, cfg_.world_size, o);
+      impl_->device = torch::Device(torch::kCUDA, static_cast<c10::DeviceIndex>(cfg_.local_rank));
 #endif
     } else {
       auto o = c10d::ProcessGroupGloo::Options::create(millis(cfg_.timeout_s));
@@ -156,8 +158,8 @@ std::unique_ptr<Communicator::Pending> Communicator::allreduce_sum_async(at::Ten
 
 namespace {
 
-double reduce_scalar(c10d::ProcessGroup& g, double v, c10d::ReduceOp op) {
-  std::vector<at::Tensor> one{torch::full({1}, v, torch::kFloat64)};
+double reduce_scalar(c10d::ProcessGroup& g, torch::Device device, double v, c10d::ReduceOp op) {
+  std::vector<at::Tensor> one{torch::full({1}, v, torch::TensorOptions().dtype(torch::kFloat64).device(device))};
   c10d::AllreduceOptions o;
   o.reduceOp = op;
   g.allreduce(one, o)->wait();
@@ -168,19 +170,30 @@ double reduce_scalar(c10d::ProcessGroup& g, double v, c10d::ReduceOp op) {
 
 double Communicator::sum(double v, const std::string& what) {
   if (!distributed()) return v;
-  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, v, c10d::ReduceOp::SUM); });
+  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, impl_->device, v, c10d::ReduceOp::SUM); });
+  return v;
+}
+
+std::vector<double> Communicator::sum(std::vector<double> v, const std::string& what) {
+  if (!distributed() || v.empty()) return v;
+  guarded(cfg_, what, [&] {
+    std::vector<at::Tensor> one{torch::tensor(v, torch::kFloat64).to(impl_->device)};
+    impl_->group->allreduce(one)->wait();
+    auto cpu = one[0].cpu();
+    for (size_t i = 0; i < v.size(); ++i) v[i] = cpu[static_cast<int64_t>(i)].item<double>();
+  });
   return v;
 }
 
 double Communicator::min(double v, const std::string& what) {
   if (!distributed()) return v;
-  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, v, c10d::ReduceOp::MIN); });
+  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, impl_->device, v, c10d::ReduceOp::MIN); });
   return v;
 }
 
 double Communicator::max(double v, const std::string& what) {
   if (!distributed()) return v;
-  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, v, c10d::ReduceOp::MAX); });
+  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, impl_->device, v, c10d::ReduceOp::MAX); });
   return v;
 }
 

@@ -48,6 +48,7 @@ class Communicator {
   void broadcast(std::vector<at::Tensor>& tensors, const std::string& what);
   void allreduce_sum(std::vector<at::Tensor>& tensors, const std::string& what);
   double sum(double v, const std::string& what);
+  std::vector<double> sum(std::vector<double> v, const std::string& what);  // element-wise, one collective
   double min(double v, const std::string& what);
   double max(double v, const std::string& what);
   // Every rank's string, by rank, on every rank (through the store: results, not tensors).

@@ -72,7 +72,8 @@ GradientAverager::GradientAverager(Communicator& comm, const std::vector<at::Ten
     for (size_t i : g) impl_->slots[i].offset = n, n += impl_->slots[i].param.numel();
     for (size_t j = 0; j < g.size(); ++j) impl_->slots[g[j]].flag = n + static_cast<int64_t>(j);
     Impl::Bucket b;
-    b.flat = torch::zeros({n + static_cast<int64_t>(g.size())}, torch::kFloat32);
+    // On the parameters' device: NCCL reduces CUDA tensors in place.
+    b.flat = torch::zeros({n + static_cast<int64_t>(g.size())}, impl_->slots[g.front()].param.options());
     b.params = static_cast<int>(g.size());
     impl_->buckets.push_back(std::move(b));
   }

@@ -446,11 +446,9 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
         std::vector<double> v;
         for (const auto& t : loss.terms) v.push_back(t.value);
         v.push_back(static_cast<double>(steps));
-        std::vector<torch::Tensor> one{torch::tensor(v, torch::kFloat64)};
-        comm.allreduce_sum(one, "loss terms for the log");
-        auto acc = one[0].accessor<double, 1>();
-        for (size_t i = 0; i < loss.terms.size(); ++i) terms[loss.terms[i].name] = acc[static_cast<int64_t>(i)] / world;
-        steps = static_cast<int64_t>(acc[static_cast<int64_t>(loss.terms.size())]);
+        v = comm.sum(v, "loss terms for the log");
+        for (size_t i = 0; i < loss.terms.size(); ++i) terms[loss.terms[i].name] = v[i] / world;
+        steps = static_cast<int64_t>(v.back());
       } else {
         for (const auto& t : loss.terms) terms[t.name] = t.value;
       }
