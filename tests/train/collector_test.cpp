@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <thread>
 
 #include "core/error.h"
 #include "lang/vocab.h"
@@ -12,7 +11,6 @@
 #include "test_scenes.h"
 #include "test_support.h"
 #include "model/checkpoint.h"
-#include "cli/launcher.h"
 #include "core/json_io.h"
 #include "train/batch_builder.h"
 #include "train/communicator.h"
@@ -20,6 +18,7 @@
 #include "train/rollout_agent.h"
 #include "train/trajectory_store.h"
 #include "train/validation.h"
+#include "two_ranks.h"
 
 using namespace rvinav;
 namespace fs = std::filesystem;
@@ -76,6 +75,20 @@ CollectConfig config() {
   c.progress = false;
   c.ego_map.size = 8;
   return c;
+}
+
+// A stage-2 starting point for DAgger: the expert's trajectories and one epoch of BC on them.
+TrainConfig dagger_start(const std::string& name, const Simulator& sim) {
+  const auto& f = fixture();
+  std::string expert = (f.root / (name + "_base.lmdb")).string();
+  collect_trajectories(f.episodes, sim, *f.encoders, expert, config());
+  TrainConfig tc;
+  tc.run_dir = (f.root / (name + "_init")).string();
+  tc.stores = {expert};
+  tc.stage = 2;
+  tc.epochs = 1;
+  tc.validate_every = 0;
+  return tc;
 }
 
 }  // namespace
@@ -196,17 +209,8 @@ TEST(Collector, LabelSources) {
 TEST(Dagger, IterationsRollOutAggregateRetrainAndResume) {
   const auto& f = fixture();
   Simulator sim(f.sim_cfg);
-  // A stage-2 starting point: one epoch of BC on the expert's trajectories.
-  std::string expert = (f.root / "dagger_base.lmdb").string();
-  collect_trajectories(f.episodes, sim, *f.encoders, expert, config());
-  TrainConfig tc;
-  tc.run_dir = (f.root / "dagger_init").string();
-  tc.stores = {expert};
-  tc.stage = 2;
-  tc.epochs = 1;
-  tc.validate_every = 0;
-  auto o = model::preset_options("tiny");
-  TrainResult init = train_bc(tc, o);
+  TrainConfig tc = dagger_start("dagger", sim);
+  TrainResult init = train_bc(tc, model::preset_options("tiny"));
 
   DaggerConfig dc;
   dc.iterations = 2;
@@ -238,14 +242,7 @@ TEST(Dagger, IterationsRollOutAggregateRetrainAndResume) {
 TEST(Dagger, TwoRanksShareRolloutsTrainTogetherAndGatherValidation) {
   const auto& f = fixture();
   Simulator sim(f.sim_cfg);
-  std::string expert = (f.root / "dist_base.lmdb").string();
-  collect_trajectories(f.episodes, sim, *f.encoders, expert, config());
-  TrainConfig tc;
-  tc.run_dir = (f.root / "dist_init").string();
-  tc.stores = {expert};
-  tc.stage = 2;
-  tc.epochs = 1;
-  tc.validate_every = 0;
+  TrainConfig tc = dagger_start("dist", sim);
   TrainResult init = train_bc(tc, model::preset_options("tiny"));
 
   DaggerConfig dc;
@@ -257,29 +254,17 @@ TEST(Dagger, TwoRanksShareRolloutsTrainTogetherAndGatherValidation) {
   base.run_dir = (f.root / "dist_run").string();
   base.batch = 2;  // one trajectory per rank and update
   base.validate_every = 1;
-  const int port = cli::free_local_port();
-  std::vector<std::string> errors(2);
   std::vector<Json> validations(2);
   std::vector<std::string> finals(2);
-  auto rank = [&](int r) {
-    try {
-      DistConfig d;
-      d.world_size = 2, d.rank = r, d.master_port = port, d.timeout_s = 60;
-      Communicator comm(d);
-      PolicyEvalConfig pc;
-      pc.scenes_dir = config().scenes_dir;
-      pc.progress = false;
-      Validator v = make_validator(f.episodes, sim, *f.encoders, pc, "val", &comm);
-      DaggerResult res = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config(), v, &comm);
-      validations[static_cast<size_t>(r)] = res.iterations.back().last_validation;
-      finals[static_cast<size_t>(r)] = res.final_checkpoint;
-    } catch (const std::exception& e) {
-      errors[static_cast<size_t>(r)] = e.what();
-    }
-  };
-  std::thread t0(rank, 0), t1(rank, 1);
-  t0.join();
-  t1.join();
+  auto errors = test::run_two_ranks([&](Communicator& comm) {
+    PolicyEvalConfig pc;
+    pc.scenes_dir = config().scenes_dir;
+    pc.progress = false;
+    Validator v = make_validator(f.episodes, sim, *f.encoders, pc, "val", &comm);
+    DaggerResult res = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config(), v, &comm);
+    validations[static_cast<size_t>(comm.rank())] = res.iterations.back().last_validation;
+    finals[static_cast<size_t>(comm.rank())] = res.final_checkpoint;
+  });
   ASSERT_EQ(errors[0], "");
   ASSERT_EQ(errors[1], "");
   // Episodes 0 and 2 of each iteration on rank 0, episode 1 on rank 1, each in its own store.

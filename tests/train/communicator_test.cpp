@@ -3,12 +3,11 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
-#include <thread>
 
-#include "cli/launcher.h"
 #include "core/error.h"
 #include "train/dagger.h"
 #include "train/gradient_averager.h"
+#include "two_ranks.h"
 
 using namespace rvinav;
 
@@ -51,38 +50,27 @@ TEST(Communicator, OneProcessIsANoOp) {
 
 // Two ranks as two threads of this process (each with its own process group over loopback).
 TEST(Communicator, TwoRanksReduceGatherAndAverageGradients) {
-  const int port = cli::free_local_port();
-  std::vector<std::string> errors(2);
   std::vector<std::vector<float>> grads(2);
   std::vector<std::vector<std::string>> gathered(2);
   std::vector<double> sums(2), mins(2);
-  auto rank = [&](int r) {
-    try {
-      DistConfig d;
-      d.world_size = 2, d.rank = r, d.master_port = port, d.timeout_s = 30;
-      Communicator c(d);
-      sums[static_cast<size_t>(r)] = c.sum(r + 1.0, "sum");
-      mins[static_cast<size_t>(r)] = c.min(r + 1.0, "min");
-      gathered[static_cast<size_t>(r)] = c.all_gather("from " + std::to_string(r), "gather");
-      // w0 gets a gradient on both ranks, w1 only on rank 1, w2 on neither.
-      auto w0 = torch::ones({4}, torch::requires_grad()), w1 = torch::ones({2}, torch::requires_grad()),
-           w2 = torch::ones({3}, torch::requires_grad());
-      GradientAverager avg(c, {w0, w1, w2}, 8);  // 8 bytes: one bucket per parameter
-      EXPECT_EQ(avg.buckets(), 3u);
-      avg.begin();
-      auto loss = (w0 * (r + 1.0)).sum() + (r == 1 ? (w1 * 4.0).sum() : torch::zeros({}));
-      loss.backward();
-      avg.finish();
-      for (int i = 0; i < 4; ++i) grads[static_cast<size_t>(r)].push_back(w0.grad()[i].item<float>());
-      for (int i = 0; i < 2; ++i) grads[static_cast<size_t>(r)].push_back(w1.grad()[i].item<float>());
-      EXPECT_FALSE(w2.grad().defined()) << "no rank had a gradient for w2";
-    } catch (const std::exception& e) {
-      errors[static_cast<size_t>(r)] = e.what();
-    }
-  };
-  std::thread t0(rank, 0), t1(rank, 1);
-  t0.join();
-  t1.join();
+  auto errors = test::run_two_ranks([&](Communicator& c) {
+    const int r = c.rank();
+    sums[static_cast<size_t>(r)] = c.sum(r + 1.0, "sum");
+    mins[static_cast<size_t>(r)] = c.min(r + 1.0, "min");
+    gathered[static_cast<size_t>(r)] = c.all_gather("from " + std::to_string(r), "gather");
+    // w0 gets a gradient on both ranks, w1 only on rank 1, w2 on neither.
+    auto w0 = torch::ones({4}, torch::requires_grad()), w1 = torch::ones({2}, torch::requires_grad()),
+         w2 = torch::ones({3}, torch::requires_grad());
+    GradientAverager avg(c, {w0, w1, w2}, 8);  // 8 bytes: one bucket per parameter
+    EXPECT_EQ(avg.buckets(), 3u);
+    avg.begin();
+    auto loss = (w0 * (r + 1.0)).sum() + (r == 1 ? (w1 * 4.0).sum() : torch::zeros({}));
+    loss.backward();
+    avg.finish();
+    for (int i = 0; i < 4; ++i) grads[static_cast<size_t>(r)].push_back(w0.grad()[i].item<float>());
+    for (int i = 0; i < 2; ++i) grads[static_cast<size_t>(r)].push_back(w1.grad()[i].item<float>());
+    EXPECT_FALSE(w2.grad().defined()) << "no rank had a gradient for w2";
+  });
   ASSERT_EQ(errors[0], "");
   ASSERT_EQ(errors[1], "");
   for (int r = 0; r < 2; ++r) {

@@ -25,13 +25,7 @@ namespace {
 const fs::path& root() {
   static const fs::path r = [] {
     fs::path p = test::scratch_dir("distributed_integration");
-    StoreSchema s;
-    s.views = test::kViews;
-    s.rgb_dim = test::kRgb;
-    s.depth_dim = test::kDepth;
-    s.map_size = test::kMap;
-    s.vsp_categories = 40;
-    auto store = TrajectoryStore::open_for_write((p / "trajectories" / "synthetic.lmdb").string(), s,
+    auto store = TrajectoryStore::open_for_write((p / "trajectories" / "synthetic.lmdb").string(), test::synthetic_schema(),
                                                  Json{{"vocab_size", 100}, {"instruction_length", 9}});
     // Equal lengths and every map cell known: then the mean over the global batch equals the mean of the
     // ranks' means for every loss term (pooled means weight ranks by their counts otherwise).

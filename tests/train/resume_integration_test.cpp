@@ -33,13 +33,7 @@ std::vector<std::string> train_args(const fs::path& root, const std::string& run
 TEST(TrainResume, SigkillThenResumeIsBitEqualToAnUninterruptedRun) {
   fs::path root = test::scratch_dir("resume_integration");
   {
-    StoreSchema s;
-    s.views = test::kViews;
-    s.rgb_dim = test::kRgb;
-    s.depth_dim = test::kDepth;
-    s.map_size = test::kMap;
-    s.vsp_categories = 40;
-    auto store = TrajectoryStore::open_for_write((root / "trajectories" / "synthetic.lmdb").string(), s,
+    auto store = TrajectoryStore::open_for_write((root / "trajectories" / "synthetic.lmdb").string(), test::synthetic_schema(),
                                                  Json{{"vocab_size", 100}, {"instruction_length", 9}});
     for (int i = 0; i < 8; ++i) store.put(test::synthetic_record("ep" + std::to_string(i), 10 + i, 2));
   }

@@ -8,10 +8,22 @@
 #include "core/rng.h"
 #include "model/policy_options.h"
 #include "train/trajectory_record.h"
+#include "train/trajectory_store.h"
 
 namespace rvinav::test {
 
 constexpr int kViews = 2, kRgb = 16, kDepth = 8, kMap = 8;
+
+// The schema of synthetic_record's trajectories.
+inline StoreSchema synthetic_schema() {
+  StoreSchema s;
+  s.views = kViews;
+  s.rgb_dim = kRgb;
+  s.depth_dim = kDepth;
+  s.map_size = kMap;
+  s.vsp_categories = 40;
+  return s;
+}
 
 // fp16 bit pattern of a value in [-2, 2] on a 1/256 grid (exact in half precision), or NaN.
 inline uint16_t half_bits(double v) {

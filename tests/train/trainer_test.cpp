@@ -24,20 +24,10 @@ const fs::path& root() {
   return r;
 }
 
-StoreSchema schema() {
-  StoreSchema s;
-  s.views = test::kViews;
-  s.rgb_dim = test::kRgb;
-  s.depth_dim = test::kDepth;
-  s.map_size = test::kMap;
-  s.vsp_categories = 40;
-  return s;
-}
-
 // A store of `n` synthetic trajectories (the `nan` first ones carry a NaN feature).
 std::string make_store(const std::string& name, int n, int nan = 0) {
   std::string path = (root() / (name + ".lmdb")).string();
-  auto store = TrajectoryStore::open_for_write(path, schema(), Json::object(), 4);
+  auto store = TrajectoryStore::open_for_write(path, test::synthetic_schema(), Json::object(), 4);
   for (int i = 0; i < n; ++i)
     store.put(test::synthetic_record("ep" + std::to_string(i), 6 + i % 4, 1, i < nan));
   store.commit();
