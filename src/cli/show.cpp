@@ -68,7 +68,7 @@ void run_show(const ShowArgs& a) {
 }
 
 const cli::CommandRegistrar reg(70, [](CLI::App& app) {
-  auto* cmd = app.add_subcommand("show", "draw an episode (or a floor plan) from above as a PNG");
+  auto* cmd = cli::find_or_add_subcommand(app, "show", "draw an episode (or a floor plan) from above as a PNG");
   auto a = std::make_shared<ShowArgs>();
   cmd->add_option("--episodes", a->episodes, "episode file (<split>.json.gz; its _gt file is read when present)");
   cmd->add_option("--id", a->id, "episode id");
@@ -78,7 +78,10 @@ const cli::CommandRegistrar reg(70, [](CLI::App& app) {
   cmd->add_option("--task", a->task, "vln | objectnav");
   cmd->add_option("--plan", a->plan, "draw only the floor plan of this .glb");
   cmd->add_option("--scale", a->ppm, "pixels per metre")->check(CLI::Range(5.0, 400.0));
-  cmd->callback([a] { run_show(*a); });
+  // `show grounding` (torch_show_grounding.cpp) is a subcommand; the episode picture is the default.
+  cmd->callback([a, cmd] {
+    if (cmd->get_subcommands().empty()) run_show(*a);
+  });
 });
 
 }  // namespace

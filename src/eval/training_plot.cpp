@@ -1,5 +1,7 @@
 #include "eval/training_plot.h"
 
+#include "eval/figure_canvas.h"
+
 #include <cairo.h>
 
 #include <algorithm>
@@ -147,10 +149,6 @@ TrainLog read_train_log(const std::string& path) { return parse_train_log(read_f
 
 namespace {
 
-struct Rgb {
-  double r, g, b;
-};
-
 const Rgb kPalette[] = {{0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63, 0.17}, {0.84, 0.15, 0.16},
                         {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50},
                         {0.74, 0.74, 0.13}, {0.09, 0.75, 0.81}};
@@ -242,54 +240,6 @@ std::string fmt_step(double v) {
     std::snprintf(buf, sizeof(buf), "%g", v);
   return buf;
 }
-
-class Figure {
- public:
-  Figure(int w, int h) : w_(w), h_(h) {
-    surface_ = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
-    cr_ = cairo_create(surface_);
-    cairo_set_source_rgb(cr_, 1, 1, 1);
-    cairo_paint(cr_);
-    cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  }
-  ~Figure() {
-    cairo_destroy(cr_);
-    cairo_surface_destroy(surface_);
-  }
-  Figure(const Figure&) = delete;
-  Figure& operator=(const Figure&) = delete;
-  cairo_t* cr() { return cr_; }
-  void colour(const Rgb& c, double a = 1) { cairo_set_source_rgba(cr_, c.r, c.g, c.b, a); }
-  // anchor: 0 left, 0.5 centre, 1 right of x; y is the baseline.
-  double text(const std::string& s, double x, double y, double size, double anchor = 0, bool bold = false) {
-    cairo_select_font_face(cr_, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr_, size);
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr_, s.c_str(), &ext);
-    cairo_move_to(cr_, x - anchor * ext.x_advance, y);
-    cairo_show_text(cr_, s.c_str());
-    return ext.x_advance;
-  }
-  double text_width(const std::string& s, double size) {
-    cairo_set_font_size(cr_, size);
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr_, s.c_str(), &ext);
-    return ext.x_advance;
-  }
-  void save(const std::string& path) {
-    write_atomic_with(path, [&](const std::string& tmp) {
-      cairo_surface_flush(surface_);
-      if (cairo_surface_write_to_png(surface_, tmp.c_str()) != CAIRO_STATUS_SUCCESS)
-        fail(path, "", "", "cannot write PNG");
-    });
-  }
-
- private:
-  int w_, h_;
-  cairo_surface_t* surface_ = nullptr;
-  cairo_t* cr_ = nullptr;
-};
 
 void line_style(cairo_t* cr, const Series& s) {
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);

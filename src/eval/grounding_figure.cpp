@@ -1,0 +1,191 @@
+#include "eval/grounding_figure.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_io.h"
+#include "eval/figure_canvas.h"
+#include "model/policy.h"
+#include "scene/mpcat40.h"
+#include "train/batch_builder.h"
+#include "train/trajectory_record.h"
+
+namespace rvinav {
+
+namespace fs = std::filesystem;
+
+Json to_json(const GroundingReport& r) {
+  Json top = Json::array();
+  for (const auto& step : r.top_words) {
+    Json s = Json::array();
+    for (const auto& [w, v] : step) s.push_back(Json{{"word", w}, {"weight", v}});
+    top.push_back(s);
+  }
+  return Json{{"steps", r.steps},           {"aligned_steps", r.aligned_steps}, {"aligned_mass", r.aligned_mass},
+              {"uniform_mass", r.uniform_mass}, {"top1_in_span", r.top1_in_span},   {"map_steps", r.map_steps},
+              {"map_accuracy", r.map_accuracy}, {"top_words", top}};
+}
+
+namespace {
+
+// White → dark blue for weights in [0, w_max].
+Rgb heat(double v) {
+  double x = std::clamp(v, 0.0, 1.0);
+  return {1 - 0.85 * x, 1 - 0.65 * x, 1 - 0.25 * x};
+}
+
+Rgb category_colour(int c) {
+  if (c < 0) return {0.25, 0.25, 0.25};  // never observed
+  if (c == 0) return {0.88, 0.88, 0.88};  // free floor
+  auto rgb = mpcat40_color(c);
+  return {rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0};
+}
+
+void draw_word_weights(const std::vector<std::vector<double>>& w, const std::vector<std::string>& words,
+                       const std::vector<int32_t>& spans, const std::string& path) {
+  const int T = static_cast<int>(w.size()), L = static_cast<int>(words.size());
+  const double cell_w = std::max(4.0, std::min(14.0, 900.0 / T)), cell_h = 13, left = 130, top = 40;
+  Figure f(static_cast<int>(left + T * cell_w + 30), static_cast<int>(top + L * cell_h + 50));
+  f.colour({0, 0, 0});
+  f.text("progress tracker word weights W_t (rows: words, columns: steps); boxes: gold sub-instruction alignment",
+         10, 20, 12, 0, true);
+  double w_max = 1e-9;
+  for (const auto& row : w)
+    for (double v : row) w_max = std::max(w_max, v);
+  for (int t = 0; t < T; ++t)
+    for (int l = 0; l < L; ++l) {
+      f.colour(heat(w[static_cast<size_t>(t)][static_cast<size_t>(l)] / w_max));
+      cairo_rectangle(f.cr(), left + t * cell_w, top + l * cell_h, cell_w, cell_h);
+      cairo_fill(f.cr());
+    }
+  f.colour({0, 0, 0});
+  for (int l = 0; l < L; ++l) f.text(words[static_cast<size_t>(l)], left - 6, top + (l + 0.8) * cell_h, 10, 1);
+  for (int t = 0; t < T; t += std::max(1, T / 10))
+    f.text(std::to_string(t), left + (t + 0.5) * cell_w, top + L * cell_h + 14, 10, 0.5);
+  f.text("step", left + T * cell_w / 2, top + L * cell_h + 32, 11, 0.5);
+  cairo_set_line_width(f.cr(), 1.6);
+  f.colour({0.85, 0.1, 0.1});
+  for (size_t i = 0; i + 3 < spans.size(); i += 4) {
+    int ts = spans[i], te = spans[i + 1], ss = spans[i + 2], se = spans[i + 3];
+    cairo_rectangle(f.cr(), left + ss * cell_w, top + ts * cell_h, (se - ss) * cell_w, (te - ts) * cell_h);
+    cairo_stroke(f.cr());
+  }
+  f.save(path);
+}
+
+void draw_maps(const std::vector<int>& pred, const std::vector<int8_t>& truth, int H, int t, const std::string& path) {
+  const int s = 10, gap = 20, top = 30;
+  Figure f(2 * H * s + gap + 20, H * s + top + 10);
+  f.colour({0, 0, 0});
+  f.text("step " + std::to_string(t) + ": predicted (left) vs true (right) egocentric map", 10, 18, 12, 0, true);
+  for (int side = 0; side < 2; ++side)
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < H; ++x) {
+        int c = side == 0 ? pred[static_cast<size_t>(y * H + x)] : truth[static_cast<size_t>(y * H + x)];
+        f.colour(category_colour(c));
+        cairo_rectangle(f.cr(), 10 + side * (H * s + gap) + x * s, top + y * s, s, s);
+        cairo_fill(f.cr());
+      }
+  f.save(path);
+}
+
+}  // namespace
+
+GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRecord& rec,
+                                       const std::vector<std::string>& words, const std::string& out_dir) {
+  if (rec.sub_instructions.empty())
+    fail("grounding", rec.key, "sub_instructions", "the record has no sub-instruction alignment (a DAgger rollout?)");
+  if (words.size() != rec.instruction.size())
+    fail("grounding", rec.key, "instruction", "the words do not match the record's tokens");
+  fs::create_directories(out_dir);
+  torch::NoGradGuard no_grad;
+  bool was_training = policy.is_training();
+  policy.eval();
+  model::TrajectoryBatch batch = make_trajectory_batch({&rec});
+  model::BatchOutput out = policy.forward_batch(batch.to(policy.device()));
+  policy.train(was_training);
+  if (!out.word_weights.defined())
+    fail("grounding", rec.key, "word_weights", "the policy has no progress tracker (L_Pro is off)");
+
+  const int T = rec.steps, L = static_cast<int>(words.size());
+  auto ww = out.word_weights[0].to(torch::kCPU, torch::kFloat64).contiguous();  // [T, L_padded]
+  std::vector<std::vector<double>> w(static_cast<size_t>(T), std::vector<double>(static_cast<size_t>(L)));
+  for (int t = 0; t < T; ++t)
+    for (int l = 0; l < L; ++l) w[static_cast<size_t>(t)][static_cast<size_t>(l)] = ww[t][l].item<double>();
+
+  GroundingReport r;
+  r.steps = T;
+  std::string md = "# Top-6 weighted words per step (" + rec.key + ")\n\n| step | sub-instruction | words (weight) |\n|---|---|---|\n";
+  double mass = 0, uniform = 0, top1 = 0;
+  for (int t = 0; t < T; ++t) {
+    std::vector<int> order(static_cast<size_t>(L));
+    for (int l = 0; l < L; ++l) order[static_cast<size_t>(l)] = l;
+    const auto& row = w[static_cast<size_t>(t)];
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return row[static_cast<size_t>(a)] > row[static_cast<size_t>(b)]; });
+    std::vector<std::pair<std::string, double>> top;
+    std::string cell;
+    for (int k = 0; k < std::min(6, L); ++k) {
+      int l = order[static_cast<size_t>(k)];
+      top.emplace_back(words[static_cast<size_t>(l)], row[static_cast<size_t>(l)]);
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%s%s (%.2f)", k ? ", " : "", words[static_cast<size_t>(l)].c_str(), row[static_cast<size_t>(l)]);
+      cell += buf;
+    }
+    r.top_words.push_back(top);
+    // The sub-instruction whose steps contain t.
+    int span = -1;
+    for (size_t i = 0; i + 3 < rec.sub_instructions.size(); i += 4)
+      if (t >= rec.sub_instructions[i + 2] && t < rec.sub_instructions[i + 3]) span = static_cast<int>(i);
+    std::string span_text = "–";
+    if (span >= 0) {
+      int ts = rec.sub_instructions[static_cast<size_t>(span)], te = rec.sub_instructions[static_cast<size_t>(span) + 1];
+      double total = 0, in = 0;
+      for (int l = 0; l < L; ++l) total += row[static_cast<size_t>(l)], in += (l >= ts && l < te) ? row[static_cast<size_t>(l)] : 0;
+      mass += total > 0 ? in / total : 0;
+      uniform += static_cast<double>(te - ts) / L;
+      top1 += order.front() >= ts && order.front() < te;
+      r.aligned_steps += 1;
+      span_text = "tokens " + std::to_string(ts) + "–" + std::to_string(te - 1);
+    }
+    md += "| " + std::to_string(t) + " | " + span_text + " | " + cell + " |\n";
+  }
+  if (r.aligned_steps > 0) {
+    r.aligned_mass = mass / r.aligned_steps;
+    r.uniform_mass = uniform / r.aligned_steps;
+    r.top1_in_span = top1 / r.aligned_steps;
+  }
+  draw_word_weights(w, words, rec.sub_instructions, (fs::path(out_dir) / "word_weights.png").string());
+  write_file_atomic((fs::path(out_dir) / "top_words.md").string(), md);
+
+  if (out.map_logits.defined()) {
+    const int H = rec.map_size;
+    auto pred = out.map_logits[0].argmax(1).to(torch::kCPU, torch::kInt64).contiguous();  // [T, H, W]
+    int64_t right = 0, seen = 0;
+    for (int t = 0; t < T; ++t)
+      for (int c = 0; c < H * H; ++c) {
+        int truth = rec.ego_map[static_cast<size_t>(t * H * H + c)];
+        if (truth < 0) continue;
+        seen += 1;
+        right += pred[t].view(-1)[c].item<int64_t>() == truth;
+      }
+    r.map_accuracy = seen > 0 ? static_cast<double>(right) / static_cast<double>(seen) : 0;
+    for (int t : {T / 4, T / 2, (3 * T) / 4}) {
+      if (!r.map_steps.empty() && r.map_steps.back() == t) continue;
+      std::vector<int> p(static_cast<size_t>(H * H));
+      for (int c = 0; c < H * H; ++c) p[static_cast<size_t>(c)] = static_cast<int>(pred[t].view(-1)[c].item<int64_t>());
+      std::vector<int8_t> truth(rec.ego_map.begin() + static_cast<std::ptrdiff_t>(t) * H * H,
+                                rec.ego_map.begin() + static_cast<std::ptrdiff_t>(t + 1) * H * H);
+      draw_maps(p, truth, H, t, (fs::path(out_dir) / ("ego_map_t" + std::to_string(t) + ".png")).string());
+      r.map_steps.push_back(t);
+    }
+  }
+  write_json((fs::path(out_dir) / "grounding.json").string(), to_json(r), 2);
+  return r;
+}
+
+}  // namespace rvinav

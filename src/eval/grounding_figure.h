@@ -1,0 +1,38 @@
+#pragma once
+// What the policy attends to along one stored trajectory (the paper's Fig. 5 and 6, issue 7): the progress
+// tracker's word weights W_t over the steps as a heat map with the instruction generator's sub-instruction
+// alignment drawn over it, the six most weighted words per step, a number for how well the weights follow
+// the alignment, and the predicted against the true egocentric semantic map at a few steps. The policy runs
+// teacher-forced over the recorded steps (forward_batch, eval mode), so the figures show the expert's path.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/config.h"
+
+namespace rvinav {
+
+namespace model {
+class Policy;
+}
+struct TrajectoryRecord;
+
+struct GroundingReport {
+  int steps = 0;
+  int aligned_steps = 0;     // steps covered by a sub-instruction span
+  double aligned_mass = 0;   // mean over aligned steps of the weight inside the step's sub-instruction
+  double uniform_mass = 0;   // the same for uniform weights over the words (what "no grounding" scores)
+  double top1_in_span = 0;   // share of aligned steps whose most weighted word is in the step's span
+  std::vector<std::vector<std::pair<std::string, double>>> top_words;  // per step, six (word, weight)
+  std::vector<int> map_steps;  // steps whose maps were drawn
+  double map_accuracy = -1;    // share of observed cells whose predicted category is right (-1: no map head)
+};
+Json to_json(const GroundingReport& r);
+
+// Writes word_weights.png, top_words.md, ego_map_t<N>.png and grounding.json into out_dir. `words` are the
+// record's instruction tokens as text. Error naming the record when the policy has no progress tracker
+// (L_Pro off) or the record no sub-instruction alignment.
+GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRecord& record,
+                                       const std::vector<std::string>& words, const std::string& out_dir);
+
+}  // namespace rvinav

@@ -1,0 +1,46 @@
+#include "eval/grounding_figure.h"
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "model/policy.h"
+#include "test_support.h"
+#include "train/train_test_records.h"
+
+using namespace rvinav;
+namespace fs = std::filesystem;
+
+TEST(GroundingFigure, WeightsAgainstTheAlignmentTopWordsAndMaps) {
+  torch::manual_seed(0);
+  auto policy = model::make_policy(test::tiny_options());
+  TrajectoryRecord rec = test::synthetic_record("ep", 10, 1);
+  rec.sub_instructions = {0, 4, 0, 6, 4, 9, 6, 10};  // tokens [0,4) ↔ steps [0,6), [4,9) ↔ [6,10)
+  std::vector<std::string> words;
+  for (size_t i = 0; i < rec.instruction.size(); ++i) words.push_back("w" + std::to_string(i));
+  fs::path out = test::scratch_dir("grounding");
+  GroundingReport r = draw_grounding_figures(*policy, rec, words, out.string());
+  EXPECT_EQ(r.steps, 10);
+  EXPECT_EQ(r.aligned_steps, 10);
+  // Uniform weights would put 4/9 of the mass in the span for 6 steps and 5/9 for 4 steps.
+  EXPECT_NEAR(r.uniform_mass, (6 * 4.0 / 9 + 4 * 5.0 / 9) / 10, 1e-9);
+  EXPECT_GT(r.aligned_mass, 0);
+  EXPECT_LT(r.aligned_mass, 1);
+  ASSERT_EQ(r.top_words.size(), 10u);
+  for (const auto& step : r.top_words) {
+    ASSERT_EQ(step.size(), 6u);
+    for (size_t k = 1; k < step.size(); ++k) EXPECT_GE(step[k - 1].second, step[k].second);  // sorted
+  }
+  EXPECT_GE(r.map_accuracy, 0);
+  EXPECT_LE(r.map_accuracy, 1);
+  EXPECT_EQ(r.map_steps, (std::vector<int>{2, 5, 7}));
+  for (const char* f : {"word_weights.png", "top_words.md", "grounding.json", "ego_map_t5.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+
+  rec.sub_instructions.clear();
+  EXPECT_THROW(draw_grounding_figures(*policy, rec, words, out.string()), Error);
+  words.pop_back();
+  EXPECT_THROW(draw_grounding_figures(*policy, test::synthetic_record("ep", 10, 1), words, out.string()), Error);
+}
