@@ -63,9 +63,6 @@ const char* statement_kind_name(Statement::Kind k) {
     case Statement::Kind::kRoomFloor: return "room_floor";
     case Statement::Kind::kRoomWindows: return "room_windows";
     case Statement::Kind::kNextTo: return "next_to";
-    case Statement::Kind::kRoomHas: return "room_has";
-    case Statement::Kind::kRoomSize: return "room_size";
-    case Statement::Kind::kStartBackTo: return "start_back_to";
   }
   return "?";
 }
@@ -118,24 +115,21 @@ std::string lower_words(std::string s) {
 const std::map<std::string, Strings>& object_synonyms() {
   static const std::map<std::string, Strings> k = {
       {"couch", {"sofa"}}, {"sofa", {"couch"}}, {"armchair", {"arm chair", "chair"}},
-      {"office chair", {"desk chair", "chair", "computer chair"}}, {"bar stool", {"stool"}}, {"tv", {"television", "tv screen"}},
-      {"tv stand", {"tv console", "tv cabinet", "entertainment center"}},
-      {"monitor", {"computer screen", "computer monitor", "screen"}},
+      {"office chair", {"desk chair", "chair"}}, {"bar stool", {"stool"}}, {"tv", {"television"}},
+      {"tv stand", {"tv console", "tv cabinet"}}, {"monitor", {"computer screen", "computer monitor"}},
       {"fridge", {"refrigerator"}}, {"refrigerator", {"fridge"}}, {"nightstand", {"night stand", "end table"}},
-      {"dresser", {"chest of drawers", "drawers"}}, {"chest of drawers", {"dresser", "drawers"}}, {"wardrobe", {"armoire"}},
+      {"dresser", {"chest of drawers"}}, {"chest of drawers", {"dresser"}}, {"wardrobe", {"armoire"}},
       {"bookshelf", {"bookcase", "book shelf"}}, {"shelves", {"shelving"}},
       {"painting", {"artwork", "picture"}}, {"picture", {"artwork", "framed picture"}},
       {"potted plant", {"plant"}}, {"plant", {"potted plant"}}, {"rug", {"carpet", "area rug"}},
       {"runner", {"rug"}}, {"bath mat", {"mat", "rug"}}, {"bathtub", {"tub"}}, {"tub", {"bathtub"}},
       {"bathroom sink", {"sink"}}, {"kitchen sink", {"sink"}}, {"kitchen island", {"island", "island counter"}},
       {"kitchen counter", {"counter", "countertop"}}, {"counter", {"countertop"}},
-      {"dining table", {"table", "dining room table", "dinner table"}},
-      {"kitchen table", {"table", "breakfast table"}},
+      {"dining table", {"table", "dining room table"}}, {"kitchen table", {"table"}},
       {"coffee table", {"table", "low table"}}, {"washing machine", {"washer"}}, {"dryer", {"clothes dryer"}},
-      {"exercise bike", {"bike", "exercise machine", "workout machine"}},
-      {"treadmill", {"exercise machine", "workout machine"}},
+      {"exercise bike", {"bike", "exercise machine"}}, {"treadmill", {"exercise machine", "running machine"}},
       {"kitchen cabinets", {"cupboards", "cabinets"}}, {"filing cabinet", {"cabinet"}},
-      {"shoe cabinet", {"cabinet"}}, {"sideboard", {"buffet", "cabinet", "credenza"}}, {"vanity", {"bathroom vanity"}},
+      {"shoe cabinet", {"cabinet"}}, {"sideboard", {"buffet", "cabinet"}}, {"vanity", {"bathroom vanity"}},
       {"pillow", {"throw pillow"}}, {"shower", {"shower stall"}}, {"bench", {"seat"}}};
   return k;
 }
@@ -143,9 +137,9 @@ const std::map<std::string, Strings>& room_synonyms() {
   static const std::map<std::string, Strings> k = {
       {"living room", {"lounge", "sitting room", "living area"}}, {"family room", {"den", "family area"}},
       {"bathroom", {"restroom", "washroom"}}, {"hallway", {"hall", "corridor", "passageway"}},
-      {"entryway", {"entrance", "foyer", "entry"}}, {"kitchen", {"kitchen area"}}, {"closet", {"storage closet"}},
+      {"entryway", {"entrance", "foyer", "entry"}}, {"kitchen", {"kitchen area"}},
       {"dining room", {"dining area"}}, {"office", {"study", "home office"}},
-      {"laundry room", {"laundry", "utility room", "laundry area"}}};
+      {"laundry room", {"laundry", "utility room"}}};
   return k;
 }
 
@@ -202,7 +196,7 @@ class Composer {
     TaggedText t;
     const Room* r = scene_.room(room_id);
     t.other("the");
-    if (r && allow_size && room_type_count_[room_words(*r)] != 2 && chance(0.2)) {  // 2: maybe "the smaller ..."
+    if (r && allow_size && chance(0.2)) {
       double area = polygon_area(r->polygon);  // m^2
       if (area < 6) t.scene(pick({"small", "little"}));
       else if (area > 25) t.scene(pick({"large", "big"}));
@@ -211,10 +205,6 @@ class Composer {
       t.scene("room");
       return t;
     }
-    // A room first described by one of its objects as "the room with the stove" keeps that description ("the
-    // room with the stove ... the kitchen" would read as two rooms); "the kitchen with the stove" is later
-    // just "the kitchen".
-    if (auto d = room_desc_.find(room_id); d != room_desc_.end()) return t.append(d->second);
     std::string name = room_words(*r);
     // The floor, sometimes: "the carpeted bedroom", "the kitchen with the tiled floor".
     std::string floor_adj;
@@ -229,39 +219,19 @@ class Composer {
     else if (pattern == Pattern::kTiles) floor_adj = "tiled";
     else if (pattern == Pattern::kWoodPlanks && planks) floor_adj = pick({"wooden", "hardwood", "wood"});
     // One name per room and instruction: "the living room ... the lounge" would read as two rooms.
-    const bool first_mention = !room_name_.count(room_id);
-    bool compared = false;
     if (auto named = room_name_.find(room_id); named != room_name_.end()) {
       name = named->second;
     } else {
       if (auto it = room_synonyms().find(name); it != room_synonyms().end() && chance(0.3)) {
         const std::string& alt = pick(it->second);
         if (room_alias_count_[alt] == room_type_count_[name]) name = alt;
-      } else if (name == "kitchen" && room_type_count_[name] == 1 && polygon_area(r->polygon) < 8 && chance(0.3)) {
-        name = "kitchenette";  // a small kitchen
-      } else if (const Room* twin = twin_room(*r); twin && chance(0.35)) {
-        // Two rooms of the type: "the larger bedroom" / "the smaller bathroom" picks out one of them.
-        const double a = polygon_area(r->polygon), b = polygon_area(twin->polygon);
-        int dir = a >= 1.2 * b ? 1 : b >= 1.2 * a ? -1 : 0;
-        if (dir > 0) name = (name == "bedroom" && chance(0.3) ? std::string("master") : pick({"larger", "bigger"})) + " " + name;
-        if (dir < 0) name = "smaller " + name;
-        if (dir != 0) {
-          compared = true;
-          add_fact(Kind::kRoomSize, room_id, dir);
-        }
       }
       room_name_[room_id] = name;
     }
     int windows = room_window_count(scene_, room_id);
     double u = rng_.uniform();
     // "the wooden kitchen" reads as a kitchen made of wood: wood floors only as "with the wooden floor".
-    if (auto named = room_name_.find(room_id); named != room_name_.end() && named->second.find(' ') != std::string::npos &&
-        (named->second.rfind("larger", 0) == 0 || named->second.rfind("bigger", 0) == 0 ||
-         named->second.rfind("smaller", 0) == 0 || named->second.rfind("master", 0) == 0))
-      compared = true;
-    if (compared) {
-      t.scene(name);  // "the carpeted smaller bedroom" does not read
-    } else if (!floor_adj.empty() && pattern != Pattern::kWoodPlanks && u < 0.08) {
+    if (!floor_adj.empty() && pattern != Pattern::kWoodPlanks && u < 0.08) {
       t.scene(floor_adj).scene(name);
       add_fact(Kind::kRoomFloor, room_id, static_cast<int>(pattern));
     } else if (!floor_adj.empty() && u < 0.13) {
@@ -275,68 +245,10 @@ class Composer {
       if (windows == 1) t.other("a").landmark("window");
       else t.landmark(kCount[static_cast<size_t>(windows)] + " windows");
       add_fact(Kind::kRoomWindows, room_id, windows);
-    } else if (const Object* o = unique_object_in(room_id); o && u < 0.28 && first_mention) {
-      // "the room with the stove" / "the bedroom with the desk": an object whose name is unique in the scene.
-      TaggedText d;
-      // "the bedroom with the bed" says nothing: objects that make the room what it is go with "room".
-      static const std::set<std::string> kDefining = {"bed", "toilet", "stove", "oven", "fridge", "refrigerator",
-                                                      "tub", "bathtub", "shower", "washing machine", "dryer",
-                                                      "dining table", "kitchen island", "desk", "treadmill"};
-      bool defining = kDefining.count(lower_words(o->name)) > 0;
-      d.scene(defining || chance(0.4) ? std::string("room") : name).other("with").append(object_np(o->instance_id, true, false, true));
-      if (d.pieces().front().text == "room") room_desc_[room_id] = d;
-      t.append(d);
-      Statement f;
-      f.kind = Kind::kRoomHas;
-      f.room_id = room_id;
-      f.instance_id = o->instance_id;
-      facts_.push_back(f);
-      return t;
     } else {
       t.scene(name);
     }
     return t;
-  }
-  static bool small_thing(const Object& o) {
-    const std::string n = lower_words(o.name);
-    return n == "pillow" || n == "towel" || n == "clothes" || n == "cushion" || n == "mat" || n == "bath mat";
-  }
-  // "with your back to the bed": a visible object behind the start pose (centre within 30 degrees of the
-  // reverse start heading, 0.3-4 m away), the first in scene order.
-  const Object* behind_start() const {
-    const PathPose& p0 = seg_.poses.front();
-    for (const Object& o : scene_.objects) {
-      if (small_thing(o)) continue;
-      Vec2 to = habitat_to_planar(o.bbox.center()) - habitat_to_planar(p0.position);
-      if (to.norm() > 4.0 || to.norm() < 0.3) continue;
-      double bearing = wrap_angle(std::atan2(to.y, to.x) - p0.heading - kPi);
-      if (std::fabs(bearing) > kPi / 6 || !sel_.visible_from(p0.position, o.instance_id)) continue;
-      return &o;
-    }
-    return nullptr;
-  }
-  // The other room of r's type when the scene has exactly two of them.
-  const Room* twin_room(const Room& r) const {
-    auto it = room_type_count_.find(room_words(r));
-    if (it == room_type_count_.end() || it->second != 2) return nullptr;
-    for (const Room& o : scene_.rooms)
-      if (o.id != r.id && room_words(o) == room_words(r)) return &o;
-    return nullptr;
-  }
-  // An object of the room whose name no other object of the scene has (so "the room with the X" picks out
-  // this room), not yet mentioned; small things (pillows, towels) do not describe a room.
-  const Object* unique_object_in(int room_id) {
-    std::vector<const Object*> v;
-    for (const Object& o : scene_.objects) {
-      const std::string n = lower_words(o.name);
-      if (o.room_id != room_id || room_id < 0 || name_count_[n] != 1 || mentioned_.count(o.instance_id) ||
-          reserved_.count(o.instance_id))
-        continue;
-      if (small_thing(o)) continue;
-      v.push_back(&o);
-    }
-    if (v.empty()) return nullptr;
-    return v[static_cast<size_t>(rng_.uniform_int(0, static_cast<int64_t>(v.size()) - 1))];
   }
   void add_fact(Kind k, int room_id, int direction) {
     Statement f;
@@ -347,8 +259,7 @@ class Composer {
   }
 
   // "the gray couch" / "a white chair": the article says whether the description is unique in the scene.
-  // `brief`: no size word, and a colour only where the name alone is not unique.
-  TaggedText object_np(int instance_id, bool allow_plain = true, bool allow_relation = true, bool brief = false) {
+  TaggedText object_np(int instance_id, bool allow_plain = true, bool allow_relation = true) {
     const Object* o = scene_.object(instance_id);
     mentioned_.insert(instance_id);
     TaggedText t;
@@ -356,18 +267,16 @@ class Composer {
     const std::string scene_name = name;
     bool unique_name = name_count_[name] == 1;
     bool unique_desc = name_colour_count_[colour + "|" + name] == 1;
-    bool with_colour = !colour.empty() && (!unique_name || !allow_plain || (!brief && chance(cfg_.colour_probability)));
+    bool with_colour = !colour.empty() && (!unique_name || !allow_plain || chance(cfg_.colour_probability));
     bool definite = with_colour ? unique_desc : unique_name;
     t.other(definite ? "the" : "a");
     // A size word from the bounding box (metres), sometimes: modifiers take the object's component.
     Vec3 size = o->bbox.size();
     double side = std::max(size.x, size.z);
-    if (!brief && chance(0.2)) {
+    if (chance(0.25)) {
       if (size.y >= 1.6) t.landmark("tall");
-      else if (side >= 2.5) t.landmark(pick({"large", "big", "long", "huge"}));
       else if (side >= 1.8) t.landmark(pick({"large", "big", "long"}));
       else if (side <= 0.5 && size.y <= 0.6) t.landmark(pick({"small", "little"}));
-      else if (size.y <= 0.5 && side >= 0.8 && scene_name != "coffee table") t.landmark("low");  // not "low low table"
     }
     if (with_colour) t.landmark(colour == "gray" && chance(0.3) ? std::string("grey") : colour);
     // One name per object and instruction, like rooms.
@@ -380,8 +289,6 @@ class Composer {
       }
       // Lamps by height: "floor lamp" stands >= 1.2 m tall, "table lamp" < 0.8 m.
       if (name == "lamp" && chance(0.4)) name = size.y >= 1.2 ? "floor lamp" : size.y < 0.8 ? "table lamp" : name;
-      // A two-seat couch (under 1.6 m long) is a loveseat.
-      if ((name == "couch" || name == "sofa") && side < 1.6 && name_count_[scene_name] == 1 && chance(0.3)) name = "loveseat";
       object_name_[instance_id] = name;
     }
     // Object names are noun compounds ("chest of drawers"): the nouns are landmark, linking words other.
@@ -397,7 +304,7 @@ class Composer {
         word += name[i];
       }
     }
-    if (allow_relation && chance(0.08)) {
+    if (allow_relation && chance(0.1)) {
       // "the table next to the couch": another object of the room whose footprint is within 0.6 m.
       for (const Object& other : scene_.objects) {
         if (other.instance_id == instance_id || other.room_id != o->room_id || o->room_id < 0) continue;
@@ -442,33 +349,24 @@ class Composer {
     int form = static_cast<int>(rng_.uniform_int(0, 2));
     if (form == 0) t.other("on your").orientation(d);
     else if (form == 1) t.other("on the").orientation(d);
-    else t.other(pick({"to your", "to your", "to the"})).orientation(d);
-    if (form == 0 && chance(0.15)) t.other("hand side");
-    else if (form != 2 && chance(0.2)) t.other("side");
+    else t.other("to your").orientation(d);
+    if (form != 2 && chance(0.2)) t.other("side");
     return t;
   }
 
   TaggedText walk_verb(bool first) {
     static const Strings kFirst = {"walk", "walk", "go", "head", "move", "proceed", "travel"};
-    static const Strings kFirstLong = {"make your way", "start walking", "begin walking"};
-    static const Strings kLater = {"walk", "go", "head", "continue", "proceed", "travel", "move"};
-    static const Strings kLaterLong = {"keep walking", "keep going", "keep heading", "continue walking", "keep moving",
-                                       "continue moving", "make your way", "continue going", "go on"};
+    static const Strings kLater = {"walk", "go", "head", "continue", "keep walking", "keep going", "proceed",
+                                   "keep heading", "continue walking", "travel"};
     TaggedText t;
-    // One-word verbs most of the time: the two-word ones add variety but also length.
-    const std::string w = first ? (chance(0.2) ? pick(kFirstLong) : pick(kFirst))
-                                : chance(0.25) ? pick(kLaterLong) : pick(kLater);
-    if (w == "make your way") t.action("make").other("your way");  // as in "make your way into"
-    else if (w == "go on") t.action("go").other("on");
-    else if (w == "start walking" || w == "begin walking") t.other(w.substr(0, w.find(' '))).action("walking");
-    else t.action(w);
+    t.action(pick(first ? kFirst : kLater));
     return t;
   }
   TaggedText straight_word() {
-    static const Strings kWords = {"straight", "forward", "ahead", "straight ahead", "straight forward", "forwards"};
-    if (chance(0.12)) {
+    static const Strings kWords = {"straight", "forward", "ahead", "straight ahead", "straight forward"};
+    if (chance(0.1)) {
       TaggedText d;
-      d.other("directly").orientation(pick({"ahead", "forward"}));
+      d.other("directly").orientation("ahead");
       return d;
     }
     TaggedText t;
@@ -518,22 +416,16 @@ class Composer {
   bool walked_ = false;  // a walking clause was emitted (later ones may say "continue")
   std::set<int> mentioned_;
   std::map<int, std::string> room_name_, object_name_;  // the name chosen for each, per instruction
-  std::set<int> reserved_;  // landmarks the clause being built will name: not used to describe a room
-  std::map<int, TaggedText> room_desc_;  // rooms described by an object ("room with the stove"), per instruction
 };
 
 void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int previous_direction,
                               bool allow_again) {
   const double around = cfg_.segmenter.turn_around_deg * kPi / 180.0;
   if (std::fabs(m.turn) >= around) {
-    static const Strings kAround = {"turn around", "turn around", "turn all the way around", "turn back around",
-                                    "make a u turn", "turn back", "face the opposite direction"};
+    static const Strings kAround = {"turn around", "turn around", "turn all the way around", "turn back around"};
     const std::string w = pick(kAround);
     if (std::fabs(m.turn) >= 165 * kPi / 180.0 && chance(0.15)) t.action("turn").orientation("180 degrees");
     else if (w == "turn around") t.action("turn").orientation("around");
-    else if (w == "make a u turn") t.action("make").other("a u").action("turn");  // like "make a left turn"
-    else if (w == "turn back") t.action("turn").orientation("back");
-    else if (w == "face the opposite direction") (chance(0.5) ? t.action("turn").other("to").action("face") : t.action("face")).other("the opposite direction");
     else if (w == "turn all the way around") t.action("turn").other("all the way").orientation("around");
     else t.action("turn").orientation("back around");
     c.statements.push_back(st(Kind::kTurnAround, m.step_start, m.step_end));
@@ -560,14 +452,10 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
     c.statements.push_back(s);
     return;
   }
-  int form = static_cast<int>(rng_.uniform_int(0, 13));
+  int form = static_cast<int>(rng_.uniform_int(0, 9));
   bool gentle = std::fabs(m.turn) <= 100 * kPi / 180.0;
-  if ((form == 9 || form == 11) && !gentle) form = 0;
+  if (form == 9 && !gentle) form = 0;
   switch (form) {
-    case 10: t.action(pick({"make", "take"})).other("a").orientation((sharp ? pick({"hard ", "sharp "}) : "") + d); break;
-    case 11: t.action("curve").orientation(d); break;  // a gentle turn
-    case 12: t.action(pick({"head", "go"})).orientation(d); break;
-    case 13: t.action("take").other("a").orientation("quick").orientation(d); break;  // lang: like "sharp"
     case 8: t.action("pivot").other(pick({"to your", "to the"})).orientation(d); break;
     case 9: t.action(pick({"veer", "bear"})).orientation(d); break;
     case 0: case 1: t.action("turn").orientation(d); break;
@@ -589,30 +477,15 @@ Clause Composer::turn_clause(const PathMove& m, bool initial, int previous_direc
   c.step_start = m.step_start;
   c.step_end = m.step_end;
   TaggedText t;
-  const LandmarkSighting* l = nullptr;
-  std::vector<LandmarkSighting> near;  // owns what `l` points to
+  add_turn_words(t, c, m, previous_direction, !initial);
   if (!initial && std::fabs(m.turn) < cfg_.segmenter.turn_around_deg * kPi / 180.0 && chance(0.6)) {
-    near = sel_.near(seg_, m.step_start);
-    l = best(near);
-  }
-  if (l && chance(0.3)) {
-    // "when you reach the table, turn left": the landmark is near the pose where the turn starts.
-    t.other(pick({"when", "once", "as soon as"})).other("you");
-    int form = static_cast<int>(rng_.uniform_int(0, 3));
-    if (form == 0) t.action("reach");
-    else if (form == 1) t.action("get").other("to");
-    else if (form == 2) t.action("come").other("to");
-    else t.action("arrive").other("at");
-    t.append(object_np(l->instance_id)).other(",");
-    add_turn_words(t, c, m, previous_direction, false);
-  } else {
-    add_turn_words(t, c, m, previous_direction, !initial);
-    if (l) t.other(pick({"at", "at", "by", "near", "next to", "beside"})).append(object_np(l->instance_id));
-  }
-  if (l) {
-    Statement s = st(Kind::kTurnAt, m.step_start, m.step_end);
-    s.instance_id = l->instance_id;
-    c.statements.push_back(s);
+    std::vector<LandmarkSighting> near = sel_.near(seg_, m.step_start);
+    if (const LandmarkSighting* l = best(near)) {
+      t.other(pick({"at", "at", "by", "near"})).append(object_np(l->instance_id));
+      Statement s = st(Kind::kTurnAt, m.step_start, m.step_end);
+      s.instance_id = l->instance_id;
+      c.statements.push_back(s);
+    }
   }
   c.text = t;
   return c;
@@ -620,18 +493,15 @@ Clause Composer::turn_clause(const PathMove& m, bool initial, int previous_direc
 
 void Composer::add_pass(TaggedText& t, Clause& c, const PathMove& m, const LandmarkSighting& s, bool with_verb) {
   if (with_verb) {
-    int form = static_cast<int>(rng_.uniform_int(0, 3));
-    const TaggedPiece& last = t.pieces().back();
-    bool after_verb = (last.component == Component::kAction || last.component == Component::kOrientation) &&
-                      last.text != "move";
-    if (form == 1 && after_verb) t.action("passing");
-    else if (form == 2) t.other(pick({"by", "past"}));
+    int form = static_cast<int>(rng_.uniform_int(0, 2));
+    if (form == 0) t.other("past");
+    else if (form == 1 && t.pieces().back().text != "move") t.action("passing");
     else t.other("past");
   }
   t.append(object_np(s.instance_id));
   Statement p = st(Kind::kPass, m.step_start, m.step_end);
   p.instance_id = s.instance_id;
-  if (s.side != 0 && chance(0.5)) {
+  if (s.side != 0 && chance(0.6)) {
     t.append(side_phrase(s.side));
     p.direction = s.side;
   }
@@ -647,8 +517,6 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
   std::vector<LandmarkSighting> passed = sel_.passed(seg_, m.step_start, m.step_end);
   const LandmarkSighting* pass = chance(cfg_.landmark_probability) ? best(passed) : nullptr;
   bool straight = is_straight(m);
-  reserved_.clear();
-  if (pass) reserved_.insert(pass->instance_id);
 
   if (!entries.empty()) {
     const RoomEntry& first = entries.front();
@@ -659,7 +527,6 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       int form = static_cast<int>(rng_.uniform_int(0, 3));
       if (form == 0) t.action("exit");
       else if (form == 1) t.action("leave");
-      else if (chance(0.3)) chance(0.5) ? t.action("get").other("out of") : t.action("make").other("your way out of");
       else t.action(pick({"walk", "go", "step", "head"})).other("out of");
       t.append(room_np(from));
       Statement s = st(Kind::kExitRoom, m.step_start, m.step_end);
@@ -694,10 +561,9 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       } else if (form == 1 && doorway_between(from, first.room)) {
         // Our doorways are framed openings without a leaf: "doorway", "opening", "open doorway", "door frame".
         t.append(walk_verb(first_clause)).other("through the");
-        const std::string door_word = pick({"doorway", "doorway", "opening", "open doorway", "door frame", "doorframe",
-                                            "entrance"});
+        const std::string door_word = pick({"doorway", "doorway", "opening", "open doorway", "door frame"});
         if (door_word == "open doorway") t.scene("open doorway");
-        else if (door_word == "door frame" || door_word == "doorframe") t.landmark(door_word);
+        else if (door_word == "door frame") t.landmark("door frame");
         else t.scene(door_word);
         t.other("into").append(room_np(last.room));
       } else if (form == 2 && straight) {
@@ -726,8 +592,7 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
     } else if (pass && pass->pose >= last.step) {
       t.other(pick({",", "and"}));
       int form = static_cast<int>(rng_.uniform_int(0, 1));
-      if (form == 0 && chance(0.7)) t.action("passing");
-      else if (form == 0) t.action(pick({"walking", "going", "moving"})).other("past");
+      if (form == 0) t.action("passing");
       else t.action(pick({"walk", "go", "continue"})).other("past");
       add_pass(t, c, m, *pass, false);
     }
@@ -748,23 +613,8 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
         c.statements.push_back(p);
       }
     } else {
-      int form = static_cast<int>(rng_.uniform_int(0, 7));
-      if (form >= 5 && pass->side != 0) {
-        // "walk straight, keeping the sofa on your left" / "you will pass the sofa on your left"
-        if (form == 7) {
-          t.other("you will").action("pass").append(object_np(pass->instance_id));
-        } else {
-          t.append(walk_verb(first_clause));
-          if (straight) t.append(straight_word());
-          else if (t.pieces().back().text != "on") t.other("on");  // "walk on, keeping ..." (not a bare "move,")
-          t.other(",").action(form == 5 ? "keeping" : "leaving").append(object_np(pass->instance_id));
-        }
-        t.append(side_phrase(pass->side));
-        Statement p = st(Kind::kPass, m.step_start, m.step_end);
-        p.instance_id = pass->instance_id;
-        p.direction = pass->side;
-        c.statements.push_back(p);
-      } else if (form == 4 && pass->side != 0) {
+      int form = static_cast<int>(rng_.uniform_int(0, 4));
+      if (form == 4 && pass->side != 0) {
         // "with the sofa on your left, walk straight"
         t.other("with").append(object_np(pass->instance_id)).append(side_phrase(pass->side)).other(",");
         t.append(walk_verb(first_clause));
@@ -801,14 +651,12 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
     int room = seg_.poses[m.step_start].last_room;
     bool same_room = room >= 0 && room == seg_.poses[m.step_end].last_room;
     if (r) {
-      int form = static_cast<int>(rng_.uniform_int(0, 4));
+      int form = static_cast<int>(rng_.uniform_int(0, 2));
       t.append(walk_verb(first_clause));
       if (straight) t.append(straight_word());
-      if (form == 0) t.other(pick({"until you", "until you", "till you"})).action("reach");
+      if (form == 0) t.other("until you").action("reach");
       else if (form == 1) t.other("until you").action("get").other("to");
-      else if (form == 2) t.other(pick({"towards", "toward", "to", "up to", "over to"}));
-      else if (form == 3) t.other("until you").action("come").other("to");
-      else t.other("until you").action("arrive").other("at");
+      else t.other(pick({"towards", "toward", "to"}));
       t.append(object_np(r->instance_id));
       Statement s = st(Kind::kReach, m.step_start, m.step_end);
       s.instance_id = r->instance_id;
@@ -819,33 +667,27 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
       else t.append(walk_verb(first_clause)).other(pick({"down", "along", "through"})).append(room_np(room));
     } else if (same_room && m.length > 2.5 && chance(0.4)) {
       if (chance(0.5)) t.action("cross").append(room_np(room));
-      else t.append(walk_verb(first_clause)).other(pick({"across", "across", "through"})).append(room_np(room));
-    } else if (straight && m.length >= 1.5 && chance(0.4)) {
+      else t.append(walk_verb(first_clause)).other("across").append(room_np(room));
+    } else if (straight && m.length >= 1.5 && chance(0.35)) {
       // Counted in human steps of about 0.75 m (R2R's vocabulary has "steps" and "feet", not "meters").
       static const Strings kNumbers = {"zero", "one", "two", "three", "four", "five", "six", "seven", "eight"};
       int steps = static_cast<int>(std::lround(m.length / 0.75));
       t.append(walk_verb(first_clause)).append(straight_word());
       const int feet = static_cast<int>(std::lround(m.length / 0.3048 / 5.0)) * 5;  // to the nearest 5 ft
       static const std::map<int, std::string> kFeet = {{5, "five"}, {10, "ten"}, {15, "fifteen"}, {20, "twenty"}};
-      if (steps >= 2 && steps <= 3 && chance(0.25)) {
-        if (steps == 2) t.other("a").scene("couple").other("of").scene("steps");  // "of" links, like "chest of drawers"
-        else t.other("a").scene("few steps");
-      } else if (steps >= 4 && steps <= 7 && chance(0.2)) {
-        t.scene("several steps");
-      } else if (kFeet.count(feet) && chance(0.4)) {
+      if (kFeet.count(feet) && chance(0.4)) {
         t.other(pick({"about", "roughly", "approximately", "around"})).other(kFeet.at(feet) + " feet");
       } else if (steps >= 2 && steps <= 8) {
         // DESIGN §8 lists "steps" as scene with no exception; the number modifies it and takes its component.
         t.other(pick({"about", "roughly", "approximately", "around"})).scene(kNumbers[static_cast<size_t>(steps)] + " steps");
       } else {
-        const std::string w = pick({"a few steps", "a little", "a bit", "a short distance", "a short way"});  // all other
+        const std::string w = pick({"a few steps", "a little", "a bit"});
         if (w == "a few steps") t.other("a").scene("few steps");
         else t.other(w);
       }
     } else {
       t.append(walk_verb(first_clause));
       if (straight) t.append(straight_word());
-      else if (t.pieces().back().text == "on") t.other(pick({"a little further", "a bit further"}));  // "go on"
       else t.other(pick({"a little further", "a bit further", "on"}));
     }
   }
@@ -864,16 +706,10 @@ bool Composer::try_once_clause(const PathMove& s, const PathMove& t, int previou
   c.step_end = t.step_end;
   TaggedText text;
   bool gerund = chance(0.4);
-  // "once you have entered the kitchen" / "once you are in the kitchen": perfect and stative forms, sometimes.
-  int aspect = gerund ? 0 : static_cast<int>(rng_.uniform_int(0, 4));
-  if (gerund) text.other(pick({"after", "upon", "just after", "immediately after"}));
-  else if (aspect == 4 && !entries.empty()) text.other(pick({"once", "when", "as soon as"})).other("you");  // not "after you are in"
+  if (gerund) text.other(pick({"after", "upon"}));
   else text.other(pick({"once", "when", "after", "as soon as"})).other("you");
-  if (aspect == 3) text.other("have");
   if (entries.size() == 1) {
-    if (aspect == 4) text.other("are").other(pick({"in", "inside"}));
-    else text.action(gerund ? "entering" : aspect == 3 ? "entered" : "enter");
-    text.append(room_np(entries.front().room));
+    text.action(gerund ? "entering" : "enter").append(room_np(entries.front().room));
     Statement e = st(Kind::kEnterRoom, s.step_start, s.step_end);
     e.room_id = entries.front().room;
     c.statements.push_back(e);
@@ -882,8 +718,7 @@ bool Composer::try_once_clause(const PathMove& s, const PathMove& t, int previou
     std::vector<LandmarkSighting> passed = sel_.passed(seg_, s.step_start, s.step_end);
     const LandmarkSighting* p = best(passed);
     if (!p) return false;
-    if (aspect == 4) text.other("have");  // "once you have passed" (aspect 3 said "have" already)
-    text.action(gerund ? "passing" : aspect >= 3 ? "passed" : "pass");
+    text.action(gerund ? "passing" : "pass");
     add_pass(text, c, s, *p, false);
   } else {
     return false;
@@ -912,65 +747,48 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
         l = nullptr;
         break;
       }
-  reserved_.clear();
-  if (l) reserved_.insert(l->instance_id);
   static const Strings kStop = {"stop", "stop", "wait", "stand", "pause", "stay"};
-  // The stop verb phrase: a single verb, or sometimes "stop and wait".
-  auto stop_verb = [&](TaggedText& t) {
-    double u = rng_.uniform();
-    if (u < 0.06) t.action("stop").other("and").action("wait");
-    else t.action(pick(kStop));
-  };
   const Doorway* door = nullptr;
   for (const Doorway& d : scene_.doorways)
     if (distance(d.center, habitat_to_planar(fp.position)) <= 0.6) door = &d;
   if (door && chance(0.5)) {
-    stop_verb(t);
-    t.other(pick({"in the", "in the", "at the"})).scene("doorway");
+    t.action(pick(kStop)).other("in the").scene("doorway");
     c.statements.push_back(st(Kind::kStopAtDoorway, stop_step, stop_step + 1));
   } else if (l) {
     const Object* o = scene_.object(l->instance_id);
     Vec2 front{std::cos(o->yaw), std::sin(o->yaw)};
     Vec2 to = habitat_to_planar(fp.position) - habitat_to_planar(o->bbox.center());
     bool in_front = l->distance < 1.0 && to.norm() > 1e-6 && front.dot(to) / to.norm() > std::cos(kPi / 4);
-    int form = static_cast<int>(rng_.uniform_int(0, 7));
-    if (form == 1 || form == 2 || form == 6) t.action("stop");
-    else stop_verb(t);
-    if (in_front && form == 0) t.other(chance(0.3) ? "just in front of" : "in front of");
-    else if (form == 1) t.other(pick({"once you", "as soon as you", "when you"})).action("reach");
-    else if (form == 2) t.other(pick({"when you", "once you"})).action(pick({"get", "come"})).other("to");
-    else if (form == 6) t.other("once you").action("arrive").other("at");
-    else t.other(pick({"near", "next to", "by", "beside", "close to", "adjacent to", "at"}));
+    int form = static_cast<int>(rng_.uniform_int(0, 5));
+    t.action(form == 1 || form == 2 ? std::string("stop") : pick(kStop));
+    if (in_front && form == 0) t.other("in front of");
+    else if (form == 1) t.other("once you").action("reach");
+    else if (form == 2) t.other("when you").action("get").other("to");
+    else t.other(pick({"near", "next to", "by", "beside", "close to"}));
     t.append(object_np(l->instance_id));
     Statement s = st(Kind::kStopNear, stop_step, stop_step + 1);
     s.instance_id = l->instance_id;
     c.statements.push_back(s);
-    if (fp.room >= 0 && o->room_id == fp.room && chance(0.1)) {
-      t.other("in").append(room_np(fp.room));
-      Statement r = st(Kind::kStopInRoom, stop_step, stop_step + 1);
-      r.room_id = fp.room;
-      c.statements.push_back(r);
-    }
-    if (chance(0.15)) {
+    if (chance(0.3)) {
       // ", facing the window": another visible object within 30 degrees of the final heading.
       for (const Object& other : scene_.objects) {
-        if (other.instance_id == l->instance_id || mentioned_.count(other.instance_id)) continue;
+        if (other.instance_id == l->instance_id) continue;
         Vec2 to = habitat_to_planar(other.bbox.center()) - habitat_to_planar(fp.position);
         if (to.norm() > 4.0 || to.norm() < 0.3) continue;
         double bearing = wrap_angle(std::atan2(to.y, to.x) - fp.heading);
         if (std::fabs(bearing) > kPi / 6 || !sel_.visible_from(fp.position, other.instance_id)) continue;
-        int face = static_cast<int>(rng_.uniform_int(0, 3));
-        if (face == 0) t.other(",").action("facing");
-        else if (face == 1) t.other(",").other("looking at");  // lang: "looking" is other
-        else t.other(",").other("with");
-        t.append(object_np(other.instance_id, false));
-        if (face == 2) t.other("in front of you");
-        else if (face == 3) t.orientation("ahead").other("of you");
+        t.other(",").action("facing").append(object_np(other.instance_id, false));
         Statement f = st(Kind::kFacing, stop_step, stop_step + 1);
         f.instance_id = other.instance_id;
         c.statements.push_back(f);
         break;
       }
+    }
+    if (fp.room >= 0 && o->room_id == fp.room && chance(0.25)) {
+      t.other("in").append(room_np(fp.room));
+      Statement r = st(Kind::kStopInRoom, stop_step, stop_step + 1);
+      r.room_id = fp.room;
+      c.statements.push_back(r);
     }
   } else if (const Room* room = scene_.room(fp.room);
              room && polygon_area(room->polygon) > 8 && chance(0.6) &&
@@ -1011,30 +829,6 @@ Clause Composer::stop_clause(int stop_step, const Clause* previous) {
   }
   c.text = t;
   return c;
-}
-
-// "turn left" -> "turning left" for "... before turning left" / "begin by walking ...": the clause with its
-// leading verb in the -ing form, or empty when the clause does not start with a verb that has one (in R2R's
-// vocabulary).
-TaggedText gerund_form(const TaggedText& t) {
-  static const std::map<std::string, std::string> kIng = {
-      {"walk", "walking"}, {"go", "going"}, {"head", "heading"}, {"exit", "exiting"}, {"leave", "leaving"},
-      {"enter", "entering"}, {"turn", "turning"}, {"make", "making"}, {"take", "taking"}, {"move", "moving"},
-      {"cross", "crossing"}, {"follow", "following"}, {"pass", "passing"}, {"veer", "veering"},
-      {"curve", "curving"}, {"hang", "hanging"}, {"stop", "stopping"}, {"wait", "waiting"},
-      {"stand", "standing"}, {"stay", "staying"}, {"step", "stepping"}, {"continue", "continuing"}};
-  TaggedText out;
-  if (t.empty() || t.pieces().front().component != Component::kAction) return out;
-  auto it = kIng.find(t.pieces().front().text);
-  if (it == kIng.end()) return out;
-  out.action(it->second);
-  for (size_t i = 1; i < t.pieces().size(); ++i) {
-    const TaggedPiece& p = t.pieces()[i];
-    // "stop and wait" -> "stopping and waiting"
-    bool second_verb = p.text == "wait" && p.component == Component::kAction && t.pieces()[i - 1].text == "and";
-    out.add(second_verb ? std::string("waiting") : p.text, p.component);
-  }
-  return out;
 }
 
 GeneratedInstruction Composer::run() {
@@ -1095,14 +889,7 @@ GeneratedInstruction Composer::run() {
   for (size_t j = 0; j < clauses.size(); ++j) {
     const Clause& c = clauses[j];
     TaggedText piece;
-    bool turn_clause = !c.statements.empty() && (c.statements.front().kind == Kind::kTurn ||
-                                                 c.statements.front().kind == Kind::kTurnAround);
-    TaggedText ing = gerund_form(c.text);
-    bool stopping = c.is_stop && !ing.empty() && ing.pieces().front().text == "stopping";
-    if (joins[j] && !ing.empty() && (turn_clause || stopping) && chance(0.25)) {
-      // "walk past the couch before turning left" / "... before stopping next to the bed"
-      piece.other("before").append(ing);
-    } else if (joins[j]) {
+    if (joins[j]) {
       static const Strings kJoin = {"and", "and", "then", "and then", ", then", ", and"};
       const std::string w = pick(kJoin);
       if (w[0] == ',') piece.other(",").other(w.substr(2));
@@ -1111,53 +898,29 @@ GeneratedInstruction Composer::run() {
     } else {
       static const Strings kStart = {"then", "next", "now", "from there", "at that point", "here", "from here",
                                      "at this point"};
-      bool use_ing = false;
-      if (j > 0 && c.is_stop && chance(0.15)) {
+      if (j > 0 && c.is_stop && chance(0.25)) {
         piece.other("finally");
-      } else if (j > 0 && !c.is_stop && chance(0.1)) {
+      } else if (j > 0 && !c.is_stop && chance(0.15)) {
         std::string w = pick(kStart);
         piece.other(w);
         if (w != "then" && w != "next" && w != "now") piece.other(",");
-      } else if (j == 0 && seg_.poses.front().room >= 0 && chance(0.1)) {
+      } else if (j == 0 && seg_.poses.front().room >= 0 && chance(0.15)) {
         // "Starting in the bedroom, turn left ..."
-        const std::string w = pick({"starting in", "beginning in", "from", "standing in"});
-        if (w == "standing in") piece.action("standing").other("in");  // lang: a motion verb here
-        else piece.other(w);
-        piece.append(room_np(seg_.poses.front().room)).other(",");
+        piece.other(pick({"starting in", "beginning in", "from"})).append(room_np(seg_.poses.front().room)).other(",");
         Statement r = st(Kind::kStartInRoom, 0, 1);
         r.room_id = seg_.poses.front().room;
         out.statements.push_back(r);
-      } else if (j == 0 && chance(0.07) && behind_start()) {
-        // "With your back to the bed, walk ..."
-        const Object* b = behind_start();
-        piece.other("with your").orientation("back").other("to").append(object_np(b->instance_id, false, false)).other(",");
-        Statement r = st(Kind::kStartBackTo, 0, 1);
-        r.instance_id = b->instance_id;
-        out.statements.push_back(r);
-      } else if (j == 0 && !ing.empty() && !c.is_stop && (clauses.size() < 2 || !joins[1]) && chance(0.08)) {
-        // Only when the sentence ends here: "Begin by veering left and exit the room" mixes the forms.
-        // "Begin by walking ...": the clause in its -ing form.
-        piece.other(pick({"begin by", "start by"})).append(ing);
-        piece.capitalize();
-        use_ing = true;
-      } else if (j == 0 && chance(0.04)) {
-        piece.other(pick({"to begin", "to start"})).other(",");
       }
-      if (!use_ing) {
-        piece.append(c.text);
-        piece.capitalize();
-      }
+      piece.append(c.text);
+      piece.capitalize();
     }
     if (j + 1 == clauses.size() || !joins[j + 1]) piece.other(".");
-    if (j + 1 == clauses.size() && chance(0.07)) {
+    if (j + 1 == clauses.size() && chance(0.15)) {
       static const Strings kEnd = {"that is your destination", "this is your goal", "you have arrived",
-                                   "you have reached your goal", "your goal is there", "you have made it",
-                                   "this is where you should stop", "that is your final destination"};
+                                   "you have reached your goal", "your goal is there"};
       std::string e = pick(kEnd);
       TaggedText end;
       if (e == "you have arrived") end.other("you have").action("arrived");
-      else if (e == "you have made it") end.other("you have").action("made").other("it");
-      else if (e == "this is where you should stop") end.other("this is where you should").action("stop");
       else if (e == "you have reached your goal") end.other("you have").action("reached").other("your goal");
       else end.other(e);
       end.capitalize();

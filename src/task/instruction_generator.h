@@ -24,7 +24,7 @@ namespace rvinav {
 struct InstructionGeneratorConfig {
   PathSegmenterConfig segmenter;
   LandmarkConfig landmarks;
-  double colour_probability = 0.6;     // mention a unique object's colour anyway
+  double colour_probability = 0.75;    // mention a unique object's colour anyway
   double landmark_probability = 0.85;  // mention a passed landmark when one exists
   double join_probability = 0.5;       // join the next clause into the current sentence
   double min_stated_length = 0.75;     // metres; shorter stretches between turns are not described
@@ -54,12 +54,6 @@ struct Statement {
     kRoomFloor,    // room_id's floor material has Pattern `direction` (wood planks, tiles, carpet)
     kRoomWindows,  // room_id has exactly `direction` windows (window panes with that room id)
     kNextTo,       // instance_id and other_instance_id: same room, footprints <= 0.6 m apart
-    kRoomHas,      // "the room with the stove": instance_id lies in room_id and no other object of the scene
-                   // has its name
-    kRoomSize,     // "the larger bedroom": the scene has exactly one other room of room_id's type, and room_id's
-                   // floor area is >= 1.2 times (direction 1) or <= 1/1.2 times (direction -1) that room's
-    kStartBackTo,  // "with your back to the bed": instance_id's centre within 30 degrees behind the start
-                   // heading, < 4 m away, visible from the start pose
   };
   Kind kind = Kind::kStraight;
   int step_start = 0, step_end = 0;

@@ -70,10 +70,9 @@ TEST(EpisodeGeneratorIntegration, PathLengthsNearR2RCE) {
   EXPECT_GE(s.cross_room_fraction, 0.8);
 }
 
-// The diversity target (>= 400 distinct words over the train split) is NOT met yet: this test's
-// 200-instruction train split measures 272 distinct words (was 229), a 40-house CLI split of 2,520 train
-// instructions 312 (was 254); 200 real R2R instructions have ~430 (see docs/DECISIONS.md). Kept, disabled,
-// so the target stays visible: run with --gtest_also_run_disabled_tests.
+// The diversity target (>= 400 distinct words over the train split) is NOT met yet: a full
+// 100-house train split measures 255 distinct words (was 194; see docs/DECISIONS.md). Kept, disabled, so
+// the target stays visible: run with --gtest_also_run_disabled_tests.
 TEST(EpisodeGeneratorIntegration, DISABLED_TrainSplitHas400DistinctWords) {
   EXPECT_GE(train().instructions.distinct_words, 400);
 }

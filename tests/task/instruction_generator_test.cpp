@@ -123,12 +123,6 @@ std::string check_statement(const Statement& s, const PathSegmentation& seg, con
       if (std::fabs(bearing) > kPi / 6 + 1e-9) return "not facing the object";
       return sel.visible_from(seg.poses[last].position, s.instance_id) ? "" : "faced object not visible";
     }
-    case Statement::Kind::kStartBackTo: {
-      Vec2 to = habitat_to_planar(scene.object(s.instance_id)->bbox.center()) - habitat_to_planar(seg.poses[0].position);
-      double bearing = wrap_angle(std::atan2(to.y, to.x) - seg.poses[0].heading - kPi);
-      if (std::fabs(bearing) > kPi / 6 + 1e-9 || to.norm() > 4.0) return "object not behind the start";
-      return sel.visible_from(seg.poses[0].position, s.instance_id) ? "" : "object behind not visible";
-    }
     case Statement::Kind::kStopAtDoorway:
       for (const Doorway& d : scene.doorways)
         if (distance(d.center, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9) return "";
@@ -143,8 +137,6 @@ std::string check_statement(const Statement& s, const PathSegmentation& seg, con
     case Statement::Kind::kRoomFloor:
     case Statement::Kind::kRoomWindows:
     case Statement::Kind::kNextTo:
-    case Statement::Kind::kRoomHas:
-    case Statement::Kind::kRoomSize:
       return test::check_scene_fact(s, scene);
   }
   return "unknown statement";
@@ -254,8 +246,7 @@ TEST(InstructionGenerator, TurnWordsMatchTurnDirection) {
     for (size_t k = 0; k < g.tokens.size(); ++k) {
       bool side_phrase = k >= 1 && (g.tokens[k - 1] == "your" || g.tokens[k - 1] == "the") && k >= 2 &&
                          (g.tokens[k - 2] == "on" || (g.tokens[k - 2] == "to" && g.components[k - 1] == Component::kOther &&
-                                                      !(k >= 3 && (g.tokens[k - 3] == "turn" || g.tokens[k - 3] == "turning" ||
-                                                                   g.tokens[k - 3] == "pivot"))));
+                                                      !(k >= 3 && (g.tokens[k - 3] == "turn" || g.tokens[k - 3] == "pivot"))));
       if (side_phrase) continue;  // "on your left": a landmark's side, not a turn
       if (g.tokens[k] == "left") ++left_words;
       bool right_there = k + 1 < g.tokens.size() && g.tokens[k + 1] == "there";  // "stop right there"
@@ -313,8 +304,7 @@ TEST(InstructionGenerator, GoldLabelsAndSubInstructionsAreConsistent) {
     bool stop_word = false;
     for (int k = last.token_start; k < last.token_end; ++k)
       stop_word = stop_word || g.tokens[k] == "stop" || g.tokens[k] == "wait" || g.tokens[k] == "stand" ||
-                  g.tokens[k] == "pause" || g.tokens[k] == "stay" || g.tokens[k] == "stopping" ||
-                  g.tokens[k] == "waiting" || g.tokens[k] == "standing" || g.tokens[k] == "staying";
+                  g.tokens[k] == "pause" || g.tokens[k] == "stay";
     EXPECT_TRUE(stop_word) << g.text;
   }
 }

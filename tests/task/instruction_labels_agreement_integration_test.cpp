@@ -41,8 +41,7 @@ TEST(InstructionLabelsAgreement, DecouplerAgreesWithGoldOn97PercentOfTokens) {
       // The floor / window / next-to claims, re-checked on these real houses.
       for (const Statement& st : g.statements)
         if (st.kind == Statement::Kind::kRoomFloor || st.kind == Statement::Kind::kRoomWindows ||
-            st.kind == Statement::Kind::kNextTo || st.kind == Statement::Kind::kRoomHas ||
-            st.kind == Statement::Kind::kRoomSize) {
+            st.kind == Statement::Kind::kNextTo) {
           ++facts[st.kind];
           EXPECT_EQ(test::check_scene_fact(st, model->scene()), "") << statement_kind_name(st.kind) << ": " << g.text;
         }

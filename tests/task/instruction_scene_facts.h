@@ -1,12 +1,11 @@
 #pragma once
 // Independent re-check of the instruction generator's claims about the scene itself (floor material, window
-// count, objects next to each other, a room's unique object, the larger / smaller of two rooms), shared by the unit and integration tests. "" when true.
+// count, objects next to each other), shared by the unit and integration tests. "" when true.
 #include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
 
-#include "core/geometry.h"
 #include "scene/mpcat40.h"
 #include "scene/scene.h"
 #include "task/instruction_generator.h"
@@ -37,28 +36,6 @@ inline std::string check_scene_fact(const Statement& s, const Scene& scene) {
       double gx = std::max({0.0, a->bbox.lo.x - b->bbox.hi.x, b->bbox.lo.x - a->bbox.hi.x});
       double gz = std::max({0.0, a->bbox.lo.z - b->bbox.hi.z, b->bbox.lo.z - a->bbox.hi.z});
       return std::hypot(gx, gz) <= 0.6 + 1e-9 ? "" : "objects " + std::to_string(std::hypot(gx, gz)) + " m apart";
-    }
-    case Statement::Kind::kRoomHas: {
-      const Object* o = scene.object(s.instance_id);
-      if (!o) return "no such object";
-      if (o->room_id != s.room_id) return "object not in the room";
-      for (const Object& other : scene.objects)
-        if (other.instance_id != o->instance_id && other.name == o->name) return "another " + o->name + " in the scene";
-      return "";
-    }
-    case Statement::Kind::kRoomSize: {
-      const Room* r = scene.room(s.room_id);
-      if (!r) return "no such room";
-      const Room* twin = nullptr;
-      for (const Room& o : scene.rooms)
-        if (o.id != r->id && o.type == r->type) {
-          if (twin) return "more than two rooms of the type";
-          twin = &o;
-        }
-      if (!twin) return "no other room of the type";
-      double a = polygon_area(r->polygon), b = polygon_area(twin->polygon);
-      if (s.direction > 0) return a >= 1.2 * b - 1e-9 ? "" : "not the larger";
-      return b >= 1.2 * a - 1e-9 ? "" : "not the smaller";
     }
     default: return "not a scene fact";
   }
