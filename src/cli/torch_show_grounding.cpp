@@ -48,9 +48,12 @@ void run(const GroundingArgs& a) {
   std::string out = a.out.empty() ? (fs::path(a.data) / "figures" / "grounding" / rec.episode_id).string() : a.out;
   GroundingReport r = draw_grounding_figures(*policy, rec, words, out);
   std::printf("%s: %d steps; weight inside the step's sub-instruction %.1f%% (uniform weights: %.1f%%), "
-              "most weighted word inside it at %.1f%% of steps",
-              rec.key.c_str(), r.steps, 100 * r.aligned_mass, 100 * r.uniform_mass, 100 * r.top1_in_span);
-  if (r.map_accuracy >= 0) std::printf("; ego map cells right %.1f%%", 100 * r.map_accuracy);
+              "most weighted word inside it at %.1f%% of steps; on the words executed so far %.1f%% (uniform: "
+              "%.1f%%); correlation of the weights' centre with t %.2f",
+              rec.key.c_str(), r.steps, 100 * r.aligned_mass, 100 * r.uniform_mass, 100 * r.top1_in_span,
+              100 * r.executed_mass, 100 * r.uniform_executed_mass, r.centroid_correlation);
+  if (r.map_accuracy >= 0)
+    std::printf("; ego map cells right %.1f%% (all free: %.1f%%)", 100 * r.map_accuracy, 100 * r.map_free_share);
   std::printf("\nwrote %s/{word_weights.png, top_words.md, ego_map_t*.png, grounding.json}\n", out.c_str());
 }
 

@@ -2,9 +2,11 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -12,6 +14,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/log.h"
+#include "core/rng.h"
 #include "core/threads.h"
 #include "model/checkpoint.h"
 #include "model/policy.h"
@@ -146,8 +149,93 @@ struct Context {
   Simulator sim;
   std::unique_ptr<FrozenEncoders> encoders;
   std::vector<EvalEpisode> train_episodes, eval_episodes;
-  fs::path root;  // <work>/<name>/v<version>
+  fs::path root;     // <work>/<name>/v<version>: checkpoints, stores, predictions (not kept)
+  fs::path records;  // <out>/<name>/v<version>: one record per finished (run, seed), kept with the report
+  Json fingerprint;  // what the records were measured on (data_fingerprint)
 };
+
+std::string hex(uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The data every record is measured on. Scenes, episodes and encoders are regenerated from their seeds in
+// every fresh checkout, so a record kept from an earlier session is valid only when they came out the same;
+// a generator change would otherwise mix rows measured on different benchmarks into one table. Episode
+// files are hashed decompressed (gzip framing is not content); the encoders by their weights
+// (run_experiment adds them).
+Json data_fingerprint(const ExperimentOptions& opt, const ExperimentProtocol& p, bool trains) {
+  Json f = Json::object();
+  std::vector<std::string> splits{p.eval_split};
+  if (trains && p.eval_split != "train") splits.push_back("train");
+  for (const auto& split : splits) {
+    fs::path dir = fs::path(opt.dataset_dir) / split;
+    if (!fs::is_directory(dir)) fail(dir.string(), "", "", "no such split folder");
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_regular_file()) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    uint64_t h = hash_string(split);
+    for (const auto& file : files)
+      h = hash_combine(hash_combine(h, hash_string(file.filename().string())), hash_string(read_file(file.string())));
+    f["episodes_" + split] = hex(h);
+  }
+  return f;
+}
+
+// A record kept from an earlier session must have been measured on this data (every key both carry).
+void check_fingerprint(const Json& record, const Json& now, const std::string& file) {
+  const Json& then = record.contains("fingerprint") ? record["fingerprint"] : Json::object();
+  if (then.empty()) fail(file, "", "fingerprint", "missing: the record cannot show which data it was measured on");
+  for (auto it = then.begin(); it != then.end(); ++it)
+    if (now.contains(it.key()) && now[it.key()] != it.value())
+      fail(file, "fingerprint", it.key(),
+           "was " + it.value().get<std::string>() + ", the data here gives " + now[it.key()].get<std::string>() +
+               ": the record was measured on other data; regenerate that data, or delete the record (or raise the "
+               "experiment's version) to measure again");
+}
+
+Json protocol_json(const ExperimentProtocol& p) {
+  return Json{{"task", p.task},
+              {"preset", p.preset},
+              {"store", p.store},
+              {"train_episodes", p.train_episodes},
+              {"stage1_epochs", p.stage1_epochs},
+              {"stage2_epochs", p.stage2_epochs},
+              {"batch", p.batch},
+              {"lr", p.lr},
+              {"dagger_iterations", p.dagger_iterations},
+              {"dagger_episodes", p.dagger_episodes},
+              {"dagger_epochs", p.dagger_epochs},
+              {"eval_split", p.eval_split},
+              {"eval_episodes", p.eval_episodes},
+              {"eval_batch", p.eval_batch},
+              {"eval_seed", p.eval_seed}};
+}
+
+// What decides a (run, seed)'s numbers — the protocol, the resolved policy options (or the reference
+// agent), the label source and the seed — and not its name or note. Experiments share rows: Table 3's
+// "all", Table 4's "scene" and Table 5's "gold" are the full model of Table 1, measured once.
+std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t seed) {
+  Json what{{"protocol", protocol_json(spec.protocol)}, {"labels", r.labels}, {"seed", seed}};
+  if (!r.agent.empty()) {
+    what["agent"] = r.agent;
+    what.erase("labels");
+    for (const char* k : {"preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
+                          "dagger_iterations", "dagger_episodes", "dagger_epochs"})
+      what["protocol"].erase(k);  // a reference agent trains on nothing
+  } else {
+    Json section = r.model;
+    section["preset"] = spec.protocol.preset;
+    what["options"] = model::resolve_policy_options(section, spec.file);
+  }
+  return hex(hash_string(what.dump()));
+}
+
+fs::path record_path(const Context& c, const std::string& run, uint64_t seed) {
+  return c.records / (run + ".seed" + std::to_string(seed) + ".json");
+}
 
 std::string store_for(const Context& c, const ExperimentRun& r) {
   std::string name = c.spec.protocol.store + (r.labels == "gold" ? "" : "_" + r.labels);
@@ -163,6 +251,29 @@ void ensure_store(Context& c, const ExperimentRun& r) {
   collect_trajectories(c.train_episodes, c.sim, *c.encoders, store_for(c, r), cc, nullptr,
                        Json{{"split", "train"}, {"task", c.spec.protocol.task}, {"labels", r.labels},
                             {"encoders_file", c.opt.encoders_file}, {"experiment", c.spec.name}});
+}
+
+// Every loss term averaged over a stage's first and last `n` updates (its train_log.jsonl): whether each
+// head learned anything in the budget, which the evaluation numbers alone cannot tell.
+Json loss_trend(const fs::path& run_dir, size_t n = 50) {
+  std::vector<Json> updates;
+  std::ifstream in(run_dir / "train_log.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    Json j = Json::parse(line, nullptr, false);
+    if (!j.is_discarded() && j.value("type", std::string()) == "train" && j.contains("loss")) updates.push_back(j["loss"]);
+  }
+  auto mean = [&](size_t from, size_t to) {
+    std::map<std::string, std::pair<double, int>> acc;
+    for (size_t i = from; i < to; ++i)
+      for (auto it = updates[i].begin(); it != updates[i].end(); ++it)
+        if (it.value().is_number()) acc[it.key()].first += it.value().get<double>(), acc[it.key()].second += 1;
+    Json out = Json::object();
+    for (const auto& [k, v] : acc) out[k] = v.first / v.second;
+    return out;
+  };
+  size_t m = std::min(n, updates.size());
+  return Json{{"updates", updates.size()}, {"first", mean(0, m)}, {"last", mean(updates.size() - m, updates.size())}};
 }
 
 EvalConfig eval_config(const Context& c) {
@@ -211,6 +322,7 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
       auto t0 = Clock::now();
       last = train_bc(tc, options).last_checkpoint;
       phases["stage" + std::to_string(stage) + "_s"] = since(t0);
+      phases["stage" + std::to_string(stage) + "_loss"] = loss_trend(tc.run_dir);
     }
     if (last.empty()) fail(c.spec.file, r.name, "protocol", "no training stage has epochs");
     if (p.dagger_iterations > 0) {
@@ -242,11 +354,17 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
     phases["checkpoint"] = last;
   }
   write_eval_outputs(result, (dir / "results").string(), "0", p.eval_split, c.task);
-  Json done{{"run", r.name},           {"seed", seed},
+  // Kept beside the report (and committed with it): the per-episode metrics make the paired bootstraps
+  // of later sessions, whose checkouts start without this run's data folder.
+  Json fingerprint = c.fingerprint;
+  if (!r.agent.empty()) fingerprint.erase("encoders");  // reference agents see no features
+  Json done{{"run", r.name},       {"seed", seed}, {"key", run_key(c.spec, r, seed)},
             {"metrics", stats_json(result.aggregate)},
             {"seconds", since(t_all)}, {"phases", phases},
-            {"threads", num_threads()}, {"episodes_file", (dir / "results" / ("stats_ep_ckpt_0_" + p.eval_split + ".json")).string()}};
-  write_json((dir / "done.json").string(), done, 2);
+            {"threads", num_threads()}, {"fingerprint", fingerprint},
+            {"episodes", episode_stats_json(result.episodes)}};
+  fs::create_directories(c.records);
+  write_json(record_path(c, r.name, seed).string(), done);
   return done;
 }
 
@@ -254,7 +372,7 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
 std::vector<EpisodeMetrics> seed_mean_episodes(const std::vector<Json>& dones) {
   std::map<std::string, std::vector<EpisodeMetrics>> by_id;
   for (const auto& d : dones)
-    for (auto& e : read_episode_stats(d.at("episodes_file").get<std::string>())) by_id[e.episode_id].push_back(e);
+    for (auto& e : episode_stats_from_json(d.at("episodes"), d.value("record", std::string()))) by_id[e.episode_id].push_back(e);
   std::vector<EpisodeMetrics> out;
   for (auto& [id, v] : by_id) {
     EpisodeMetrics m = v.front();
@@ -308,8 +426,9 @@ Json build_report(const Context& c, const std::map<std::string, std::vector<Json
     Json per_seed = Json::array();
     for (const auto& d : finished) {
       secs += d.value("seconds", 0.0);
-      per_seed.push_back(Json{{"seed", d["seed"]}, {"metrics", d["metrics"]}, {"seconds", d["seconds"]},
-                              {"phases", d["phases"]}});
+      Json one{{"seed", d["seed"]}, {"metrics", d["metrics"]}, {"seconds", d["seconds"]}, {"phases", d["phases"]}};
+      if (d.contains("shared_from")) one["shared_from"] = d["shared_from"];
+      per_seed.push_back(one);
     }
     row["seconds_per_seed"] = finished.empty() ? 0.0 : secs / static_cast<double>(finished.size());
     row["seconds_total"] = secs;
@@ -344,25 +463,16 @@ Json build_report(const Context& c, const std::map<std::string, std::vector<Json
   }
   double total = 0;
   for (const auto& r : rows) total += r["seconds_total"].get<double>();
-  Json protocol{{"task", spec.protocol.task},
-                {"preset", spec.protocol.preset},
-                {"store", spec.protocol.store},
-                {"train_episodes", spec.protocol.train_episodes},
-                {"stage1_epochs", spec.protocol.stage1_epochs},
-                {"stage2_epochs", spec.protocol.stage2_epochs},
-                {"batch", spec.protocol.batch},
-                {"lr", spec.protocol.lr},
-                {"dagger_iterations", spec.protocol.dagger_iterations},
-                {"dagger_episodes", spec.protocol.dagger_episodes},
-                {"eval_split", spec.protocol.eval_split},
-                {"eval_episodes", static_cast<int>(c.eval_episodes.size())},
-                {"eval_seed", spec.protocol.eval_seed}};
+  Json protocol = protocol_json(spec.protocol);
+  protocol["eval_episodes"] = static_cast<int>(c.eval_episodes.size());
   return Json{{"name", spec.name},
               {"version", spec.version},
               {"description", spec.description},
               {"file", spec.file},
               {"command", c.opt.command},
               {"protocol", protocol},
+              {"records", c.records.string()},
+              {"fingerprint", c.fingerprint},
               {"threads", num_threads()},
               {"rows", rows},
               {"comparisons", comparisons},
@@ -391,8 +501,9 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     merged.merge_patch(opt.sim);
     sim_cfg = merged.get<SimConfig>();
   }
-  Context c{spec, opt, task, Simulator(sim_cfg), nullptr, {}, {}, fs::path(opt.work_dir) / spec.name /
-                                                                     ("v" + std::to_string(spec.version))};
+  const std::string version = "v" + std::to_string(spec.version);
+  Context c{spec,    opt, task, Simulator(sim_cfg), nullptr, {}, {}, fs::path(opt.work_dir) / spec.name / version,
+            fs::path(opt.out_dir) / spec.name / version, Json::object()};
   c.eval_episodes = load_eval_episodes(opt.dataset_dir, spec.protocol.eval_split, task);
   if (spec.protocol.eval_episodes >= 0 && static_cast<size_t>(spec.protocol.eval_episodes) < c.eval_episodes.size())
     c.eval_episodes.resize(static_cast<size_t>(spec.protocol.eval_episodes));
@@ -402,6 +513,8 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     c.train_episodes = load_eval_episodes(opt.dataset_dir, "train", task);
     c.encoders = std::make_unique<FrozenEncoders>(FrozenEncoders::load(opt.encoders_file));
   }
+  c.fingerprint = data_fingerprint(opt, spec.protocol, trains);
+  if (c.encoders) c.fingerprint["encoders"] = c.encoders->weights_fingerprint();
   fs::create_directories(c.root);
   write_json((c.root / "experiment.json").string(), read_json(spec.file), 2);  // the spec these runs followed
 
@@ -410,13 +523,37 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     done.clear();
     for (const auto& r : spec.runs)
       for (uint64_t s : r.seeds) {
-        fs::path f = c.root / r.name / ("seed" + std::to_string(s)) / "done.json";
-        if (fs::exists(f)) done[r.name].push_back(read_json(f.string()));
+        fs::path f = record_path(c, r.name, s);
+        if (!fs::exists(f)) continue;
+        Json d = read_json(f.string());
+        check_fingerprint(d, c.fingerprint, f.string());
+        d["record"] = f.string();
+        done[r.name].push_back(std::move(d));
       }
   };
   load_done();
   Json report = build_report(c, done);
   write_report(c, report);
+  // Records of other experiments (and versions) under the same report folder, by run key.
+  std::map<std::string, std::string> measured_elsewhere;
+  auto folders = [](const fs::path& p) {
+    std::vector<fs::path> out;
+    if (fs::is_directory(p))
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.is_directory()) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  for (const auto& experiment : folders(opt.out_dir))
+    for (const auto& version : folders(experiment)) {
+      if (version == c.records) continue;
+      for (const auto& e : fs::directory_iterator(version)) {
+        if (!e.is_regular_file() || e.path().extension() != ".json") continue;
+        Json d = read_json(e.path().string());
+        if (d.contains("key") && d.contains("episodes") && !d.contains("shared_from"))
+          measured_elsewhere.emplace(d["key"].get<std::string>(), e.path().string());
+      }
+    }
   int ran = 0;
   // Seed-major order: every row gets its first seed before any row gets its second, so a partial run
   // already compares all rows.
@@ -426,7 +563,20 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     for (const auto& r : spec.runs) {
       if (si >= r.seeds.size() || (!opt.only.empty() && r.name != opt.only)) continue;
       uint64_t seed = r.seeds[si];
-      if (fs::exists(c.root / r.name / ("seed" + std::to_string(seed)) / "done.json")) continue;
+      if (fs::exists(record_path(c, r.name, seed))) continue;
+      if (auto shared = measured_elsewhere.find(run_key(spec, r, seed)); shared != measured_elsewhere.end()) {
+        Json d = read_json(shared->second);
+        check_fingerprint(d, c.fingerprint, shared->second);
+        d["run"] = r.name;
+        d["shared_from"] = shared->second;
+        write_json(record_path(c, r.name, seed).string(), d);
+        spdlog::info("experiment {}: run {} seed {} is {} (same protocol, options and seed)", spec.name, r.name,
+                     seed, shared->second);
+        load_done();
+        report = build_report(c, done);
+        write_report(c, report);
+        continue;
+      }
       if (opt.max_runs >= 0 && ran >= opt.max_runs) return report;
       spdlog::info("experiment {}: run {} seed {}", spec.name, r.name, seed);
       Json d = run_one(c, r, seed);
@@ -459,6 +609,41 @@ std::string header_name(const std::string& k) {
   return names.at(k);
 }
 
+// Per trained row: each loss term at the start and the end of stage 2 (stage 1 when it is the only
+// stage), the mean over finished seeds of the first and last 50 updates' means.
+std::string loss_trend_markdown(const Json& report) {
+  static const std::vector<std::string> terms{"action", "con", "fut", "kl", "map", "sem", "pro", "pa", "sa"};
+  std::string rows;
+  for (const auto& r : report["rows"]) {
+    std::map<std::string, std::pair<double, double>> sum;  // term -> (first, last) summed over seeds
+    std::map<std::string, int> count;
+    std::string stage;
+    for (const auto& ps : r.value("per_seed", Json::array())) {
+      const Json& ph = ps.value("phases", Json::object());
+      std::string key = ph.contains("stage2_loss") ? "stage2_loss" : "stage1_loss";
+      if (!ph.contains(key)) continue;
+      stage = key.substr(5, 1);
+      for (const auto& t : terms)
+        if (ph[key]["first"].contains(t) && ph[key]["last"].contains(t)) {
+          sum[t].first += ph[key]["first"][t].get<double>();
+          sum[t].second += ph[key]["last"][t].get<double>();
+          count[t] += 1;
+        }
+    }
+    if (count.empty()) continue;
+    rows += "| " + r["run"].get<std::string>() + " | " + stage + " |";
+    for (const auto& t : terms)
+      rows += count.count(t) ? " " + fmt(sum[t].first / count[t], 3) + " → " + fmt(sum[t].second / count[t], 3) + " |"
+                             : " – |";
+    rows += "\n";
+  }
+  if (rows.empty()) return "";
+  std::string s = "\nTraining losses, first → last 50 updates of the stage (mean over finished seeds; – : off):\n\n| run | stage |";
+  std::string rule = "|---|---|";
+  for (const auto& t : terms) s += " " + t + " |", rule += "---|";
+  return s + "\n" + rule + "\n" + rows;
+}
+
 }  // namespace
 
 std::string experiment_markdown(const Json& report) {
@@ -468,7 +653,8 @@ std::string experiment_markdown(const Json& report) {
                   std::to_string(report["version"].get<int>()) + ")\n\n";
   if (!report["description"].get<std::string>().empty()) s += report["description"].get<std::string>() + "\n\n";
   s += "Written by `" + report["command"].get<std::string>() + "` from `" + report["file"].get<std::string>() +
-       "`; rerun it to continue (finished seeds are kept, training resumes from checkpoints).\n\n";
+       "`; rerun it to continue (finished seeds are kept as records in `" + report.value("records", std::string()) +
+       "`, measured on the data the report's fingerprint names; training resumes from checkpoints).\n\n";
   s += "Protocol: task " + p["task"].get<std::string>() + ", `" + p["preset"].get<std::string>() + "` preset, the first " +
        std::to_string(p["train_episodes"].get<int>()) + " train episodes (`" + p["store"].get<std::string>() +
        "`), stage 1 " + std::to_string(p["stage1_epochs"].get<int>()) + " epoch(s) + stage 2 " +
@@ -505,6 +691,16 @@ std::string experiment_markdown(const Json& report) {
   }
   s += "\nMean ± sample standard deviation over the finished seeds. Total wall time so far: " +
        fmt(report["seconds_total"].get<double>() / 60, 1) + " min.\n";
+  s += loss_trend_markdown(report);
+  std::string shared;
+  for (const auto& r : report["rows"])
+    for (const auto& ps : r.value("per_seed", Json::array()))
+      if (ps.contains("shared_from"))
+        shared += "\n- " + r["run"].get<std::string>() + " seed " + ps["seed"].dump() + ": `" +
+                  ps["shared_from"].get<std::string>() + "`";
+  if (!shared.empty())
+    s += "\nMeasured once for another experiment with the same protocol, options and seed (their wall time is "
+         "counted here too):" + shared + "\n";
   if (!report["comparisons"].empty()) {
     s += "\nPaired bootstrap over episodes of the seed-averaged per-episode metric (10,000 resamples, seed 0); a\n"
          "difference is real only when its 95% interval excludes 0.\n\n";

@@ -5,9 +5,13 @@
 // writes docs/results/<name>.md + .json: one row per run with the mean and spread over seeds, wall times,
 // the command that repeats it, and paired bootstraps of the listed comparisons over episodes.
 //
-// Every (run, seed) lives in <data>/experiments/<name>/v<version>/<run>/seed<s>/ and leaves done.json when
-// finished; training resumes from its checkpoints, so a killed experiment continues where it stopped. The
-// report is rewritten after every finished (run, seed), with the rows still pending marked as such.
+// Every (run, seed) trains in <data>/experiments/<name>/v<version>/<run>/seed<s>/ and resumes from its
+// checkpoints there, so a killed experiment continues where it stopped. A finished (run, seed) leaves a
+// record beside the report, <out>/<name>/v<version>/<run>.seed<s>.json (metrics, per-episode metrics,
+// wall time, the fingerprint of the episodes and encoders it was measured on), which is what later
+// sessions resume from: their checkouts regenerate the data but not the runs. A record whose fingerprint
+// differs from the data here is an Error, never mixed in. The report is rewritten after every finished
+// (run, seed), with the rows still pending marked as such.
 #include <cstdint>
 #include <string>
 #include <utility>

@@ -26,12 +26,35 @@ Json to_json(const GroundingReport& r) {
     for (const auto& [w, v] : step) s.push_back(Json{{"word", w}, {"weight", v}});
     top.push_back(s);
   }
-  return Json{{"steps", r.steps},           {"aligned_steps", r.aligned_steps}, {"aligned_mass", r.aligned_mass},
-              {"uniform_mass", r.uniform_mass}, {"top1_in_span", r.top1_in_span},   {"map_steps", r.map_steps},
-              {"map_accuracy", r.map_accuracy}, {"top_words", top}};
+  return Json{{"steps", r.steps},
+              {"aligned_steps", r.aligned_steps},
+              {"aligned_mass", r.aligned_mass},
+              {"uniform_mass", r.uniform_mass},
+              {"top1_in_span", r.top1_in_span},
+              {"executed_mass", r.executed_mass},
+              {"uniform_executed_mass", r.uniform_executed_mass},
+              {"centroid_correlation", r.centroid_correlation},
+              {"map_steps", r.map_steps},
+              {"map_accuracy", r.map_accuracy},
+              {"map_free_share", r.map_free_share},
+              {"top_words", top}};
 }
 
 namespace {
+
+// Pearson correlation of v[t] with t; 0 when either is constant.
+double pearson_with_index(const std::vector<double>& v) {
+  const double n = static_cast<double>(v.size());
+  if (v.size() < 2) return 0;
+  double mt = (n - 1) / 2, mv = 0;
+  for (double x : v) mv += x / n;
+  double cov = 0, vt = 0, vv = 0;
+  for (size_t t = 0; t < v.size(); ++t) {
+    double dt = static_cast<double>(t) - mt, dv = v[t] - mv;
+    cov += dt * dv, vt += dt * dt, vv += dv * dv;
+  }
+  return vt > 0 && vv > 1e-18 ? cov / std::sqrt(vt * vv) : 0;
+}
 
 // White → dark blue for weights in [0, w_max].
 Rgb heat(double v) {
@@ -121,7 +144,8 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
   GroundingReport r;
   r.steps = T;
   std::string md = "# Top-6 weighted words per step (" + rec.key + ")\n\n| step | sub-instruction | words (weight) |\n|---|---|---|\n";
-  double mass = 0, uniform = 0, top1 = 0;
+  double mass = 0, uniform = 0, top1 = 0, executed = 0, uniform_executed = 0;
+  std::vector<double> centroid(static_cast<size_t>(T), 0.0);
   for (int t = 0; t < T; ++t) {
     std::vector<int> order(static_cast<size_t>(L));
     for (int l = 0; l < L; ++l) order[static_cast<size_t>(l)] = l;
@@ -137,6 +161,12 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
       cell += buf;
     }
     r.top_words.push_back(top);
+    double row_total = 0;
+    for (int l = 0; l < L; ++l) {
+      row_total += row[static_cast<size_t>(l)];
+      centroid[static_cast<size_t>(t)] += l * row[static_cast<size_t>(l)];
+    }
+    if (row_total > 0) centroid[static_cast<size_t>(t)] /= row_total;
     // The sub-instruction whose steps contain t.
     int span = -1;
     for (size_t i = 0; i + 3 < rec.sub_instructions.size(); i += 4)
@@ -148,6 +178,10 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
       for (int l = 0; l < L; ++l) total += row[static_cast<size_t>(l)], in += (l >= ts && l < te) ? row[static_cast<size_t>(l)] : 0;
       mass += total > 0 ? in / total : 0;
       uniform += static_cast<double>(te - ts) / L;
+      double done = 0;
+      for (int l = 0; l < te; ++l) done += row[static_cast<size_t>(l)];
+      executed += total > 0 ? done / total : 0;
+      uniform_executed += static_cast<double>(te) / L;
       top1 += order.front() >= ts && order.front() < te;
       r.aligned_steps += 1;
       span_text = "tokens " + std::to_string(ts) + "–" + std::to_string(te - 1);
@@ -158,22 +192,27 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
     r.aligned_mass = mass / r.aligned_steps;
     r.uniform_mass = uniform / r.aligned_steps;
     r.top1_in_span = top1 / r.aligned_steps;
+    r.executed_mass = executed / r.aligned_steps;
+    r.uniform_executed_mass = uniform_executed / r.aligned_steps;
   }
+  r.centroid_correlation = pearson_with_index(centroid);
   draw_word_weights(w, words, rec.sub_instructions, (fs::path(out_dir) / "word_weights.png").string());
   write_file_atomic((fs::path(out_dir) / "top_words.md").string(), md);
 
   if (out.map_logits.defined()) {
     const int H = rec.map_size;
     auto pred = out.map_logits[0].argmax(1).to(torch::kCPU, torch::kInt64).contiguous();  // [T, H, W]
-    int64_t right = 0, seen = 0;
+    int64_t right = 0, seen = 0, free_cells = 0;
     for (int t = 0; t < T; ++t)
       for (int c = 0; c < H * H; ++c) {
         int truth = rec.ego_map[static_cast<size_t>(t * H * H + c)];
         if (truth < 0) continue;
         seen += 1;
+        free_cells += truth == 0;
         right += pred[t].view(-1)[c].item<int64_t>() == truth;
       }
     r.map_accuracy = seen > 0 ? static_cast<double>(right) / static_cast<double>(seen) : 0;
+    r.map_free_share = seen > 0 ? static_cast<double>(free_cells) / static_cast<double>(seen) : 0;
     for (int t : {T / 4, T / 2, (3 * T) / 4}) {
       if (!r.map_steps.empty() && r.map_steps.back() == t) continue;
       std::vector<int> p(static_cast<size_t>(H * H));

@@ -23,9 +23,17 @@ struct GroundingReport {
   double aligned_mass = 0;   // mean over aligned steps of the weight inside the step's sub-instruction
   double uniform_mass = 0;   // the same for uniform weights over the words (what "no grounding" scores)
   double top1_in_span = 0;   // share of aligned steps whose most weighted word is in the step's span
+  // The paper's claim (§4.2, Fig. 5) is that W_t favours the instruction ALREADY EXECUTED: the weight on the
+  // words up to the end of the step's sub-instruction, and what uniform weights put there.
+  double executed_mass = 0;
+  double uniform_executed_mass = 0;
+  // Pearson correlation over the steps between t and the weighted mean word position of W_t: > 0 when the
+  // weights move along the instruction as the agent does (0 for constant weights).
+  double centroid_correlation = 0;
   std::vector<std::vector<std::pair<std::string, double>>> top_words;  // per step, six (word, weight)
   std::vector<int> map_steps;  // steps whose maps were drawn
   double map_accuracy = -1;    // share of observed cells whose predicted category is right (-1: no map head)
+  double map_free_share = -1;  // share of observed cells that are free floor: what predicting "free" everywhere scores
 };
 Json to_json(const GroundingReport& r);
 

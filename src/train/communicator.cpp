@@ -136,16 +136,6 @@ void Communicator::broadcast(std::vector<at::Tensor>& tensors, const std::string
   });
 }
 
-void Communicator::allreduce_sum(std::vector<at::Tensor>& tensors, const std::string& what) {
-  if (!distributed() || tensors.empty()) return;
-  guarded(cfg_, what, [&] {
-    for (auto& t : tensors) {
-      std::vector<at::Tensor> one{t};
-      impl_->group->allreduce(one)->wait();
-    }
-  });
-}
-
 std::unique_ptr<Communicator::Pending> Communicator::allreduce_sum_async(at::Tensor& flat, const std::string& what) {
   if (!distributed()) return std::make_unique<Done>();
   c10::intrusive_ptr<c10d::Work> w;
@@ -156,44 +146,17 @@ std::unique_ptr<Communicator::Pending> Communicator::allreduce_sum_async(at::Ten
   return std::make_unique<PendingWork>(std::move(w), cfg_, what);
 }
 
-namespace {
-
-double reduce_scalar(c10d::ProcessGroup& g, torch::Device device, double v, c10d::ReduceOp op) {
-  std::vector<at::Tensor> one{torch::full({1}, v, torch::TensorOptions().dtype(torch::kFloat64).device(device))};
-  c10d::AllreduceOptions o;
-  o.reduceOp = op;
-  g.allreduce(one, o)->wait();
-  return one[0].item<double>();
-}
-
-}  // namespace
-
-double Communicator::sum(double v, const std::string& what) {
-  if (!distributed()) return v;
-  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, impl_->device, v, c10d::ReduceOp::SUM); });
-  return v;
-}
-
-std::vector<double> Communicator::sum(std::vector<double> v, const std::string& what) {
+std::vector<double> Communicator::reduce(std::vector<double> v, Op op, const std::string& what) {
   if (!distributed() || v.empty()) return v;
   guarded(cfg_, what, [&] {
     std::vector<at::Tensor> one{torch::tensor(v, torch::kFloat64).to(impl_->device)};
-    impl_->group->allreduce(one)->wait();
-    auto cpu = one[0].cpu();
-    for (size_t i = 0; i < v.size(); ++i) v[i] = cpu[static_cast<int64_t>(i)].item<double>();
+    c10d::AllreduceOptions o;
+    o.reduceOp = op == Op::kSum ? c10d::ReduceOp::SUM : op == Op::kMin ? c10d::ReduceOp::MIN : c10d::ReduceOp::MAX;
+    impl_->group->allreduce(one, o)->wait();
+    auto cpu = one[0].cpu().contiguous();
+    const double* p = cpu.data_ptr<double>();
+    v.assign(p, p + v.size());
   });
-  return v;
-}
-
-double Communicator::min(double v, const std::string& what) {
-  if (!distributed()) return v;
-  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, impl_->device, v, c10d::ReduceOp::MIN); });
-  return v;
-}
-
-double Communicator::max(double v, const std::string& what) {
-  if (!distributed()) return v;
-  guarded(cfg_, what, [&] { v = reduce_scalar(*impl_->group, impl_->device, v, c10d::ReduceOp::MAX); });
   return v;
 }
 

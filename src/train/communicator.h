@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace at {
@@ -46,11 +47,13 @@ class Communicator {
 
   // In place, every rank ends with the same values. `what` names the operation in errors.
   void broadcast(std::vector<at::Tensor>& tensors, const std::string& what);
-  void allreduce_sum(std::vector<at::Tensor>& tensors, const std::string& what);
-  double sum(double v, const std::string& what);
-  std::vector<double> sum(std::vector<double> v, const std::string& what);  // element-wise, one collective
-  double min(double v, const std::string& what);
-  double max(double v, const std::string& what);
+  // Element-wise over the ranks, one collective (float64, so step counts stay exact).
+  enum class Op { kSum, kMin, kMax };
+  std::vector<double> reduce(std::vector<double> v, Op op, const std::string& what);
+  std::vector<double> sum(std::vector<double> v, const std::string& what) { return reduce(std::move(v), Op::kSum, what); }
+  double sum(double v, const std::string& what) { return reduce({v}, Op::kSum, what).front(); }
+  double min(double v, const std::string& what) { return reduce({v}, Op::kMin, what).front(); }
+  double max(double v, const std::string& what) { return reduce({v}, Op::kMax, what).front(); }
   // Every rank's string, by rank, on every rank (through the store: results, not tensors).
   std::vector<std::string> all_gather(const std::string& mine, const std::string& what);
   void barrier(const std::string& what);

@@ -1,9 +1,12 @@
 #include "train/frozen_encoders.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_io.h"
+#include "core/rng.h"
 
 namespace rvinav {
 namespace {
@@ -59,6 +62,29 @@ void FrozenEncoders::to(const std::string& device) {
   device_ = torch::Device(device);
   rgb_->to(device_);
   depth_->to(device_);
+}
+
+std::string FrozenEncoders::weights_fingerprint() const {
+  uint64_t h = hash_string(kFileKind);
+  auto* rgb = as_cnn(rgb_.get());
+  auto* depth = as_cnn(depth_.get());
+  if (rgb && depth) {
+    auto mix = [&h](const std::string& name, const torch::Tensor& t) {
+      auto c = t.detach().to(torch::kCPU).contiguous();
+      h = hash_combine(h, hash_string(name + torch::str(c.sizes())));
+      h = hash_combine(h, hash_string(std::string_view(static_cast<const char*>(c.data_ptr()), c.nbytes())));
+    };
+    for (auto* enc : {rgb, depth}) {
+      for (const auto& [name, t] : enc->module()->named_parameters().pairs()) mix(name, t);
+      for (const auto& [name, t] : enc->module()->named_buffers().pairs()) mix(name, t);
+    }
+  } else {
+    for (const char* key : {"rgb_path", "depth_path"})
+      h = hash_combine(h, hash_string(read_file(info_.value(key, std::string()))));
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 void FrozenEncoders::save(const std::string& path) const {

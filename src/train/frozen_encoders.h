@@ -36,6 +36,12 @@ class FrozenEncoders {
 
   int64_t rgb_dim() const;
   int64_t depth_dim() const;
+  // 16 hex digits that change exactly when the networks compute something else: FNV-1a over every
+  // parameter and buffer (names, shapes, bytes) of native CNNs, over the files of a TorchScript pair. Not a
+  // hash of the file, whose info carries wall times (retraining with the same seed gives the same weights
+  // and another file).
+  std::string weights_fingerprint() const;
+
   // What the encoders were trained on (scenes, seed, epochs) and their linear-probe accuracies.
   const Json& info() const { return info_; }
 

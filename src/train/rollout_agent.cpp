@@ -60,7 +60,11 @@ std::vector<uint8_t> instruction_components(const EvalEpisode& ep, const std::st
   // One decoupler per thread: link-grammar state is not thread-safe.
   thread_local Decoupler decoupler;
   Decoupled d = decoupler.decouple(ep.instruction_text);
-  for (size_t i = 0; i < n && i < d.components.size(); ++i) out[i] = static_cast<uint8_t>(d.components[i]);
+  // More labels than tokens is a truncated instruction; fewer would leave words silently "other".
+  if (d.components.size() < n)
+    fail("", "episode " + ep.episode_id, "instruction.instruction_text",
+         "the parser labelled " + std::to_string(d.components.size()) + " words of " + std::to_string(n) + " tokens");
+  for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(d.components[i]);
   return out;
 }
 

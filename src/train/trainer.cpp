@@ -410,9 +410,17 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       optimizer->zero_grad();
       model::LossResult loss = policy->forward_loss(batch);
       double total = loss.total.item<double>();
-      // One rank's non-finite loss skips the batch everywhere (the ranks must take the same step).
-      if (comm.distributed() && comm.max(std::isfinite(total) ? 0.0 : 1.0, "loss check") > 0 && std::isfinite(total))
-        total = std::nan("");
+      // One collective per update carries both what the ranks must agree on and what the log shows: a
+      // count of ranks with a non-finite loss (one skips the batch everywhere: the ranks must take the
+      // same step), the loss terms (averaged: the log shows the global batch) and the steps (summed).
+      std::vector<double> global;
+      if (comm.distributed()) {
+        global.push_back(std::isfinite(total) ? 0.0 : 1.0);
+        for (const auto& t : loss.terms) global.push_back(t.value);
+        global.push_back(static_cast<double>(steps));
+        global = comm.sum(global, "loss check and loss terms");
+        if (global.front() > 0) total = std::nan("");
+      }
       double grad_norm = std::nan("");
       if (std::isfinite(total)) {
         if (averager) averager->begin();
@@ -442,13 +450,8 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       optimizer->step();
       Json terms = Json::object();
       if (comm.distributed()) {
-        // The log shows the global batch: loss terms averaged over the ranks, steps summed.
-        std::vector<double> v;
-        for (const auto& t : loss.terms) v.push_back(t.value);
-        v.push_back(static_cast<double>(steps));
-        v = comm.sum(v, "loss terms for the log");
-        for (size_t i = 0; i < loss.terms.size(); ++i) terms[loss.terms[i].name] = v[i] / world;
-        steps = static_cast<int64_t>(v.back());
+        for (size_t i = 0; i < loss.terms.size(); ++i) terms[loss.terms[i].name] = global[i + 1] / world;
+        steps = static_cast<int64_t>(global.back());
       } else {
         for (const auto& t : loss.terms) terms[t.name] = t.value;
       }

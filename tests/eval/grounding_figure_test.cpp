@@ -28,6 +28,12 @@ TEST(GroundingFigure, WeightsAgainstTheAlignmentTopWordsAndMaps) {
   EXPECT_NEAR(r.uniform_mass, (6 * 4.0 / 9 + 4 * 5.0 / 9) / 10, 1e-9);
   EXPECT_GT(r.aligned_mass, 0);
   EXPECT_LT(r.aligned_mass, 1);
+  // Executed so far: the first 4 of 9 words for steps 0–5, all 9 for steps 6–9.
+  EXPECT_NEAR(r.uniform_executed_mass, (6 * 4.0 / 9 + 4 * 1.0) / 10, 1e-9);
+  EXPECT_GE(r.executed_mass, r.aligned_mass - 1e-12);  // the current span is part of what was executed
+  EXPECT_LE(r.executed_mass, 1 + 1e-12);
+  EXPECT_GE(r.centroid_correlation, -1);
+  EXPECT_LE(r.centroid_correlation, 1);
   ASSERT_EQ(r.top_words.size(), 10u);
   for (const auto& step : r.top_words) {
     ASSERT_EQ(step.size(), 6u);
@@ -35,6 +41,8 @@ TEST(GroundingFigure, WeightsAgainstTheAlignmentTopWordsAndMaps) {
   }
   EXPECT_GE(r.map_accuracy, 0);
   EXPECT_LE(r.map_accuracy, 1);
+  EXPECT_GE(r.map_free_share, 0);
+  EXPECT_LE(r.map_free_share, 1);
   EXPECT_EQ(r.map_steps, (std::vector<int>{2, 5, 7}));
   for (const char* f : {"word_weights.png", "top_words.md", "grounding.json", "ego_map_t5.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;

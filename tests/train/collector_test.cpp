@@ -91,6 +91,16 @@ TrainConfig dagger_start(const std::string& name, const Simulator& sim) {
   return tc;
 }
 
+// Two iterations of `episodes` rollouts and one epoch each, into <root>/<name>_rollouts.lmdb.
+DaggerConfig dagger_config(const std::string& name, int episodes) {
+  DaggerConfig dc;
+  dc.iterations = 2;
+  dc.episodes_per_iteration = episodes;
+  dc.epochs = 1;
+  dc.store = (fixture().root / (name + "_rollouts.lmdb")).string();
+  return dc;
+}
+
 }  // namespace
 
 TEST(Collector, RecordsTheExpertWithEveryTarget) {
@@ -212,11 +222,7 @@ TEST(Dagger, IterationsRollOutAggregateRetrainAndResume) {
   TrainConfig tc = dagger_start("dagger", sim);
   TrainResult init = train_bc(tc, model::preset_options("tiny"));
 
-  DaggerConfig dc;
-  dc.iterations = 2;
-  dc.episodes_per_iteration = 2;
-  dc.epochs = 1;
-  dc.store = (f.root / "dagger_rollouts.lmdb").string();
+  DaggerConfig dc = dagger_config("dagger", 2);
   TrainConfig base = tc;
   base.run_dir = (f.root / "dagger_run").string();
   DaggerResult r = run_dagger(dc, base, init.last_checkpoint, f.episodes, sim, *f.encoders, config());
@@ -245,11 +251,7 @@ TEST(Dagger, TwoRanksShareRolloutsTrainTogetherAndGatherValidation) {
   TrainConfig tc = dagger_start("dist", sim);
   TrainResult init = train_bc(tc, model::preset_options("tiny"));
 
-  DaggerConfig dc;
-  dc.iterations = 2;
-  dc.episodes_per_iteration = 3;
-  dc.epochs = 1;
-  dc.store = (f.root / "dist_rollouts.lmdb").string();
+  DaggerConfig dc = dagger_config("dist", 3);
   TrainConfig base = tc;
   base.run_dir = (f.root / "dist_run").string();
   base.batch = 2;  // one trajectory per rank and update

@@ -43,20 +43,21 @@ TEST(Communicator, OneProcessIsANoOp) {
   EXPECT_EQ(c.sum(2.5, "x"), 2.5);
   EXPECT_EQ(c.min(2.5, "x"), 2.5);
   EXPECT_EQ(c.all_gather("a", "x"), std::vector<std::string>{"a"});
-  std::vector<torch::Tensor> t{torch::ones({3})};
-  c.allreduce_sum(t, "x");
-  EXPECT_TRUE(torch::equal(t[0], torch::ones({3})));
+  EXPECT_EQ(c.sum(std::vector<double>{1.0, 2.0}, "x"), (std::vector<double>{1.0, 2.0}));
 }
 
 // Two ranks as two threads of this process (each with its own process group over loopback).
 TEST(Communicator, TwoRanksReduceGatherAndAverageGradients) {
   std::vector<std::vector<float>> grads(2);
   std::vector<std::vector<std::string>> gathered(2);
-  std::vector<double> sums(2), mins(2);
+  std::vector<double> sums(2), mins(2), maxs(2);
+  std::vector<std::vector<double>> vectors(2);
   auto errors = test::run_two_ranks([&](Communicator& c) {
     const int r = c.rank();
     sums[static_cast<size_t>(r)] = c.sum(r + 1.0, "sum");
     mins[static_cast<size_t>(r)] = c.min(r + 1.0, "min");
+    maxs[static_cast<size_t>(r)] = c.max(r + 1.0, "max");
+    vectors[static_cast<size_t>(r)] = c.sum(std::vector<double>{1.0, r * 10.0, 1e15 + r}, "vector sum");
     gathered[static_cast<size_t>(r)] = c.all_gather("from " + std::to_string(r), "gather");
     // w0 gets a gradient on both ranks, w1 only on rank 1, w2 on neither.
     auto w0 = torch::ones({4}, torch::requires_grad()), w1 = torch::ones({2}, torch::requires_grad()),
@@ -76,6 +77,8 @@ TEST(Communicator, TwoRanksReduceGatherAndAverageGradients) {
   for (int r = 0; r < 2; ++r) {
     EXPECT_EQ(sums[static_cast<size_t>(r)], 3.0);
     EXPECT_EQ(mins[static_cast<size_t>(r)], 1.0);
+    EXPECT_EQ(maxs[static_cast<size_t>(r)], 2.0);
+    EXPECT_EQ(vectors[static_cast<size_t>(r)], (std::vector<double>{2.0, 10.0, 2e15 + 1}));  // float64: exact
     EXPECT_EQ(gathered[static_cast<size_t>(r)], (std::vector<std::string>{"from 0", "from 1"}));
     // w0: (1 + 2) / 2; w1: (0 + 4) / 2 — rank 0 had no gradient for it and still gets the average.
     EXPECT_EQ(grads[static_cast<size_t>(r)], (std::vector<float>{1.5f, 1.5f, 1.5f, 1.5f, 2.0f, 2.0f}));

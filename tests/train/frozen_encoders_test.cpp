@@ -94,6 +94,13 @@ TEST(FrozenEncoders, SaveLoadRoundTripGivesIdenticalFeatures) {
   torch::manual_seed(12);
   auto other = FrozenEncoders::from_specs("cnn", "cnn");
   EXPECT_FALSE(torch::equal(rgb, other.encode(ptrs(pano)).first));
+  // The weights' fingerprint survives the round trip and ignores the info; other weights change it.
+  EXPECT_EQ(back.weights_fingerprint(), enc.weights_fingerprint());
+  EXPECT_EQ(back.weights_fingerprint().size(), 16u);
+  EXPECT_NE(other.weights_fingerprint(), enc.weights_fingerprint());
+  torch::manual_seed(11);
+  EXPECT_EQ(FrozenEncoders::from_specs("cnn", "cnn", 256, 128, Json{{"note", "other info"}}).weights_fingerprint(),
+            enc.weights_fingerprint());
 }
 
 TEST(FrozenEncoders, NonDefaultOptionsSurviveTheRoundTrip) {

@@ -1,0 +1,92 @@
+// `rvinav experiment` keeps one record per finished (run, seed) beside its report and resumes from those
+// records alone (a later session's checkout has no data folder of this one), and refuses a record that
+// was measured on other episodes instead of averaging it in.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/config.h"
+#include "core/json_io.h"
+#include "test_support.h"
+
+using namespace rvinav;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run_rvinav(const std::string& args, const fs::path& log) {
+  std::string cmd = test::rvinav_binary() + " --log-level warn " + args + " > " + log.string() + " 2>&1";
+  return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheDataDiffers) {
+  fs::path root = test::scratch_dir("experiment_records");
+  const std::string R = root.string();
+  fs::path log = root / "log.txt";
+  ASSERT_EQ(run_rvinav("scenes generate --out " + R + "/scene_datasets/synth --count 3 --seed 0", log), 0) << test::read_text(log);
+  ASSERT_EQ(run_rvinav("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
+                       "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 3",
+                   log),
+            0)
+      << test::read_text(log);
+  fs::create_directories(root / "specs");
+  Json spec{{"name", "floor"},
+            {"version", 1},
+            {"description", "reference agents"},
+            {"protocol", {{"task", "vln"}, {"eval_split", "train"}, {"eval_episodes", 3}}},
+            {"runs", Json::array({Json{{"name", "random"}, {"agent", "random"}},
+                                  Json{{"name", "forward"}, {"agent", "forward"}}})},
+            {"comparisons", Json::array({Json::array({"forward", "random"})})}};
+  write_json((root / "specs" / "floor.json").string(), spec, 2);
+  const std::string cmd = "--set sim.num_views=4 experiment floor --data " + R + " --experiments " + R +
+                          "/specs --out " + R + "/results";
+  ASSERT_EQ(run_rvinav(cmd, log), 0) << test::read_text(log);
+
+  fs::path record = root / "results" / "floor" / "v1" / "forward.seed0.json";
+  ASSERT_TRUE(fs::exists(record));
+  Json r = read_json(record.string());
+  EXPECT_EQ(r.at("episodes").size(), 3u);
+  EXPECT_TRUE(r.at("fingerprint").contains("episodes_train"));
+  EXPECT_FALSE(r.at("fingerprint").contains("encoders"));  // no features reach a reference agent
+  Json report = read_json((root / "results" / "floor.json").string());
+  ASSERT_EQ(report.at("comparisons").size(), 2u);  // SR and SPL of forward − random, from the records
+  EXPECT_EQ(report["comparisons"][0].at("episodes").get<int>(), 3);
+
+  // Without the data folder's runs (<data>/experiments), the records alone finish the experiment:
+  // nothing is evaluated again and the report is rebuilt from them.
+  fs::remove_all(root / "experiments");
+  fs::remove(root / "results" / "floor.md");
+  auto before = fs::last_write_time(record);
+  ASSERT_EQ(run_rvinav(cmd, log), 0) << test::read_text(log);
+  EXPECT_EQ(fs::last_write_time(record), before);
+  EXPECT_TRUE(fs::exists(root / "results" / "floor.md"));
+  EXPECT_EQ(read_json((root / "results" / "floor.json").string()).at("comparisons"), report.at("comparisons"));
+
+  // Another experiment with the same protocol reuses the measurement instead of repeating it.
+  Json spec2{{"name", "floor2"},
+             {"protocol", spec["protocol"]},
+             {"runs", Json::array({Json{{"name", "fwd"}, {"agent", "forward"}, {"note", "the same agent"}}})}};
+  write_json((root / "specs" / "floor2.json").string(), spec2, 2);
+  std::string cmd2 = cmd;
+  cmd2.replace(cmd2.find("experiment floor"), 16, "experiment floor2");
+  ASSERT_EQ(run_rvinav(cmd2, log), 0) << test::read_text(log);
+  Json shared = read_json((root / "results" / "floor2" / "v1" / "fwd.seed0.json").string());
+  EXPECT_NE(shared.value("shared_from", std::string()).find("forward.seed0.json"), std::string::npos) << shared.dump();
+  EXPECT_EQ(shared.at("episodes"), r.at("episodes"));
+  EXPECT_EQ(shared.at("key"), r.at("key"));
+  EXPECT_NE(test::read_text(root / "results" / "floor2.md").find("Measured once for another experiment"), std::string::npos);
+
+  // A record measured on other episodes is an error naming the record and the field, not a silent mix.
+  r["fingerprint"]["episodes_train"] = "0000000000000000";
+  write_json(record.string(), r);
+  EXPECT_NE(run_rvinav(cmd, log), 0);
+  std::string err = test::read_text(log);
+  EXPECT_NE(err.find("forward.seed0.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("fingerprint"), std::string::npos) << err;
+  EXPECT_NE(err.find("episodes_train"), std::string::npos) << err;
+}
