@@ -1,5 +1,6 @@
 // `rvinav show`: top-down picture of an episode (floor plan, reference and agent paths, goal, caption),
-// or of a scene's floor plan alone.
+// of a scene's floor plan alone, or (`show outcomes`) a gallery of one evaluation run's successes and
+// failures.
 #include <cstdio>
 #include <filesystem>
 
@@ -9,6 +10,7 @@
 #include "scene/scene_io.h"
 #include "task/episode_figure.h"
 #include "task/evaluator.h"
+#include "task/outcome_gallery.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -26,6 +28,22 @@ std::string gt_path_for(const std::string& episodes) {
   return pos == std::string::npos ? "" : p.substr(0, pos) + "_gt" + p.substr(pos);
 }
 
+std::vector<EvalEpisode> load_episodes(const std::string& file, TaskKind task) {
+  if (task == TaskKind::kObjectNav) return eval_episodes(load_objectnav_episodes(file));
+  std::string gt = gt_path_for(file);
+  return eval_episodes(load_vln_episodes(file), fs::exists(gt) ? load_ground_truth(gt) : GroundTruthSet{});
+}
+
+const EvalEpisode& find_episode(const std::vector<EvalEpisode>& eps, const std::string& id, const std::string& file) {
+  for (const auto& e : eps)
+    if (e.episode_id == id) return e;
+  fail(file, "episode " + id, "episode_id", "no such episode");
+}
+
+Scene scene_of(const EvalEpisode& ep, const std::string& data) {
+  return load_scene((fs::path(data) / "scene_datasets" / ep.scene_id).string());
+}
+
 void run_show(const ShowArgs& a) {
   if (!a.plan.empty()) {
     draw_floor_plan(load_scene(a.plan), a.out, a.ppm);
@@ -34,37 +52,27 @@ void run_show(const ShowArgs& a) {
   }
   if (a.episodes.empty() || a.id.empty()) fail("show", "", "--episodes/--id", "both are required (or --plan SCENE.glb)");
   TaskKind task = cli::parse_task(a.task);
-  std::vector<EvalEpisode> eps;
-  if (task == TaskKind::kVln) {
-    std::string gt = gt_path_for(a.episodes);
-    eps = eval_episodes(load_vln_episodes(a.episodes), fs::exists(gt) ? load_ground_truth(gt) : GroundTruthSet{});
-  } else {
-    eps = eval_episodes(load_objectnav_episodes(a.episodes));
-  }
-  const EvalEpisode* ep = nullptr;
-  for (const auto& e : eps)
-    if (e.episode_id == a.id) ep = &e;
-  if (!ep) fail(a.episodes, "episode " + a.id, "episode_id", "no such episode");
-  Scene scene = load_scene((fs::path(a.data) / "scene_datasets" / ep->scene_id).string());
-  EpisodeFigure fig;
-  fig.title = "episode " + ep->episode_id + " · " + scene.id;
-  fig.caption = ep->instruction_text;
-  fig.start = ep->start_position;
-  fig.start_heading = ep->start_heading;
-  fig.goals = ep->goals;
-  fig.goals_are_view_points = task == TaskKind::kObjectNav;
-  fig.success_radius = ep->success_distance;
-  fig.reference = ep->reference;
-  if (!a.predictions.empty()) {
-    Predictions preds = read_predictions(a.predictions);
-    auto it = preds.find(ep->episode_id);
-    if (it == preds.end()) fail(a.predictions, "episode " + ep->episode_id, "", "no prediction for this episode");
-    for (const auto& s : it->second) append_if_moved(fig.agent_path, s.position);
-    fig.agent_label = fs::path(a.predictions).parent_path().filename().string();
-    if (fig.agent_label.empty()) fig.agent_label = "agent";
-  }
+  std::vector<EvalEpisode> eps = load_episodes(a.episodes, task);
+  const EvalEpisode& ep = find_episode(eps, a.id, a.episodes);
+  Scene scene = scene_of(ep, a.data);
+  EpisodeFigure fig = episode_figure_of(ep, scene.id, task);
+  if (!a.predictions.empty()) add_agent_path(fig, read_predictions(a.predictions), a.predictions, ep.episode_id);
   draw_episode_figure(scene, fig, a.out, a.ppm);
   std::printf("wrote %s\n", a.out.c_str());
+}
+
+struct OutcomeArgs {
+  OutcomeGalleryConfig cfg;
+  std::string data = "data", task = "vln", dataset;
+};
+
+void run_outcomes(OutcomeArgs& a) {
+  a.cfg.task = cli::parse_task(a.task);
+  a.cfg.dataset_dir = a.dataset.empty() ? cli::default_dataset_dir(a.data, a.cfg.task) : a.dataset;
+  a.cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
+  OutcomeGallery g = draw_outcome_gallery(a.cfg);
+  std::printf("%d successes, %d failures; wrote %zu pictures and %s\n", g.successes, g.failures, g.pictures.size(),
+              g.index.c_str());
 }
 
 const cli::CommandRegistrar reg(70, [](CLI::App& app) {
@@ -78,7 +86,19 @@ const cli::CommandRegistrar reg(70, [](CLI::App& app) {
   cmd->add_option("--task", a->task, "vln | objectnav");
   cmd->add_option("--plan", a->plan, "draw only the floor plan of this .glb");
   cmd->add_option("--scale", a->ppm, "pixels per metre")->check(CLI::Range(5.0, 400.0));
-  // `show grounding` (torch_show_grounding.cpp) is a subcommand; the episode picture is the default.
+  auto* oc = cmd->add_subcommand("outcomes", "draw successes and failures of one evaluation run with the agent's paths");
+  auto o = std::make_shared<OutcomeArgs>();
+  oc->add_option("--results", o->cfg.results_dir, "folder of `rvinav eval` (stats_ep_ckpt_*_<split>.json, predictions_<split>.json)")->required();
+  oc->add_option("--split", o->cfg.split, "split evaluated")->capture_default_str();
+  oc->add_option("--dataset", o->dataset, "dataset folder of the episodes (default <data>/datasets/<task's dataset>)");
+  oc->add_option("--count", o->cfg.count, "pictures of each outcome")->capture_default_str()->check(CLI::Range(1, 100));
+  oc->add_option("--out", o->cfg.out_dir, "output folder (default <results>/outcomes)");
+  oc->add_option("--data", o->data, "data root holding scene_datasets/")->capture_default_str();
+  oc->add_option("--task", o->task, "vln | objectnav")->capture_default_str();
+  oc->add_option("--scale", o->cfg.pixels_per_metre, "pixels per metre")->check(CLI::Range(5.0, 400.0));
+  oc->callback([o] { run_outcomes(*o); });
+  // `show grounding` (torch_show_grounding.cpp) and `show outcomes` are subcommands; the episode picture is
+  // the default.
   cmd->callback([a, cmd] {
     if (cmd->get_subcommands().empty()) run_show(*a);
   });
