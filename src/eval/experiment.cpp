@@ -699,7 +699,7 @@ std::string experiment_markdown(const Json& report) {
         shared += "\n- " + r["run"].get<std::string>() + " seed " + ps["seed"].dump() + ": `" +
                   ps["shared_from"].get<std::string>() + "`";
   if (!shared.empty())
-    s += "\nMeasured once for another experiment with the same protocol, options and seed (their wall time is "
+    s += "\nMeasured once for another experiment or version with the same protocol, options and seed (their wall time is "
          "counted here too):" + shared + "\n";
   if (!report["comparisons"].empty()) {
     s += "\nPaired bootstrap over episodes of the seed-averaged per-episode metric (10,000 resamples, seed 0); a\n"
