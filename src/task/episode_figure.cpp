@@ -191,7 +191,12 @@ void draw_path(Canvas& c, const std::vector<Vec3>& path, const Rgb& col, double 
 void draw_legend_and_scale(Canvas& c, const std::string& title, bool has_agent, const std::string& agent_label) {
   cairo_t* cr = c.cr();
   c.colour({0, 0, 0});
+  // A title wider than a small house's map is set smaller rather than cut off at the edge.
   cairo_set_font_size(cr, 13);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr, title.c_str(), &ext);
+  const double room = cairo_image_surface_get_width(cairo_get_target(cr)) - 20.0;
+  if (ext.x_advance > room) cairo_set_font_size(cr, std::max(8.0, 13 * room / ext.x_advance));
   cairo_move_to(cr, 10, 18);
   cairo_show_text(cr, title.c_str());
   // One-metre scale bar at the bottom left of the map.

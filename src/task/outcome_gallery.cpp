@@ -68,6 +68,14 @@ std::string stats_file(const std::string& dir, const std::string& split) {
   return found;
 }
 
+std::string label_of(const OutcomeGalleryConfig& cfg) {
+  if (!cfg.agent_label.empty()) return cfg.agent_label;
+  fs::path dir = fs::weakly_canonical(fs::path(cfg.results_dir));
+  if (dir.filename() == "results" && dir.has_parent_path() && dir.parent_path().has_parent_path())
+    return dir.parent_path().parent_path().filename().string() + " " + dir.parent_path().filename().string();
+  return dir.filename().string();
+}
+
 }  // namespace
 
 OutcomeGallery draw_outcome_gallery(const OutcomeGalleryConfig& cfg) {
@@ -105,6 +113,7 @@ OutcomeGallery draw_outcome_gallery(const OutcomeGalleryConfig& cfg) {
       Scene scene = load_scene((fs::path(cfg.scenes_dir) / ep.scene_id).string());
       EpisodeFigure fig = episode_figure_of(ep, scene.id, cfg.task);
       add_agent_path(fig, preds, pred_file, ep.episode_id);
+      fig.agent_label = label_of(cfg);
       const std::string distance = fixed(miss(m), 2), spl = fixed(m->spl.value_or(0), 2);
       const std::string second = vln ? fixed(m->ndtw.value_or(0), 2) : fixed(m->steps_taken.value_or(0), 0);
       fig.title += " · " + label + " · " + (vln ? "NE " : "DTS ") + distance + " m · SPL " + spl;

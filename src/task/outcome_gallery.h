@@ -25,6 +25,8 @@ struct OutcomeGalleryConfig {
   TaskKind task = TaskKind::kVln;
   int count = 3;            // pictures of each outcome
   std::string out_dir;      // default <results_dir>/outcomes
+  std::string agent_label;  // legend name of the agent's path (default: the results folder's name, or for
+                            // an experiment row's <run>/seed<s>/results, "<run> seed<s>")
   double pixels_per_metre = 40;
 };
 
