@@ -21,19 +21,6 @@ struct ShowArgs {
   double ppm = 40;
 };
 
-// "<dir>/<split>.json.gz" -> "<dir>/<split>_gt.json.gz"
-std::string gt_path_for(const std::string& episodes) {
-  std::string p = episodes;
-  auto pos = p.rfind(".json");
-  return pos == std::string::npos ? "" : p.substr(0, pos) + "_gt" + p.substr(pos);
-}
-
-std::vector<EvalEpisode> load_episodes(const std::string& file, TaskKind task) {
-  if (task == TaskKind::kObjectNav) return eval_episodes(load_objectnav_episodes(file));
-  std::string gt = gt_path_for(file);
-  return eval_episodes(load_vln_episodes(file), fs::exists(gt) ? load_ground_truth(gt) : GroundTruthSet{});
-}
-
 const EvalEpisode& find_episode(const std::vector<EvalEpisode>& eps, const std::string& id, const std::string& file) {
   for (const auto& e : eps)
     if (e.episode_id == id) return e;
@@ -52,7 +39,7 @@ void run_show(const ShowArgs& a) {
   }
   if (a.episodes.empty() || a.id.empty()) fail("show", "", "--episodes/--id", "both are required (or --plan SCENE.glb)");
   TaskKind task = cli::parse_task(a.task);
-  std::vector<EvalEpisode> eps = load_episodes(a.episodes, task);
+  std::vector<EvalEpisode> eps = load_eval_episodes_file(a.episodes, task);
   const EvalEpisode& ep = find_episode(eps, a.id, a.episodes);
   Scene scene = scene_of(ep, a.data);
   EpisodeFigure fig = episode_figure_of(ep, scene.id, task);

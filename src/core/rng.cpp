@@ -1,6 +1,7 @@
 #include "core/rng.h"
 
 #include <cassert>
+#include <cstdio>
 #include <cmath>
 
 namespace rvinav {
@@ -20,6 +21,12 @@ uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 uint64_t hash_combine(uint64_t a, uint64_t b) {
   uint64_t x = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
   return splitmix64(x);
+}
+
+std::string hash_hex(uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 uint64_t hash_string(std::string_view s) {

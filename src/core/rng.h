@@ -3,6 +3,7 @@
 // implementation-defined, so they are not used). Streams for sub-tasks are derived, never shared:
 // Rng::derive(seed, "episodes", episode_id) is independent of how many numbers other streams drew.
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -37,5 +38,7 @@ class Rng {
 
 uint64_t hash_combine(uint64_t a, uint64_t b);
 uint64_t hash_string(std::string_view s);
+// 16 lower-case hex digits (fingerprints and checksums in JSON and logs).
+std::string hash_hex(uint64_t h);
 
 }  // namespace rvinav

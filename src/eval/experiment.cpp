@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/log.h"
+#include "core/number_format.h"
 #include "core/rng.h"
 #include "core/threads.h"
 #include "model/checkpoint.h"
@@ -154,12 +155,6 @@ struct Context {
   Json fingerprint;  // what the records were measured on (data_fingerprint)
 };
 
-std::string hex(uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 // The data every record is measured on. Scenes, episodes and encoders are regenerated from their seeds in
 // every fresh checkout, so a record kept from an earlier session is valid only when they came out the same;
 // a generator change would otherwise mix rows measured on different benchmarks into one table. Episode
@@ -179,7 +174,7 @@ Json data_fingerprint(const ExperimentOptions& opt, const ExperimentProtocol& p,
     uint64_t h = hash_string(split);
     for (const auto& file : files)
       h = hash_combine(hash_combine(h, hash_string(file.filename().string())), hash_string(read_file(file.string())));
-    f["episodes_" + split] = hex(h);
+    f["episodes_" + split] = hash_hex(h);
   }
   return f;
 }
@@ -230,7 +225,7 @@ std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t
     section["preset"] = spec.protocol.preset;
     what["options"] = model::resolve_policy_options(section, spec.file);
   }
-  return hex(hash_string(what.dump()));
+  return hash_hex(hash_string(what.dump()));
 }
 
 fs::path record_path(const Context& c, const std::string& run, uint64_t seed) {
@@ -531,9 +526,13 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
         done[r.name].push_back(std::move(d));
       }
   };
-  load_done();
-  Json report = build_report(c, done);
-  write_report(c, report);
+  Json report;
+  auto refresh = [&] {  // the report follows every record that appears
+    load_done();
+    report = build_report(c, done);
+    write_report(c, report);
+  };
+  refresh();
   // Records of other experiments (and versions) under the same report folder, by run key.
   std::map<std::string, std::string> measured_elsewhere;
   auto folders = [](const fs::path& p) {
@@ -572,9 +571,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
         write_json(record_path(c, r.name, seed).string(), d);
         spdlog::info("experiment {}: run {} seed {} is {} (same protocol, options and seed)", spec.name, r.name,
                      seed, shared->second);
-        load_done();
-        report = build_report(c, done);
-        write_report(c, report);
+        refresh();
         continue;
       }
       if (opt.max_runs >= 0 && ran >= opt.max_runs) return report;
@@ -583,9 +580,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
       spdlog::info("experiment {}: run {} seed {} done in {:.0f} s: SR {:.1f}%", spec.name, r.name, seed,
                    d.value("seconds", 0.0), 100 * d["metrics"].value("success", 0.0));
       ++ran;
-      load_done();
-      report = build_report(c, done);
-      write_report(c, report);
+      refresh();
     }
   }
   return report;
@@ -593,11 +588,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
 
 namespace {
 
-std::string fmt(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
+std::string fmt(double v, int decimals) { return fixed_decimals(v, decimals); }
 
 // Rates in percent, distances in metres.
 bool is_rate(const std::string& k) { return k != "distance_to_goal" && k != "distance_to_success"; }

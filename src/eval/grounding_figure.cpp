@@ -174,13 +174,12 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
     std::string span_text = "–";
     if (span >= 0) {
       int ts = rec.sub_instructions[static_cast<size_t>(span)], te = rec.sub_instructions[static_cast<size_t>(span) + 1];
-      double total = 0, in = 0;
-      for (int l = 0; l < L; ++l) total += row[static_cast<size_t>(l)], in += (l >= ts && l < te) ? row[static_cast<size_t>(l)] : 0;
-      mass += total > 0 ? in / total : 0;
+      // Weight up to the span's start (executed before it) and inside it; spans are clipped to the words.
+      double before = 0, in = 0;
+      for (int l = 0; l < std::min(te, L); ++l) (l < ts ? before : in) += row[static_cast<size_t>(l)];
+      mass += row_total > 0 ? in / row_total : 0;
       uniform += static_cast<double>(te - ts) / L;
-      double done = 0;
-      for (int l = 0; l < te; ++l) done += row[static_cast<size_t>(l)];
-      executed += total > 0 ? done / total : 0;
+      executed += row_total > 0 ? (before + in) / row_total : 0;
       uniform_executed += static_cast<double>(te) / L;
       top1 += order.front() >= ts && order.front() < te;
       r.aligned_steps += 1;

@@ -76,11 +76,15 @@ std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
 
 std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task) {
   namespace fs = std::filesystem;
-  std::string path = (fs::path(dataset_dir) / split / (split + ".json.gz")).string();
+  return load_eval_episodes_file((fs::path(dataset_dir) / split / (split + ".json.gz")).string(), task);
+}
+
+std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKind task) {
   if (task == TaskKind::kObjectNav) return eval_episodes(load_objectnav_episodes(path));
-  std::string gt_path = (fs::path(dataset_dir) / split / (split + "_gt.json.gz")).string();
+  auto dot = path.rfind(".json");
+  std::string gt_path = dot == std::string::npos ? "" : path.substr(0, dot) + "_gt" + path.substr(dot);
   VlnEpisodeSet set = load_vln_episodes(path);
-  GroundTruthSet gt = fs::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
+  GroundTruthSet gt = !gt_path.empty() && std::filesystem::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
   return eval_episodes(set, gt);
 }
 

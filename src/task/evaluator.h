@@ -43,6 +43,8 @@ std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set);
 
 // The episodes of <dataset_dir>/<split>/<split>.json.gz (VLN: with the _gt file's dense paths when present).
 std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task);
+// The same for an episode file named directly (<name>.json[.gz]; VLN: <name>_gt.json[.gz] beside it).
+std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKind task);
 
 EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& episodes, const Simulator& sim,
                     const EvalConfig& cfg);

@@ -1,13 +1,13 @@
 #include "task/outcome_gallery.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <utility>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/number_format.h"
 #include "scene/scene_io.h"
 
 namespace rvinav {
@@ -36,12 +36,6 @@ void add_agent_path(EpisodeFigure& fig, const Predictions& preds, const std::str
 }
 
 namespace {
-
-std::string fixed(double v, int decimals) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
 
 // `count` items spread evenly over a sorted list (first, …, last).
 std::vector<const EpisodeMetrics*> spread(const std::vector<const EpisodeMetrics*>& v, int count) {
@@ -80,6 +74,7 @@ std::string label_of(const OutcomeGalleryConfig& cfg) {
 
 OutcomeGallery draw_outcome_gallery(const OutcomeGalleryConfig& cfg) {
   const std::string stats = stats_file(cfg.results_dir, cfg.split);
+  const std::string agent_label = label_of(cfg);
   const std::string pred_file = (fs::path(cfg.results_dir) / ("predictions_" + cfg.split + ".json")).string();
   std::vector<EpisodeMetrics> metrics = read_episode_stats(stats);
   Predictions preds = read_predictions(pred_file);
@@ -113,9 +108,9 @@ OutcomeGallery draw_outcome_gallery(const OutcomeGalleryConfig& cfg) {
       Scene scene = load_scene((fs::path(cfg.scenes_dir) / ep.scene_id).string());
       EpisodeFigure fig = episode_figure_of(ep, scene.id, cfg.task);
       add_agent_path(fig, preds, pred_file, ep.episode_id);
-      fig.agent_label = label_of(cfg);
-      const std::string distance = fixed(miss(m), 2), spl = fixed(m->spl.value_or(0), 2);
-      const std::string second = vln ? fixed(m->ndtw.value_or(0), 2) : fixed(m->steps_taken.value_or(0), 0);
+      fig.agent_label = agent_label;
+      const std::string distance = fixed_decimals(miss(m), 2), spl = fixed_decimals(m->spl.value_or(0), 2);
+      const std::string second = vln ? fixed_decimals(m->ndtw.value_or(0), 2) : fixed_decimals(m->steps_taken.value_or(0), 0);
       fig.title += " · " + label + " · " + (vln ? "NE " : "DTS ") + distance + " m · SPL " + spl;
       const std::string png = label + "_" + ep.episode_id + ".png";
       draw_episode_figure(scene, fig, (out / png).string(), cfg.pixels_per_metre);

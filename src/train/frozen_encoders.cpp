@@ -1,6 +1,5 @@
 #include "train/frozen_encoders.h"
 
-#include <cstdio>
 #include <filesystem>
 
 #include "core/atomic_file.h"
@@ -82,9 +81,7 @@ std::string FrozenEncoders::weights_fingerprint() const {
     for (const char* key : {"rgb_path", "depth_path"})
       h = hash_combine(h, hash_string(read_file(info_.value(key, std::string()))));
   }
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return hash_hex(h);
 }
 
 void FrozenEncoders::save(const std::string& path) const {

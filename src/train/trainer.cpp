@@ -181,9 +181,7 @@ std::string parameters_checksum(model::Policy& policy) {
     const auto* b = static_cast<const unsigned char*>(c.data_ptr());
     for (size_t i = 0, n = static_cast<size_t>(c.nbytes()); i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
   }
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return hash_hex(h);
 }
 
 }  // namespace
