@@ -33,6 +33,10 @@ pkg_check_modules(LMDB REQUIRED IMPORTED_TARGET lmdb)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 if(RVINAV_WITH_TORCH)
   find_package(Torch REQUIRED)
+  # CBLAS (libblas-dev; at run time the libblas.so.3 alternative, OpenBLAS, the one LibTorch uses) for the
+  # model's batched attention products.
+  find_library(RVINAV_BLAS_LIBRARY NAMES blas REQUIRED)
+  find_path(RVINAV_CBLAS_INCLUDE cblas.h PATH_SUFFIXES x86_64-linux-gnu REQUIRED)
 endif()
 
 set(RVINAV_WARNINGS -Wall -Wextra -Wno-unused-parameter)
@@ -68,7 +72,8 @@ rvinav_layer(task DEPS rvinav_sim rvinav_lang PkgConfig::CAIRO)
 set(RVINAV_CLI_LIBS rvinav_task)
 if(RVINAV_WITH_TORCH)
   # Torch headers are precompiled per layer: LibTorch translation units are slow to compile on 2 cores.
-  rvinav_layer(model DEPS rvinav_lang ${TORCH_LIBRARIES} PCH <torch/torch.h>)
+  rvinav_layer(model DEPS rvinav_lang ${TORCH_LIBRARIES} PRIVATE_DEPS ${RVINAV_BLAS_LIBRARY} PCH <torch/torch.h>)
+  target_include_directories(rvinav_model PRIVATE ${RVINAV_CBLAS_INCLUDE})
   rvinav_layer(train DEPS rvinav_model rvinav_task PkgConfig::LMDB PRIVATE_DEPS gloo PCH <torch/torch.h>)
   # Data-parallel training through c10d: Gloo always (Debian's libtorch ships ProcessGroupGloo; libgloo-dev
   # has its headers); NCCL only when this LibTorch was built with CUDA and NCCL's header is installed.

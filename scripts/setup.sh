@@ -17,7 +17,7 @@ done
 
 PACKAGES=(
   build-essential cmake pkg-config ccache
-  libtorch-dev libopenblas0-openmp
+  libtorch-dev libopenblas0-openmp libblas-dev  # cblas.h for the model's batched attention products
   libembree-dev librecast-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   liblmdb-dev liblink-grammar-dev link-grammar libgloo-dev zlib1g-dev libcairo2-dev libpng-dev libstb-dev
   libgtest-dev libbenchmark-dev

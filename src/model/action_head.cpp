@@ -4,7 +4,7 @@ namespace rvinav::model {
 
 ActionHeadImpl::ActionHeadImpl(const ActionHeadOptions& o) : options(o) {
   token_ = register_parameter("token", torch::randn({o.d}) * 0.02);
-  attend_ = register_module("attend", CrossLayer(o.d, o.heads, o.ffn, o.dropout));
+  attend_ = register_module("attend", CrossLayer(o.d, o.heads, o.ffn, o.dropout, /*fold_context=*/true));
   norm_ = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({o.d})));
   logits_ = register_module("logits", torch::nn::Linear(o.d, o.num_actions));
 }

@@ -177,7 +177,7 @@ HistoryLayerImpl::HistoryLayerImpl(int64_t d, int64_t heads, int64_t ffn, double
   self_ = register_module("self", Attention(d, heads, dropout));
   ffn_ = register_module("ffn", Mlp(d, ffn, d));
   cross_ = register_module("cross", CrossLayer(d, heads, ffn, dropout));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", Dropout(dropout));
 }
 
 torch::Tensor HistoryLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& words, const torch::Tensor& pad) {

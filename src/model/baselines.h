@@ -66,7 +66,7 @@ struct HistoryLayerImpl : torch::nn::Module {
   Attention self_{nullptr};
   Mlp ffn_{nullptr};
   CrossLayer cross_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  Dropout drop_{nullptr};
 };
 TORCH_MODULE(HistoryLayer);
 

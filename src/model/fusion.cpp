@@ -11,7 +11,7 @@ CrossModalLayerImpl::CrossModalLayerImpl(int64_t d, int64_t heads, int64_t ffn, 
   self_ = register_module("self", Attention(d, heads, dropout));
   cross_ = register_module("cross", Attention(d, heads, dropout));
   ffn_ = register_module("ffn", Mlp(d, ffn, d));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", Dropout(dropout));
 }
 
 torch::Tensor CrossModalLayerImpl::self_attend(const torch::Tensor& x, const torch::Tensor& pad) {

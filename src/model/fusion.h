@@ -27,7 +27,7 @@ struct CrossModalLayerImpl : torch::nn::Module {
   torch::nn::LayerNorm ln_s_{nullptr}, ln_c_{nullptr}, ln_g_{nullptr}, ln_f_{nullptr};
   Attention self_{nullptr}, cross_{nullptr};
   Mlp ffn_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  Dropout drop_{nullptr};
 };
 TORCH_MODULE(CrossModalLayer);
 

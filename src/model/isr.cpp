@@ -28,12 +28,13 @@ torch::Tensor IsrImpl::block_mask(int64_t n_o, int64_t n_q, const torch::Device&
 }
 
 std::pair<torch::Tensor, torch::Tensor> IsrImpl::forward(const torch::Tensor& m_prev, const torch::Tensor& obs,
-                                                         const torch::Tensor& query) {
+                                                         const torch::Tensor& query, torch::Tensor mask) {
   const int64_t g = grids(), n_o = obs.size(1), n_q = query.defined() ? query.size(1) : 0;
   std::vector<torch::Tensor> parts{m_prev + grid_pos_, obs};
   if (n_q > 0) parts.push_back(query);
   auto x = torch::cat(parts, 1);
-  auto mask = n_q > 0 ? block_mask(n_o, n_q, x.device()) : torch::Tensor();
+  if (n_q > 0 && !mask.defined()) mask = block_mask(n_o, n_q, x.device());
+  if (n_q == 0) mask = torch::Tensor();
   for (auto& layer : *layers_) x = layer->as<TransformerLayerImpl>()->forward(x, mask);
   auto m = out_norm_->forward(x.narrow(1, 0, g));
   torch::Tensor q;

@@ -28,9 +28,10 @@ struct IsrImpl : torch::nn::Module {
   // M^0 for a batch: w0 + MLP([i − h/2, j − w/2]) → [B, hw, d] (row-major grid order).
   torch::Tensor initial(int64_t batch);
   // m_prev [B, hw, d], obs [B, n_o, d], query [B, n_q, d] or undefined →
-  // {M^t [B, hw, d], query outputs [B, n_q, d] (undefined without queries)}.
+  // {M^t [B, hw, d], query outputs [B, n_q, d] (undefined without queries)}. `mask` is block_mask(n_o, n_q)
+  // when the caller steps many times with the same token counts (built here when undefined).
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& m_prev, const torch::Tensor& obs,
-                                                  const torch::Tensor& query);
+                                                  const torch::Tensor& query, torch::Tensor mask = {});
   // The bool block mask [S, S] for hw grids, n_o observation tokens and n_q queries.
   torch::Tensor block_mask(int64_t n_o, int64_t n_q, const torch::Device& device) const;
 

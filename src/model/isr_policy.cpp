@@ -76,13 +76,18 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   }
 
   // The recursion: only this loop is sequential; every head below runs on all B·T steps at once.
+  // unbind (one backward op) rather than select per step: each select's backward writes a zero tensor
+  // of the whole [B, T, ...] input, T times per update. The query mask is the same at every step.
   auto m = isr_->initial(B);
   std::vector<torch::Tensor> ms, qs;
   ms.reserve(T);
+  const auto obs_steps = obs.unbind(1);
+  const auto query_steps_in = vi_on ? query_tokens.unsqueeze(2).unbind(1) : std::vector<torch::Tensor>{};
+  const auto mask = vi_on ? isr_->block_mask(K + 1, 1, device_) : torch::Tensor();
   for (int64_t t = 0; t < T; ++t) {
     if (options_.truncation > 0 && t > 0 && t % options_.truncation == 0) m = m.detach();
-    auto q = vi_on ? query_tokens.select(1, t).unsqueeze(1) : torch::Tensor();
-    auto [mt, qo] = isr_->forward(m, obs.select(1, t), q);
+    auto q = vi_on ? query_steps_in[static_cast<size_t>(t)] : torch::Tensor();
+    auto [mt, qo] = isr_->forward(m, obs_steps[static_cast<size_t>(t)], q, mask);
     m = mt;
     ms.push_back(mt);
     if (vi_on) qs.push_back(qo.squeeze(1));

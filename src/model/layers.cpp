@@ -1,5 +1,7 @@
 #include "model/layers.h"
 
+#include "model/batched_matmul.h"
+
 #include <cmath>
 #include <limits>
 
@@ -10,7 +12,7 @@ AttentionImpl::AttentionImpl(int64_t d, int64_t heads, double dropout) : d_(d), 
   k_ = register_module("k", torch::nn::Linear(d, d));
   v_ = register_module("v", torch::nn::Linear(d, d));
   out_ = register_module("out", torch::nn::Linear(d, d));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", Dropout(dropout));
 }
 
 torch::Tensor AttentionImpl::forward(const torch::Tensor& query, const torch::Tensor& context,
@@ -20,7 +22,7 @@ torch::Tensor AttentionImpl::forward(const torch::Tensor& query, const torch::Te
   auto q = split(q_->forward(query), sq) * (1.0 / std::sqrt(static_cast<double>(dh)));
   auto k = split(k_->forward(context), sk);
   auto v = split(v_->forward(context), sk);
-  auto scores = torch::matmul(q, k.transpose(-2, -1));  // [N, H, Sq, Sk]
+  auto scores = batched_matmul(q, k.transpose(-2, -1));  // [N, H, Sq, Sk]
   if (block.defined()) {
     // masked_fill (not an additive penalty) so blocked keys get exactly zero weight: the query token of
     // the ISR then cannot change the grids even in the last bit.
@@ -29,8 +31,33 @@ torch::Tensor AttentionImpl::forward(const torch::Tensor& query, const torch::Te
   }
   auto attn = torch::softmax(scores, -1);
   if (weights) *weights = attn.mean(1);
-  auto ctx = torch::matmul(drop_->forward(attn), v);  // [N, H, Sq, dh]
+  auto ctx = batched_matmul(drop_->forward(attn), v);  // [N, H, Sq, dh]
   return out_->forward(ctx.transpose(1, 2).reshape({n, sq, d_}));
+}
+
+torch::Tensor AttentionImpl::forward_folded(const torch::Tensor& query, const torch::Tensor& context,
+                                            const torch::Tensor& block, torch::Tensor* weights) {
+  const int64_t n = query.size(0), sq = query.size(1), sk = context.size(1), dh = d_ / heads_;
+  auto q = q_->forward(query).view({n, sq, heads_, dh}) * (1.0 / std::sqrt(static_cast<double>(dh)));
+  auto wk = k_->weight.view({heads_, dh, d_});
+  auto qk = torch::einsum("nihe,hed->nhid", {q, wk}).reshape({n, heads_ * sq, d_});
+  // q·b_k is the same for every key, so softmax ignores it; it is kept so that the function (and the
+  // key bias's zero gradient) is exactly the projected attention's.
+  auto qb = (q * k_->bias.view({1, 1, heads_, dh})).sum(-1).permute({0, 2, 1}).unsqueeze(-1);  // [N, H, Sq, 1]
+  auto scores = batched_matmul(qk, context.transpose(1, 2)).view({n, heads_, sq, sk}) + qb;  // [N, H, Sq, Sk]
+  if (block.defined()) {
+    auto b = block.dim() == 2 ? block.unsqueeze(0) : block;
+    scores = scores.masked_fill(b.unsqueeze(1), -std::numeric_limits<float>::infinity());
+  }
+  auto attn = torch::softmax(scores, -1);
+  if (weights) *weights = attn.mean(1);
+  auto a = drop_->forward(attn);                                                        // [N, H, Sq, Sk]
+  auto pooled = batched_matmul(a.reshape({n, heads_ * sq, sk}), context).view({n, heads_, sq, d_});
+  auto wv = v_->weight.view({heads_, dh, d_});
+  // Σ_j a_j (W_v c_j + b_v) = W_v (Σ_j a_j c_j) + b_v Σ_j a_j (dropout makes Σ_j a_j differ from 1).
+  auto ctx = torch::einsum("nhid,hed->nihe", {pooled, wv}) +
+             a.sum(-1).permute({0, 2, 1}).unsqueeze(-1) * v_->bias.view({1, 1, heads_, dh});  // [N, Sq, H, dh]
+  return out_->forward(ctx.reshape({n, sq, d_}));
 }
 
 MlpImpl::MlpImpl(int64_t in, int64_t hidden, int64_t out) {
@@ -45,7 +72,7 @@ TransformerLayerImpl::TransformerLayerImpl(int64_t d, int64_t heads, int64_t ffn
   ln2_ = register_module("ln2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   attn_ = register_module("attn", Attention(d, heads, dropout));
   ffn_ = register_module("ffn", Mlp(d, ffn, d));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", Dropout(dropout));
 }
 
 torch::Tensor TransformerLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& block) {
@@ -54,18 +81,21 @@ torch::Tensor TransformerLayerImpl::forward(const torch::Tensor& x, const torch:
   return y + drop_->forward(ffn_->forward(ln2_->forward(y)));
 }
 
-CrossLayerImpl::CrossLayerImpl(int64_t d, int64_t heads, int64_t ffn, double dropout) {
+CrossLayerImpl::CrossLayerImpl(int64_t d, int64_t heads, int64_t ffn, double dropout, bool fold_context)
+    : fold_context_(fold_context) {
   ln_q_ = register_module("ln_q", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   ln_c_ = register_module("ln_c", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   ln_f_ = register_module("ln_f", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   attn_ = register_module("attn", Attention(d, heads, dropout));
   ffn_ = register_module("ffn", Mlp(d, ffn, d));
-  drop_ = register_module("drop", torch::nn::Dropout(dropout));
+  drop_ = register_module("drop", Dropout(dropout));
 }
 
 torch::Tensor CrossLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& context,
                                       const torch::Tensor& block, torch::Tensor* weights) {
-  auto y = x + drop_->forward(attn_->forward(ln_q_->forward(x), ln_c_->forward(context), block, weights));
+  auto q = ln_q_->forward(x), c = ln_c_->forward(context);
+  auto y = x + drop_->forward(fold_context_ ? attn_->forward_folded(q, c, block, weights)
+                                            : attn_->forward(q, c, block, weights));
   return y + drop_->forward(ffn_->forward(ln_f_->forward(y)));
 }
 

@@ -4,6 +4,8 @@
 // step embedding. Masks are bool with true = "may NOT attend".
 #include <torch/torch.h>
 
+#include "model/dropout.h"
+
 namespace rvinav::model {
 
 struct AttentionImpl : torch::nn::Module {
@@ -12,9 +14,15 @@ struct AttentionImpl : torch::nn::Module {
   // Returns [N, Sq, d]; when `weights` is given it receives the head-averaged attention [N, Sq, Sk].
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& context, const torch::Tensor& block,
                         torch::Tensor* weights = nullptr);
+  // The same attention for a few queries over a long context without projecting the context: the key
+  // weights fold into the queries (q·(W_k c + b_k) = (W_kᵀ q)·c + q·b_k) and the value weights apply
+  // after the weighted sum. Worth it when Sq · heads ≪ d and Sk is
+  // large (the decision token: 1 query over words + grids + o^t at every step).
+  torch::Tensor forward_folded(const torch::Tensor& query, const torch::Tensor& context, const torch::Tensor& block,
+                               torch::Tensor* weights = nullptr);
   int64_t d_, heads_;
   torch::nn::Linear q_{nullptr}, k_{nullptr}, v_{nullptr}, out_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  Dropout drop_{nullptr};
 };
 TORCH_MODULE(Attention);
 
@@ -33,21 +41,23 @@ struct TransformerLayerImpl : torch::nn::Module {
   torch::nn::LayerNorm ln1_{nullptr}, ln2_{nullptr};
   Attention attn_{nullptr};
   Mlp ffn_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  Dropout drop_{nullptr};
 };
 TORCH_MODULE(TransformerLayer);
 
 // Pre-norm cross-attention layer: x + Attn(LN x, LN_c context) then x + FFN(LN x). Used by the decision
 // token and the history baseline.
 struct CrossLayerImpl : torch::nn::Module {
-  CrossLayerImpl(int64_t d, int64_t heads, int64_t ffn, double dropout);
+  // fold_context: attend with AttentionImpl::forward_folded (for a few queries over a long context).
+  CrossLayerImpl(int64_t d, int64_t heads, int64_t ffn, double dropout, bool fold_context = false);
   // x [N, Sq, d], context [N, Sk, d], block broadcastable to [N, Sq, Sk] → [N, Sq, d]
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& context, const torch::Tensor& block,
                         torch::Tensor* weights = nullptr);
   torch::nn::LayerNorm ln_q_{nullptr}, ln_c_{nullptr}, ln_f_{nullptr};
   Attention attn_{nullptr};
   Mlp ffn_{nullptr};
-  torch::nn::Dropout drop_{nullptr};
+  Dropout drop_{nullptr};
+  bool fold_context_ = false;
 };
 TORCH_MODULE(CrossLayer);
 

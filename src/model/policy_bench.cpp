@@ -79,9 +79,7 @@ Json train_run(const PolicyBenchOptions& bo) {
   spec.batch = bo.train_batch;
   spec.steps = bo.train_steps;
   spec.min_steps = std::max(1, bo.train_steps - 10);
-  spec.views = bo.views;
-  spec.min_words = 30;
-  spec.max_words = 60;
+  spec.views = bo.views;  // instruction lengths: the generated split's (SyntheticBatchSpec)
   int64_t steps = 0;
   double secs = 0;
   Json terms = Json::object();

@@ -39,8 +39,12 @@ SliDecoderImpl::SliDecoderImpl(const SliDecoderOptions& o) : options(o) {
 
 torch::Tensor SliDecoderImpl::forward(const torch::Tensor& grids) {
   const int64_t n = grids.size(0), h = options.grid_h, w = options.grid_w, c = options.classes;
-  auto x = proj_->forward(grids).view({n, h, w, c * r_ * r_}).permute({0, 3, 1, 2});  // [N, C r², h, w]
-  x = torch::pixel_shuffle(x, r_);                                                   // [N, C, rh, rw]
+  // pixel_shuffle(proj as [N, C r², h, w]) written as one permuted copy: out[n, c, y r + i, x r + j] =
+  // proj[n, y, x, c r² + i r + j]; pixel_shuffle on the permuted view copied twice.
+  auto x = proj_->forward(grids)
+               .view({n, h, w, c, r_, r_})
+               .permute({0, 3, 1, 4, 2, 5})
+               .reshape({n, c, h * r_, w * r_});  // [N, C, rh, rw]
   if (x.size(2) != options.map_size || x.size(3) != options.map_size) {
     namespace F = torch::nn::functional;
     x = F::interpolate(x, F::InterpolateFuncOptions()

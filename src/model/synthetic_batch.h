@@ -16,8 +16,10 @@ struct SyntheticBatchSpec {
   int64_t steps = 50;        // T
   int64_t min_steps = 50;    // trajectory lengths uniform in [min_steps, steps]
   int64_t views = 12;        // K
-  int64_t min_words = 30;    // instruction lengths uniform in [min_words, max_words]
-  int64_t max_words = 60;
+  // Instruction lengths uniform in [min_words, max_words]. 20–52 tokens are the 10th–90th percentiles of
+  // the generated R2R-style train split (2,520 instructions, mean 35.5 tokens; this range's mean is 36).
+  int64_t min_words = 20;
+  int64_t max_words = 52;
   uint64_t seed = 0;
 };
 

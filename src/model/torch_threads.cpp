@@ -9,6 +9,7 @@
 
 #include "core/log.h"
 #include "core/threads.h"
+#include "model/tensor_memory_pool.h"
 
 // Weak: present when LibTorch's BLAS is OpenBLAS, null otherwise (the call is skipped).
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
@@ -27,6 +28,8 @@ void apply_torch_threads() {
     mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc maximum on 64-bit
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     mallopt(M_TOP_PAD, 256 << 20);
+    // Above glibc's 32 MiB ceiling every block is a fresh mmap; the pool keeps those (tensor_memory_pool.h).
+    install_tensor_memory_pool();
     try {
       at::set_num_interop_threads(n);
     } catch (const c10::Error& e) {
