@@ -33,8 +33,10 @@ std::pair<torch::Tensor, torch::Tensor> IsrImpl::forward(const torch::Tensor& m_
   std::vector<torch::Tensor> parts{m_prev + grid_pos_, obs};
   if (n_q > 0) parts.push_back(query);
   auto x = torch::cat(parts, 1);
-  if (n_q > 0 && !mask.defined()) mask = block_mask(n_o, n_q, x.device());
-  if (n_q == 0) mask = torch::Tensor();
+  if (n_q == 0)
+    mask = torch::Tensor();
+  else if (!mask.defined())
+    mask = block_mask(n_o, n_q, x.device());
   for (auto& layer : *layers_) x = layer->as<TransformerLayerImpl>()->forward(x, mask);
   auto m = out_norm_->forward(x.narrow(1, 0, g));
   torch::Tensor q;

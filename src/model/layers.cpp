@@ -6,6 +6,22 @@
 #include <limits>
 
 namespace rvinav::model {
+namespace {
+
+// scores [N, H, Sq, Sk] → attention over the keys; `weights` ← its head average [N, Sq, Sk].
+torch::Tensor masked_softmax(torch::Tensor scores, const torch::Tensor& block, torch::Tensor* weights) {
+  if (block.defined()) {
+    // masked_fill (not an additive penalty) so blocked keys get exactly zero weight: the query token of
+    // the ISR then cannot change the grids even in the last bit.
+    auto b = block.dim() == 2 ? block.unsqueeze(0) : block;
+    scores = scores.masked_fill(b.unsqueeze(1), -std::numeric_limits<float>::infinity());
+  }
+  auto attn = torch::softmax(scores, -1);
+  if (weights) *weights = attn.mean(1);
+  return attn;
+}
+
+}  // namespace
 
 AttentionImpl::AttentionImpl(int64_t d, int64_t heads, double dropout) : d_(d), heads_(heads) {
   q_ = register_module("q", torch::nn::Linear(d, d));
@@ -23,15 +39,7 @@ torch::Tensor AttentionImpl::forward(const torch::Tensor& query, const torch::Te
   auto k = split(k_->forward(context), sk);
   auto v = split(v_->forward(context), sk);
   auto scores = batched_matmul(q, k.transpose(-2, -1));  // [N, H, Sq, Sk]
-  if (block.defined()) {
-    // masked_fill (not an additive penalty) so blocked keys get exactly zero weight: the query token of
-    // the ISR then cannot change the grids even in the last bit.
-    auto b = block.dim() == 2 ? block.unsqueeze(0) : block;
-    scores = scores.masked_fill(b.unsqueeze(1), -std::numeric_limits<float>::infinity());
-  }
-  auto attn = torch::softmax(scores, -1);
-  if (weights) *weights = attn.mean(1);
-  auto ctx = batched_matmul(drop_->forward(attn), v);  // [N, H, Sq, dh]
+  auto ctx = batched_matmul(drop_->forward(masked_softmax(scores, block, weights)), v);  // [N, H, Sq, dh]
   return out_->forward(ctx.transpose(1, 2).reshape({n, sq, d_}));
 }
 
@@ -45,13 +53,7 @@ torch::Tensor AttentionImpl::forward_folded(const torch::Tensor& query, const to
   // key bias's zero gradient) is exactly the projected attention's.
   auto qb = (q * k_->bias.view({1, 1, heads_, dh})).sum(-1).permute({0, 2, 1}).unsqueeze(-1);  // [N, H, Sq, 1]
   auto scores = batched_matmul(qk, context.transpose(1, 2)).view({n, heads_, sq, sk}) + qb;  // [N, H, Sq, Sk]
-  if (block.defined()) {
-    auto b = block.dim() == 2 ? block.unsqueeze(0) : block;
-    scores = scores.masked_fill(b.unsqueeze(1), -std::numeric_limits<float>::infinity());
-  }
-  auto attn = torch::softmax(scores, -1);
-  if (weights) *weights = attn.mean(1);
-  auto a = drop_->forward(attn);                                                        // [N, H, Sq, Sk]
+  auto a = drop_->forward(masked_softmax(scores, block, weights));                    // [N, H, Sq, Sk]
   auto pooled = batched_matmul(a.reshape({n, heads_ * sq, sk}), context).view({n, heads_, sq, d_});
   auto wv = v_->weight.view({heads_, dh, d_});
   // Σ_j a_j (W_v c_j + b_v) = W_v (Σ_j a_j c_j) + b_v Σ_j a_j (dropout makes Σ_j a_j differ from 1).
