@@ -18,6 +18,9 @@ S1_EPOCHS=${S1_EPOCHS:-1}
 S2_EPOCHS=${S2_EPOCHS:-1}
 BATCH=${BATCH:-4}     # trajectories per update
 LR=${LR:-5e-4}       # above the paper's 1e-4: this budget allows only ~1,000 updates
+# The recorded numbers were measured on instructions of phrase bank 1 (docs/DECISIONS.md, task); bank 2 is
+# the generator's default.
+PHRASE_BANK=${PHRASE_BANK:-1}
 DAGGER_ITERATIONS=${DAGGER_ITERATIONS:-2}
 DAGGER_EPISODES=${DAGGER_EPISODES:-300}
 log() { echo "[$(date +%H:%M:%S)] $*"; }
@@ -33,7 +36,8 @@ fi
 [ -f "$D/scene_datasets/synth/synth_000039/synth_000039.glb" ] ||
   $R scenes generate --out "$D/scene_datasets/synth" --count 40 --seed 0
 [ -f "$D/datasets/$DATASET/train/train.json.gz" ] ||
-  $R episodes generate --task "$TASK" --scenes "$D/scene_datasets/synth" --out "$D/datasets/$DATASET" --per-scene 90 --seed 0
+  $R episodes generate --task "$TASK" --scenes "$D/scene_datasets/synth" --out "$D/datasets/$DATASET" --per-scene 90 --seed 0 \
+    --phrase-bank "$PHRASE_BANK"
 [ -f "$D/encoders/encoders.pt" ] || $R train encoders --data "$D"
 log collect; $R collect --data "$D" --task "$TASK" --split train --episodes "$TRAIN_EPISODES" --store "$STORE"
 for agent in random forward; do

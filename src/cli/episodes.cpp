@@ -17,6 +17,7 @@ struct Options {
   std::string out;
   uint64_t seed = 0;
   int per_scene = -1;
+  int phrase_bank = -1;
   std::string reference_vocab;
 };
 
@@ -33,6 +34,7 @@ void run(const Options& o) {
   j["task"] = o.task;
   j["seed"] = o.seed;
   if (o.per_scene >= 0) j["per_scene"] = o.per_scene;
+  if (o.phrase_bank >= 0) j["instructions"]["phrase_bank"] = o.phrase_bank;
   cfg = j.get<EpisodeGeneratorConfig>();
   std::string out = o.out.empty() ? cli::default_dataset_dir("data", kind) : o.out;
   std::vector<std::string> vocab;
@@ -71,6 +73,9 @@ const rvinav::cli::CommandRegistrar reg(40, [](CLI::App& app) {
   gen->add_option("--out", o->out, "output dataset folder (default data/datasets/r2r_synth or objectnav_synth)");
   gen->add_option("--seed", o->seed, "random seed")->capture_default_str();
   gen->add_option("--per-scene", o->per_scene, "episodes per scene for train, val_unseen and test");
+  gen->add_option("--phrase-bank", o->phrase_bank,
+                  "instruction phrase bank: 2 (default) or 1 (the first datasets' wording, which the "
+                  "experiments in docs/results were measured on)");
   gen->add_option("--reference-vocab", o->reference_vocab,
                   "R2R train_vocab.txt for the statistics (default ../shared/data/r2r/train_vocab.txt)");
   gen->callback([o] { run(*o); });

@@ -28,6 +28,11 @@ struct InstructionGeneratorConfig {
   double landmark_probability = 0.85;  // mention a passed landmark when one exists
   double join_probability = 0.5;       // join the next clause into the current sentence
   double min_stated_length = 0.75;     // metres; shorter stretches between turns are not described
+  // Version of the phrase bank. 1: the bank of the first datasets (252 distinct words over the default
+  // train split), kept byte for byte so that experiments measured on them can be regenerated; 2: adds
+  // plurals, materials, wall paint, corners, hallway ends, pronouns and more connectives (every new phrase
+  // states a checked fact, see the Statement kinds after kNextTo).
+  int phrase_bank = 2;
   void validate(const std::string& source = "instructions") const;
 };
 void to_json(Json& j, const InstructionGeneratorConfig& c);
@@ -54,6 +59,38 @@ struct Statement {
     kRoomFloor,    // room_id's floor material has Pattern `direction` (wood planks, tiles, carpet)
     kRoomWindows,  // room_id has exactly `direction` windows (window panes with that room id)
     kNextTo,       // instance_id and other_instance_id: same room, footprints <= 0.6 m apart
+    // Phrase bank 2:
+    kObjectMaterial,  // instance_id is mostly made of object_material_words()[direction]
+    kWallMounted,     // instance_id hangs on a wall (scene_descriptions.h wall_mounted)
+    kObjectSize,      // instance_id: direction 1 a double bed (narrow side >= 1.35 m), 0 a single bed
+                      // (<= 1.05 m), 2 a loveseat (a couch at most 1.7 m long)
+    kRoomWalls,       // room_id's wall material is scene.materials[direction] (a paint)
+    kRoomLargest,     // room_id has the largest (direction +1) / smallest (-1) area of its type, by >= 20%
+    kRoomSmall,       // room_id's area is below 9 m^2 ("kitchenette")
+    kRoomHas,         // instance_id stands in room_id
+    kStopInFront,     // the final pose is within 1 m of instance_id, within 45 degrees of its front
+    kBehind,          // instance_id's centre lies > 135 degrees from the final heading, <= 2.5 m away
+    kStopCorner,      // the final pose in room_id, within 0.9 m of a convex corner of its outline
+    kFacingWall,      // a wall is hit within 1.2 m straight ahead of the pose at step_end (camera height)
+    kHallEnd,         // the pose at step_end is in hall room_id with its outline <= 1.3 m ahead; direction 1:
+                      // "the far end", the pose at step_start also had it <= 1.5 m behind
+    kAwayFrom,        // instance_id's footprint: <= 1.2 m from the pose at step_start, >= 1.5 m farther at step_end
+    kTurnImmediate,   // the turn begins after at most 4 forward steps (1 m) from step_start
+    kRoomCount,       // room_id holds exactly `direction` objects named like instance_id
+    kRoomFloorMaterial,  // room_id's floor material is scene.materials[direction]
+    kAbove,           // instance_id's bottom >= 0.15 m above other_instance_id's top, footprints overlap
+                      // (or touch, within 0.3 m)
+    kOnTop,           // instance_id rests on other_instance_id: bottom within 0.08 m of its top, centre
+                      // inside its footprint
+    kAgainstWall,     // instance_id's footprint lies within 0.15 m of its room's outline
+    kOpposite,        // instance_id and other_instance_id: same room, 1-5 m apart, fronts facing each
+                      // other (each within 30 degrees of the other's centre)
+    kObjectShape,     // instance_id's footprint: direction 0 square (sides within 10%), 1 rectangular
+                      // (one side >= 1.4x the other)
+    kStopOutside,     // the final pose is outside room_id, within 1.2 m of a doorway into it
+    kStopOn,          // the final pose lies on instance_id's footprint (a rug or mat)
+    kNearestOfKind,   // of the landmarks named like instance_id, it is the nearest to the final pose
+    kHallNarrow,      // room_id's outline fits in a strip at most 1.3 m wide
   };
   Kind kind = Kind::kStraight;
   int step_start = 0, step_end = 0;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/mpcat40.h"
+
 namespace rvinav {
 
 void to_json(Json& j, const LandmarkConfig& c) {
@@ -21,8 +23,22 @@ void from_json(const Json& j, LandmarkConfig& c) {
   c.sensor_height = j.value("sensor_height", c.sensor_height);
 }
 
-LandmarkSelector::LandmarkSelector(const Scene& scene, const Renderer& renderer, LandmarkConfig cfg)
-    : scene_(scene), renderer_(renderer), cfg_(cfg) {}
+LandmarkSelector::LandmarkSelector(const Scene& scene, const Renderer& renderer, LandmarkConfig cfg, bool fixtures)
+    : scene_(scene), renderer_(renderer), cfg_(cfg), landmarks_(scene.objects) {
+  surface_landmark_.resize(scene.surfaces.size());
+  for (size_t i = 0; i < scene.surfaces.size(); ++i) surface_landmark_[i] = scene.surfaces[i].instance_id;
+  if (!fixtures) return;
+  FixtureLandmarks f = fixture_landmarks(scene);
+  landmarks_.insert(landmarks_.end(), f.landmarks.begin(), f.landmarks.end());
+  for (size_t i = 0; i < f.surface_landmark.size(); ++i)
+    if (f.surface_landmark[i] >= 0) surface_landmark_[i] = f.surface_landmark[i];
+}
+
+const Object* LandmarkSelector::landmark(int id) const {
+  if (!is_fixture_landmark(id)) return scene_.object(id);
+  const size_t k = static_cast<size_t>(id - kFirstFixtureLandmark) + scene_.objects.size();
+  return k < landmarks_.size() ? &landmarks_[k] : nullptr;
+}
 
 double LandmarkSelector::footprint_distance(const Object& o, const Vec2& p) {
   // Habitat (x, z) box -> planar x in [lo.x, hi.x], planar y = -z in [-hi.z, -lo.z].
@@ -33,7 +49,7 @@ double LandmarkSelector::footprint_distance(const Object& o, const Vec2& p) {
 }
 
 bool LandmarkSelector::visible_from(const Vec3& position, int instance_id) const {
-  const Object* o = scene_.object(instance_id);
+  const Object* o = landmark(instance_id);
   if (!o) return false;
   Vec3 eye = position + Vec3{0, cfg_.sensor_height, 0};
   Vec3 c = o->bbox.center(), h = o->bbox.size() * 0.3;
@@ -50,16 +66,24 @@ bool LandmarkSelector::visible_from(const Vec3& position, int instance_id) const
     if (len > cfg_.max_view_distance || len < 1e-6) continue;
     // The target is inside the box, so the first hit is on the object's surface if nothing is in between.
     Renderer::Hit hit = renderer_.cast_ray(eye, dir, 1.0 + 1e-3);
-    if (hit.triangle >= 0 && scene_.triangle_instance(static_cast<size_t>(hit.triangle)) == instance_id) return true;
+    if (hit.triangle >= 0 && surface_landmark_[scene_.triangle_surface[static_cast<size_t>(hit.triangle)]] == instance_id)
+      return true;
   }
   return false;
+}
+
+bool LandmarkSelector::wall_ahead(const Vec3& position, double heading, double max_distance) const {
+  const Vec3 eye = position + Vec3{0, cfg_.sensor_height, 0};
+  const Vec3 dir = planar_to_habitat({std::cos(heading), std::sin(heading)}, 0.0);
+  Renderer::Hit hit = renderer_.cast_ray(eye, dir, max_distance);
+  return hit.triangle >= 0 && scene_.triangle_category(static_cast<size_t>(hit.triangle)) == kMpcatWall;
 }
 
 std::vector<LandmarkSighting> LandmarkSelector::passed(const PathSegmentation& seg, int pose_a, int pose_b) const {
   std::vector<LandmarkSighting> out;
   pose_b = std::min(pose_b, static_cast<int>(seg.poses.size()) - 1);
   if (pose_b - pose_a < 2) return out;
-  for (const Object& o : scene_.objects) {
+  for (const Object& o : landmarks_) {
     int best = -1;
     double best_d = 1e30;
     for (int k = pose_a; k <= pose_b; ++k) {
@@ -104,7 +128,7 @@ std::vector<LandmarkSighting> LandmarkSelector::passed(const PathSegmentation& s
 std::vector<LandmarkSighting> LandmarkSelector::near(const PathSegmentation& seg, int pose, int lookback) const {
   std::vector<LandmarkSighting> out;
   Vec2 p = habitat_to_planar(seg.poses[pose].position);
-  for (const Object& o : scene_.objects) {
+  for (const Object& o : landmarks_) {
     double d = footprint_distance(o, p);
     if (d > cfg_.near_distance) continue;
     bool seen = false;

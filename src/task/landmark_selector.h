@@ -9,6 +9,7 @@
 #include "core/config.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
+#include "task/fixture_landmarks.h"
 #include "task/path_segmenter.h"
 
 namespace rvinav {
@@ -30,10 +31,16 @@ struct LandmarkSighting {
   int side = 0;           // +1 on the agent's left, -1 right, 0 not stated (too central or walked over)
 };
 
+// The landmarks are the scene's objects and, with `fixtures`, its windows, doors and wall fixtures
+// (fixture_landmarks.h).
 class LandmarkSelector {
  public:
   // Keeps references: scene and renderer must outlive the selector.
-  LandmarkSelector(const Scene& scene, const Renderer& renderer, LandmarkConfig cfg = {});
+  LandmarkSelector(const Scene& scene, const Renderer& renderer, LandmarkConfig cfg = {}, bool fixtures = false);
+
+  const std::vector<Object>& landmarks() const { return landmarks_; }
+  // The landmark with this id (an object's instance id or a fixture landmark's), or nullptr.
+  const Object* landmark(int id) const;
 
   // Objects passed while walking poses [pose_a, pose_b]: closest approach strictly inside, footprint within
   // pass_distance, visible from a pose in [pose_a, closest]. Sorted by distance.
@@ -44,6 +51,10 @@ class LandmarkSelector {
   // A ray from the camera at `position` reaches one of a few points of the object before anything else.
   bool visible_from(const Vec3& position, int instance_id) const;
 
+  // A wall (mpcat40 wall surface) is the first thing straight ahead of the camera at `position`, facing
+  // `heading` (planar, CCW from +x), within `max_distance` metres.
+  bool wall_ahead(const Vec3& position, double heading, double max_distance) const;
+
   // Planar distance from p to the object's bounding-box footprint (0 inside it).
   static double footprint_distance(const Object& o, const Vec2& p);
   const LandmarkConfig& config() const { return cfg_; }
@@ -52,6 +63,8 @@ class LandmarkSelector {
   const Scene& scene_;
   const Renderer& renderer_;
   LandmarkConfig cfg_;
+  std::vector<Object> landmarks_;
+  std::vector<int> surface_landmark_;  // per surface: the landmark id it shows, or -1
 };
 
 }  // namespace rvinav

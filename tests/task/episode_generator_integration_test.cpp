@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "scene/house_generator.h"
+#include "scene/house_set.h"
 #include "scene/scene_io.h"
 #include "task/episode_generator.h"
 #include "test_support.h"
@@ -70,9 +71,31 @@ TEST(EpisodeGeneratorIntegration, PathLengthsNearR2RCE) {
   EXPECT_GE(s.cross_room_fraction, 0.8);
 }
 
-// The diversity target (>= 400 distinct words over the train split) is NOT met yet: a full
-// 100-house train split measures 255 distinct words (was 194; see docs/DECISIONS.md). Kept, disabled, so
-// the target stays visible: run with --gtest_also_run_disabled_tests.
-TEST(EpisodeGeneratorIntegration, DISABLED_TrainSplitHas400DistinctWords) {
-  EXPECT_GE(train().instructions.distinct_words, 400);
+// The diversity target on exactly the default dataset of README's setup (`scenes generate --count
+// 40 --seed 0`, `episodes generate --task vln --per-scene 90 --seed 0`): >= 400 distinct words over its
+// 2,520 train instructions. Phrase bank 1, which the recorded experiments were measured on, has 254; bank
+// 2 (the default) 414.
+TEST(EpisodeGeneratorIntegration, DefaultTrainSplitHas400DistinctWords) {
+  fs::path scenes = test::scratch_dir("episodes_default_scenes") / "synth";
+  fs::create_directories(scenes);
+  const HouseGenerator houses(HouseGeneratorConfig{});
+  generate_house_set(houses, scenes.string(), 0, 40);
+  EpisodeGeneratorConfig cfg;
+  cfg.seed = 0;
+  cfg.per_scene = 90;
+  std::vector<std::string> vocab = load_word_list((test::shared_dir() / "data/r2r/train_vocab.txt").string());
+  GenerationSummary summary =
+      generate_episodes(cfg, scenes.string(), test::scratch_dir("episodes_default_out").string(), vocab, 2);
+  const SplitSummary* train = nullptr;
+  for (const SplitSummary& s : summary.splits)
+    if (s.split == "train") train = &s;
+  ASSERT_NE(train, nullptr);
+  std::printf("default train split: %d instructions, %d distinct words, %.1f words, %.1f%% in R2R vocab\n",
+              train->episodes, train->instructions.distinct_words, train->instructions.mean_words,
+              100 * train->instructions.in_vocab_fraction);
+  EXPECT_EQ(train->episodes, 2520);
+  EXPECT_GE(train->instructions.distinct_words, 400);
+  EXPECT_GE(train->instructions.mean_words, 26.3 * 0.7);
+  EXPECT_LE(train->instructions.mean_words, 26.3 * 1.3);
+  EXPECT_GE(train->instructions.in_vocab_fraction, 0.90);
 }

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "core/error.h"
-#include "instruction_scene_facts.h"
+#include "instruction_statement_checks.h"
 #include "instruction_test_scene.h"
 #include "lang/tokenizer.h"
 #include "sim/scene_model.h"
@@ -48,98 +48,6 @@ std::vector<Sample> random_paths(int count, uint64_t seed, double min_geodesic =
     out.push_back(std::move(s));
   }
   return out;
-}
-
-// Checks one statement against the geometry; returns "" when true, otherwise what is wrong.
-std::string check_statement(const Statement& s, const PathSegmentation& seg, const std::vector<int>& actions,
-                            const LandmarkSelector& sel, const Scene& scene) {
-  const double deg = kPi / 180.0;
-  const int last = static_cast<int>(seg.poses.size()) - 1;
-  auto fp = [&](int instance, int pose) {
-    return LandmarkSelector::footprint_distance(*scene.object(instance), habitat_to_planar(seg.poses[pose].position));
-  };
-  switch (s.kind) {
-    case Statement::Kind::kTurn: {
-      double dh = heading_change(seg, actions, s.step_start, s.step_end, 15 * deg);
-      if (dh * s.direction <= 45 * deg) return "turn of " + std::to_string(dh / deg) + " deg";
-      return "";
-    }
-    case Statement::Kind::kTurnAround: {
-      double dh = heading_change(seg, actions, s.step_start, s.step_end, 15 * deg);
-      return std::fabs(dh) >= 150 * deg - 1e-9 ? "" : "turn around of " + std::to_string(dh / deg);
-    }
-    case Statement::Kind::kStraight: {
-      double bend = 0;
-      for (int i = s.step_start; i < s.step_end; ++i) bend += (actions[i] == 2 || actions[i] == 3) ? 15 * deg : 0;
-      return bend <= 25 * deg + 1e-9 ? "" : "straight stretch bends " + std::to_string(bend / deg);
-    }
-    case Statement::Kind::kEnterRoom:
-      for (int k = s.step_start + 1; k <= last; ++k)
-        if (seg.poses[k].room == s.room_id) return "";
-      return "room never entered";
-    case Statement::Kind::kExitRoom: {
-      if (seg.poses[s.step_start].last_room != s.room_id) return "not in the exited room";
-      for (int k = s.step_start + 1; k <= last; ++k)
-        if (seg.poses[k].room >= 0 && seg.poses[k].room != s.room_id) return "";
-      return "never left the room";
-    }
-    case Statement::Kind::kPass: {
-      double best = 1e9;
-      int best_k = -1;
-      bool seen = false;
-      for (int k = s.step_start; k <= s.step_end; ++k) {
-        double d = fp(s.instance_id, k);
-        if (d < best) best = d, best_k = k;
-        seen = seen || sel.visible_from(seg.poses[k].position, s.instance_id);
-      }
-      if (best > 2.0) return "passed landmark " + std::to_string(best) + " m from the path";
-      if (!seen) return "passed landmark never visible";
-      if (s.direction != 0) {
-        Vec2 p = habitat_to_planar(seg.poses[best_k].position);
-        Vec2 q = habitat_to_planar(seg.poses[std::min(best_k + 1, s.step_end)].position);
-        Vec2 dir = (q - p).norm() > 1e-9 ? q - p : Vec2{std::cos(seg.poses[best_k].heading), std::sin(seg.poses[best_k].heading)};
-        double lateral = dir.cross(habitat_to_planar(scene.object(s.instance_id)->bbox.center()) - p);
-        if (lateral * s.direction <= 0) return "landmark on the other side";
-      }
-      return "";
-    }
-    case Statement::Kind::kTurnAt:
-      return fp(s.instance_id, s.step_start) <= 1.5 ? "" : "turn landmark too far";
-    case Statement::Kind::kReach:
-      return fp(s.instance_id, s.step_end) <= 1.5 ? "" : "reached landmark too far";
-    case Statement::Kind::kStopNear: {
-      if (fp(s.instance_id, last) > 1.5) return "stop landmark too far";
-      for (int k = last; k >= std::max(0, last - 8); --k)
-        if (sel.visible_from(seg.poses[k].position, s.instance_id)) return "";
-      return "stop landmark not visible";
-    }
-    case Statement::Kind::kStopInRoom:
-      return seg.poses[last].room == s.room_id ? "" : "final pose not in the room";
-    case Statement::Kind::kStartInRoom:
-      return seg.poses[0].room == s.room_id ? "" : "start pose not in the room";
-    case Statement::Kind::kFacing: {
-      Vec2 to = habitat_to_planar(scene.object(s.instance_id)->bbox.center()) - habitat_to_planar(seg.poses[last].position);
-      double bearing = wrap_angle(std::atan2(to.y, to.x) - seg.poses[last].heading);
-      if (std::fabs(bearing) > kPi / 6 + 1e-9) return "not facing the object";
-      return sel.visible_from(seg.poses[last].position, s.instance_id) ? "" : "faced object not visible";
-    }
-    case Statement::Kind::kStopAtDoorway:
-      for (const Doorway& d : scene.doorways)
-        if (distance(d.center, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9) return "";
-      return "final pose not in a doorway";
-    case Statement::Kind::kStopMiddle: {
-      const Room* r = scene.room(s.room_id);
-      if (!r || seg.poses[last].room != s.room_id) return "final pose not in the room";
-      Vec2 c;
-      for (const Vec2& p : r->polygon) c = c + p * (1.0 / r->polygon.size());
-      return distance(c, habitat_to_planar(seg.poses[last].position)) <= 0.6 + 1e-9 ? "" : "not in the middle";
-    }
-    case Statement::Kind::kRoomFloor:
-    case Statement::Kind::kRoomWindows:
-    case Statement::Kind::kNextTo:
-      return test::check_scene_fact(s, scene);
-  }
-  return "unknown statement";
 }
 
 }  // namespace
@@ -219,7 +127,7 @@ TEST(InstructionGenerator, StatementsAreTrueOnRandomPaths) {
     PathSegmentation seg = segment_path(m.scene(), s.start, s.heading, s.path.actions, s.path.locations);
     for (const Statement& st : g.statements) {
       ++kinds[st.kind];
-      std::string why = check_statement(st, seg, s.path.actions, gen.landmarks(), m.scene());
+      std::string why = test::check_statement(st, seg, s.path.actions, gen.landmarks(), m.scene(), m.renderer());
       EXPECT_EQ(why, "") << statement_kind_name(st.kind) << " in \"" << g.text << "\"";
     }
   }
@@ -260,8 +168,9 @@ TEST(InstructionGenerator, TurnWordsMatchTurnDirection) {
 TEST(InstructionGenerator, GoldLabelsAndSubInstructionsAreConsistent) {
   const SceneModel& m = house();
   InstructionGenerator gen(m.scene(), m.renderer());
-  // Words whose component never depends on context (DESIGN §8).
-  const std::set<std::string> orientation = {"left", "straight", "forward", "ahead", "around", "sharp"};
+  // Words whose component never depends on context (DESIGN §8). Not "around": orientation in "turn around",
+  // other in "around five feet".
+  const std::set<std::string> orientation = {"left", "straight", "forward", "ahead", "sharp"};
   const std::set<std::string> action = {"walk", "go", "head", "continue", "exit", "leave", "enter", "pass",
                                         "passing", "stop", "wait", "stand", "turn", "hang", "reach", "proceed"};
   const std::set<std::string> scene = {"bedroom", "hallway", "kitchen", "doorway"};
@@ -304,7 +213,8 @@ TEST(InstructionGenerator, GoldLabelsAndSubInstructionsAreConsistent) {
     bool stop_word = false;
     for (int k = last.token_start; k < last.token_end; ++k)
       stop_word = stop_word || g.tokens[k] == "stop" || g.tokens[k] == "wait" || g.tokens[k] == "stand" ||
-                  g.tokens[k] == "pause" || g.tokens[k] == "stay";
+                  g.tokens[k] == "pause" || g.tokens[k] == "stay" || g.tokens[k] == "halt" ||
+                  g.tokens[k] == "remain" || g.tokens[k] == "stopping";
     EXPECT_TRUE(stop_word) << g.text;
   }
 }

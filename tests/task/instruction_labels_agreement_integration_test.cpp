@@ -1,17 +1,19 @@
-// The generator's gold component labels (DESIGN §8, one per token) against the lang layer's Decoupler on
-// the same text: a few hundred instructions over procedural houses must agree on >= 97% of tokens. Both
-// sides implement §8, so a disagreement is a bug on one of them; the confusion pairs are printed so that
-// it can be found.
+// Instructions over six procedural houses (the default phrase bank): every claim they make holds in the
+// house (re-checked by instruction_statement_checks.h), and the generator's gold component labels (DESIGN
+// §8, one per token) agree with the lang layer's Decoupler on the same text on >= 97% of tokens. Both sides
+// implement §8, so a disagreement is a bug on one of them; the confusion pairs are printed so that it can
+// be found.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
 
-#include "instruction_scene_facts.h"
+#include "instruction_statement_checks.h"
 #include "lang/decoupler.h"
 #include "scene/house_generator.h"
 #include "sim/scene_model.h"
@@ -19,12 +21,63 @@
 
 using namespace rvinav;
 
+namespace {
+
+struct House {
+  std::shared_ptr<const SceneModel> model;
+  std::vector<VlnSample> samples;
+};
+
+const std::vector<House>& houses() {
+  static const std::vector<House> h = [] {
+    HouseGeneratorConfig hc;
+    hc.seed = 5;
+    HouseGenerator gen(hc);
+    EpisodeGeneratorConfig cfg;
+    cfg.seed = 11;
+    std::vector<House> out;
+    for (uint64_t i = 0; i < 6; ++i) {
+      House house;
+      house.model = SceneModel::from_scene(gen.generate(i), cfg.sim);
+      house.samples = sample_vln_episodes(*house.model, HouseGenerator::scene_id(i), "train", 50, cfg);
+      out.push_back(std::move(house));
+    }
+    return out;
+  }();
+  return h;
+}
+
+}  // namespace
+
+TEST(InstructionStatements, EveryClaimHoldsOnProceduralHouses) {
+  std::map<Statement::Kind, int> kinds;
+  const EpisodeGeneratorConfig cfg;
+  for (const House& house : houses()) {
+    const Scene& scene = house.model->scene();
+    InstructionGenerator gen(scene, house.model->renderer(), cfg.instructions);
+    for (const VlnSample& s : house.samples) {
+      const GeneratedInstruction& g = s.instruction;
+      PathSegmentation seg = segment_path(scene, s.episode.start_position, heading_from_quat(s.episode.start_rotation),
+                                          s.gt.actions, s.gt.locations, cfg.instructions.segmenter);
+      for (const Statement& st : g.statements) {
+        ++kinds[st.kind];
+        EXPECT_EQ(test::check_statement(st, seg, s.gt.actions, gen.landmarks(), scene, house.model->renderer()), "")
+            << statement_kind_name(st.kind) << ": " << g.text;
+      }
+    }
+  }
+  // The houses exercise the claims of both phrase banks, so the checks above are not vacuous.
+  using K = Statement::Kind;
+  for (K k : {K::kTurn, K::kEnterRoom, K::kPass, K::kStopNear, K::kRoomFloor, K::kRoomWindows, K::kNextTo,
+              K::kRoomWalls, K::kAgainstWall, K::kWallMounted, K::kStopOutside, K::kFacingWall, K::kTurnImmediate})
+    EXPECT_GT(kinds[k], 2) << statement_kind_name(k);
+  int phrase_bank_2 = 0;
+  for (const auto& [k, n] : kinds) phrase_bank_2 += static_cast<int>(k) > static_cast<int>(K::kNextTo) ? n : 0;
+  std::printf("%d claims of phrase bank 2 checked\n", phrase_bank_2);
+  EXPECT_GT(phrase_bank_2, 100);
+}
+
 TEST(InstructionLabelsAgreement, DecouplerAgreesWithGoldOn97PercentOfTokens) {
-  HouseGeneratorConfig hc;
-  hc.seed = 5;
-  HouseGenerator houses(hc);
-  EpisodeGeneratorConfig cfg;
-  cfg.seed = 11;
   Decoupler decoupler;
   long tokens = 0, agree = 0;
   int instructions = 0;
@@ -32,19 +85,9 @@ TEST(InstructionLabelsAgreement, DecouplerAgreesWithGoldOn97PercentOfTokens) {
   std::map<std::tuple<std::string, std::string, std::string>, int> confusion;
   std::map<std::tuple<std::string, std::string, std::string>, std::string> context;  // first occurrence
   std::vector<std::string> examples;
-  std::map<Statement::Kind, int> facts;
-  for (uint64_t i = 0; i < 6; ++i) {
-    auto model = SceneModel::from_scene(houses.generate(i), cfg.sim);
-    std::vector<VlnSample> samples = sample_vln_episodes(*model, HouseGenerator::scene_id(i), "train", 50, cfg);
-    for (const VlnSample& s : samples) {
+  for (const House& house : houses()) {
+    for (const VlnSample& s : house.samples) {
       const GeneratedInstruction& g = s.instruction;
-      // The floor / window / next-to claims, re-checked on these real houses.
-      for (const Statement& st : g.statements)
-        if (st.kind == Statement::Kind::kRoomFloor || st.kind == Statement::Kind::kRoomWindows ||
-            st.kind == Statement::Kind::kNextTo) {
-          ++facts[st.kind];
-          EXPECT_EQ(test::check_scene_fact(st, model->scene()), "") << statement_kind_name(st.kind) << ": " << g.text;
-        }
       ASSERT_EQ(g.tokens.size(), g.components.size());
       Decoupled d = decoupler.decouple_tokens(g.tokens);
       ASSERT_EQ(d.components.size(), g.tokens.size());
@@ -70,9 +113,6 @@ TEST(InstructionLabelsAgreement, DecouplerAgreesWithGoldOn97PercentOfTokens) {
     }
   }
   ASSERT_GE(instructions, 250);
-  EXPECT_GT(facts[Statement::Kind::kRoomFloor], 10);
-  EXPECT_GT(facts[Statement::Kind::kRoomWindows], 5);
-  EXPECT_GT(facts[Statement::Kind::kNextTo], 5);
   double accuracy = static_cast<double>(agree) / static_cast<double>(tokens);
   std::printf("%d instructions, %ld tokens, agreement %.2f%%\n", instructions, tokens, 100 * accuracy);
   std::vector<std::pair<int, std::string>> rows;

@@ -65,7 +65,7 @@ const char* kLandmarks =
 const char* kMotionVerbs =
     "walk go exit enter pass stop wait turn take make hang climb descend ascend continue proceed head move "
     "leave cross follow veer bear step stand stay reach approach arrive travel navigate run jog circle curve "
-    "loop rotate spin pivot return backtrack halt pause face keep come get round";
+    "loop rotate spin pivot return backtrack halt pause face keep come get round remain";
 
 // Forms the rules would miss (irregular, doubled consonants); "left" (of leave) is orientation in R2R.
 const char* kMotionExtra =
