@@ -235,6 +235,28 @@ TEST(InstructionGenerator, DeterministicForASeedAndVaried) {
   EXPECT_GE(texts.size(), samples.size() * 9 / 10);
 }
 
+// Phrase bank 1 must keep writing what it wrote when the recorded experiments' data was generated (their
+// records hold the episode files' hashes): a digest of 30 of its instructions and gold labels, taken from
+// this code, whose bank 1 regenerates the 40-house default data byte for byte (all eight files).
+TEST(InstructionGenerator, PhraseBankOneIsUnchanged) {
+  const SceneModel& m = house();
+  InstructionGeneratorConfig cfg;
+  cfg.phrase_bank = 1;
+  InstructionGenerator gen(m.scene(), m.renderer(), cfg);
+  std::vector<Sample> samples = random_paths(30, 4);
+  std::string all;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    Rng rng = Rng::derive(1, "instruction", i);
+    GeneratedInstruction g = gen.generate(samples[i].start, samples[i].heading, samples[i].path, rng);
+    all += g.text + "|";
+    for (Component c : g.components) all += std::to_string(static_cast<int>(c));
+    for (const SubInstruction& sub : g.sub_instructions)
+      all += "," + std::to_string(sub.token_end) + ":" + std::to_string(sub.step_end);
+    all += "\n";
+  }
+  EXPECT_EQ(hash_hex(hash_string(all)), "c95da6190805f363") << all.substr(0, 400);
+}
+
 TEST(InstructionGenerator, RejectsPathsWithoutStop) {
   const SceneModel& m = house();
   InstructionGenerator gen(m.scene(), m.renderer());
