@@ -283,6 +283,7 @@ class Composer {
       return t;
     }
     std::string name = room_words(*r);
+    const bool first_mention = !room_name_.count(room_id);
     // The floor, sometimes: "the carpeted bedroom", "the kitchen with the tiled floor".
     std::string floor_adj;
     const Pattern pattern = r->floor_material >= 0 && r->floor_material < static_cast<int>(scene_.materials.size())
@@ -310,6 +311,11 @@ class Composer {
         if (room_alias_count_[alt] == room_type_count_[name]) name = alt;
       }
       room_name_[room_id] = name;
+    }
+    // Phrase bank 2 describes a room (floor, windows, walls, contents) at its first mention only.
+    if (v2_ && !first_mention) {
+      t.scene(name);
+      return t;
     }
     int windows = room_window_count(scene_, room_id);
     double u = rng_.uniform();
