@@ -64,6 +64,7 @@ void run_outcomes(OutcomeArgs& a) {
 
 const cli::CommandRegistrar reg(70, [](CLI::App& app) {
   auto* cmd = cli::find_or_add_subcommand(app, "show", "draw an episode (or a floor plan) from above as a PNG");
+  cmd->require_subcommand(0, 1);  // the episode picture itself is `show` without a subcommand
   auto a = std::make_shared<ShowArgs>();
   cmd->add_option("--episodes", a->episodes, "episode file (<split>.json.gz; its _gt file is read when present)");
   cmd->add_option("--id", a->id, "episode id");

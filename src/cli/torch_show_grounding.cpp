@@ -59,6 +59,7 @@ void run(const GroundingArgs& a) {
 
 const cli::CommandRegistrar reg(71, [](CLI::App& app) {
   auto* show = cli::find_or_add_subcommand(app, "show", "draw an episode (or a floor plan) from above as a PNG");
+  show->require_subcommand(0, 1);  // see show.cpp: `show` alone draws an episode
   auto* cmd = show->add_subcommand("grounding", "word weights vs the gold sub-instruction alignment, top words, predicted maps");
   auto a = std::make_shared<GroundingArgs>();
   cmd->add_option("--checkpoint", a->checkpoint, "policy checkpoint (ckpt.<N>.pt)")->required();

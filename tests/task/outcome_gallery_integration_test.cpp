@@ -60,6 +60,14 @@ TEST(OutcomeGallery, DrawsSuccessesAndFailuresOfARunWithTheirMetrics) {
   for (const auto& e : fs::directory_iterator(root / "gallery")) pictures += e.path().extension() == ".png";
   EXPECT_EQ(pictures, count_rows(md, "success") + count_rows(md, "failure"));
 
+  // `show` without a subcommand draws one episode (README's command), with the agent's path when given.
+  ASSERT_EQ(run_rvinav("show --data " + R + " --episodes " + R + "/datasets/r2r_synth/train/train.json.gz --id 1 --out " +
+                           R + "/episode1.png --predictions " + R + "/results/forward/predictions_train.json",
+                       log),
+            0)
+      << read_text(log);
+  EXPECT_GT(fs::file_size(root / "episode1.png"), 1000u);
+
   // A folder without per-episode stats for the split is an error naming it.
   EXPECT_NE(run_rvinav("show outcomes --data " + R + " --results " + R + "/results/forward --split val_unseen", log), 0);
   EXPECT_NE(read_text(log).find("results/forward"), std::string::npos) << read_text(log);
