@@ -305,7 +305,8 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
         t.other("with").append(object_np(pass->instance_id)).append(side_phrase(pass->side)).other(",");
         t.append(walk_verb(first_clause));
         if (straight) t.append(straight_word());
-        else t.other(pick({"a little further", "a bit further"}));  // a bare "head." does not read
+        // a bare "head." does not read; "start walking." does (phrase bank 2), "start walking a bit further" not
+        else if (t.pieces().back().text != "walking") t.other(pick({"a little further", "a bit further"}));
         Statement p = st(Kind::kPass, m.step_start, m.step_end);
         p.instance_id = pass->instance_id;
         p.direction = pass->side;
@@ -435,7 +436,7 @@ Clause Composer::straight_clause(const PathMove& m, bool first_clause) {
     } else {
       t.append(walk_verb(first_clause));
       if (straight) t.append(straight_word());
-      else t.other(pick({"a little further", "a bit further", "on"}));
+      else if (t.pieces().back().text != "walking") t.other(pick({"a little further", "a bit further", "on"}));
     }
   }
   if (straight) c.statements.push_back(st(Kind::kStraight, m.step_start, m.step_end));
