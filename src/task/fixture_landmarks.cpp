@@ -7,6 +7,7 @@
 #include <string>
 
 #include "scene/mpcat40.h"
+#include "task/scene_descriptions.h"
 
 namespace rvinav {
 
@@ -42,7 +43,9 @@ std::string group_of(const Surface& f) {
 FixtureLandmarks fixture_landmarks(const Scene& scene) {
   FixtureLandmarks out;
   out.surface_landmark.assign(scene.surfaces.size(), -1);
-  std::map<std::string, std::vector<size_t>> groups;  // ordered by name: ids are reproducible
+  // Landmark ids follow the order in which each group's first surface appears in the scene, so the same
+  // scene file always gives the same ids.
+  std::map<std::string, std::vector<size_t>> groups;
   std::vector<std::string> order;
   for (size_t i = 0; i < scene.surfaces.size(); ++i) {
     const std::string g = group_of(scene.surfaces[i]);
@@ -88,12 +91,8 @@ FixtureLandmarks fixture_landmarks(const Scene& scene) {
     }
     // Front: the thin horizontal axis, pointing into the room (towards its outline's vertex mean).
     const Vec3 size = box.size();
-    Vec2 c = habitat_to_planar(box.center()), inside = c;
-    if (room && !room->polygon.empty()) {
-      inside = Vec2{};
-      for (const Vec2& p : room->polygon) inside = inside + p * (1.0 / static_cast<double>(room->polygon.size()));
-    }
-    const Vec2 to = inside - c;
+    const Vec2 c = habitat_to_planar(box.center());
+    const Vec2 to = (room && !room->polygon.empty() ? polygon_centroid(room->polygon) : c) - c;
     o.yaw = size.x <= size.z ? (to.x >= 0 ? 0.0 : kPi) : (to.y >= 0 ? kPi / 2 : -kPi / 2);
     o.instance_id = kFirstFixtureLandmark + static_cast<int>(out.landmarks.size());
     for (size_t si : members) out.surface_landmark[si] = o.instance_id;

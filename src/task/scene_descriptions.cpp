@@ -93,10 +93,6 @@ struct Footprint {
   explicit Footprint(const Object& o) : x0(o.bbox.lo.x), x1(o.bbox.hi.x), y0(-o.bbox.hi.z), y1(-o.bbox.lo.z) {}
   Vec2 centre() const { return {0.5 * (x0 + x1), 0.5 * (y0 + y1)}; }
   bool contains(const Vec2& p) const { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
-  double gap(const Footprint& o) const {
-    double dx = std::max({0.0, x0 - o.x1, o.x0 - x1}), dy = std::max({0.0, y0 - o.y1, o.y0 - y1});
-    return std::sqrt(dx * dx + dy * dy);
-  }
 };
 
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
@@ -108,12 +104,24 @@ double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 }  // namespace
 
+Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
+  Vec2 c;
+  for (const Vec2& p : poly) c = c + p;
+  return poly.empty() ? c : c * (1.0 / static_cast<double>(poly.size()));
+}
+
+double footprint_gap(const Object& a, const Object& b) {
+  double dx = std::max({0.0, a.bbox.lo.x - b.bbox.hi.x, b.bbox.lo.x - a.bbox.hi.x});
+  double dz = std::max({0.0, a.bbox.lo.z - b.bbox.hi.z, b.bbox.lo.z - a.bbox.hi.z});
+  return std::sqrt(dx * dx + dz * dz);
+}
+
 bool rests_on(const Object& a, const Object& b) {
   return std::fabs(a.bbox.lo.y - b.bbox.hi.y) <= 0.08 && Footprint(b).contains(Footprint(a).centre());
 }
 
 bool hangs_above(const Object& a, const Object& b) {
-  return a.bbox.lo.y >= b.bbox.hi.y + 0.15 && Footprint(a).gap(Footprint(b)) <= 0.3;
+  return a.bbox.lo.y >= b.bbox.hi.y + 0.15 && footprint_gap(a, b) <= 0.3;
 }
 
 bool face_each_other(const Object& a, const Object& b) {

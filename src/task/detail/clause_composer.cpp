@@ -34,18 +34,14 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
   if (turn_deg >= 75 && turn_deg <= 105 && chance(0.12)) {
     // "turn left ninety degrees": the net heading change is within 15 degrees of it
     t.action("turn").orientation(d).orientation(pick({"ninety degrees", "90 degrees"}));
-    Statement s = st(Kind::kTurn, m.step_start, m.step_end);
-    s.direction = dir;
-    c.statements.push_back(s);
+    c.statements.push_back(turn_statement(m));
     return;
   }
   if (turn_deg < 65 && chance(0.4)) {
     // a turn of 50-65 degrees: "a slight left"
     if (chance(0.5)) t.action(pick({"make", "take"})).other("a").orientation("slight " + d);
     else t.action(pick({"turn", "veer", "bear"})).other("slightly").orientation(d);
-    Statement s = st(Kind::kTurn, m.step_start, m.step_end);
-    s.direction = dir;
-    c.statements.push_back(s);
+    c.statements.push_back(turn_statement(m));
     return;
   }
   bool gentle = std::fabs(m.turn) <= 100 * kPi / 180.0;
@@ -53,9 +49,7 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
     t.action("curve");
     if (const std::string w = pick({"to the", "to your", ""}); !w.empty()) t.other(w);
     t.orientation(d);
-    Statement s = st(Kind::kTurn, m.step_start, m.step_end);
-    s.direction = dir;
-    c.statements.push_back(s);
+    c.statements.push_back(turn_statement(m));
     return;
   }
   int form = static_cast<int>(rng_.uniform_int(0, 9));
@@ -75,9 +69,7 @@ void Composer::add_turn_words(TaggedText& t, Clause& c, const PathMove& m, int p
     default: t.action(pick({"go", "turn"})).orientation(d); break;
   }
   if (allow_again && dir == previous_direction && chance(0.5)) t.other("again");
-  Statement s = st(Kind::kTurn, m.step_start, m.step_end);
-  s.direction = dir;
-  c.statements.push_back(s);
+  c.statements.push_back(turn_statement(m));
 }
 
 // immediate_from >= 0 (phrase bank 2): the turn follows a walk of at most 1 m that began at that step, so it
@@ -101,9 +93,7 @@ Clause Composer::turn_clause(const PathMove& m, bool initial, int previous_direc
     } else {
       // "immediate" modifies "left": it takes the head's component (DESIGN §8), like "a slight left".
       t.action(pick({"take", "make"})).other("an").orientation(dir > 0 ? "immediate left" : "immediate right");
-      Statement s = st(Kind::kTurn, m.step_start, m.step_end);
-      s.direction = dir;
-      c.statements.push_back(s);
+      c.statements.push_back(turn_statement(m));
     }
     c.statements.push_back(im);
   } else {
@@ -494,9 +484,7 @@ bool Composer::try_before_clause(const PathMove& s, const PathMove& t, bool firs
   add_pass(text, c, s, *p, false);
   const int dir = t.turn > 0 ? 1 : -1;
   text.other("before").action("turning").orientation(dir > 0 ? "left" : "right");
-  Statement turn = st(Kind::kTurn, t.step_start, t.step_end);
-  turn.direction = dir;
-  c.statements.push_back(turn);
+  c.statements.push_back(turn_statement(t));
   c.text = text;
   out = c;
   return true;

@@ -30,13 +30,6 @@ struct Clause {
   bool is_stop = false;
 };
 
-// Vertex mean: the rooms of our houses are rectangles and L shapes, for which it lies inside.
-inline Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
-  Vec2 c;
-  for (const Vec2& p : poly) c = c + p;
-  return poly.empty() ? c : c * (1.0 / static_cast<double>(poly.size()));
-}
-
 inline std::string lower_words(std::string s) {
   for (char& c : s) {
     if (c == '_') c = ' ';
@@ -112,11 +105,22 @@ class Composer {
     }
     return nullptr;
   }
-  void add_fact(Kind k, int room_id, int direction) {
+  // A fact about a room itself (floor, windows, walls, size) or about what it holds (instance_id).
+  void add_fact(Kind k, int room_id, int direction, int instance_id = -1) {
     Statement f;
     f.kind = k;
     f.room_id = room_id;
     f.direction = direction;
+    f.instance_id = instance_id;
+    facts_.push_back(f);
+  }
+  // A fact about an object itself (material, shape, size, wall-mounted) or about two (above, on top of, ...).
+  void add_object_fact(Kind k, int instance_id, int direction = 0, int other_instance_id = -1) {
+    Statement f;
+    f.kind = k;
+    f.instance_id = instance_id;
+    f.direction = direction;
+    f.other_instance_id = other_instance_id;
     facts_.push_back(f);
   }
 
@@ -125,12 +129,6 @@ class Composer {
   // Phrase bank 2's further names: a synonym of its own list, or one from the object's size for the only
   // bed or couch of the scene ("double bed", "single bed", "loveseat").
   std::string object_name_v2(const Object& o, const std::string& scene_name);
-  // Planar gap between two bounding-box footprints, metres (0 when they overlap).
-  static double footprint_gap(const Object& a, const Object& b) {
-    double dx = std::max({0.0, a.bbox.lo.x - b.bbox.hi.x, b.bbox.lo.x - a.bbox.hi.x});
-    double dz = std::max({0.0, a.bbox.lo.z - b.bbox.hi.z, b.bbox.lo.z - a.bbox.hi.z});
-    return std::sqrt(dx * dx + dz * dz);
-  }
   // Objects, windows, doors and fixtures with a unique description; not "a wall light" among many.
   bool worth_naming(int id) {
     if (!is_fixture_landmark(id)) return true;
@@ -175,6 +173,12 @@ class Composer {
     s.kind = k;
     s.step_start = a;
     s.step_end = b;
+    return s;
+  }
+  // "turn left" over the move's steps, in the direction of its net heading change.
+  Statement turn_statement(const PathMove& m) const {
+    Statement s = st(Kind::kTurn, m.step_start, m.step_end);
+    s.direction = m.turn > 0 ? 1 : -1;
     return s;
   }
 

@@ -115,11 +115,7 @@ TaggedText Composer::room_np(int room_id, bool allow_size) {
   } else if (const Object* has = v2_ && u >= 0.22 && u < 0.26 ? salient_content(room_id) : nullptr) {
     // "the living room with the fireplace"
     t.scene(name).other(pick({"with", "with", "that has", "which has"})).append(object_np(has->instance_id, true, false));
-    Statement f;
-    f.kind = Kind::kRoomHas;
-    f.room_id = room_id;
-    f.instance_id = has->instance_id;
-    facts_.push_back(f);
+    add_fact(Kind::kRoomHas, room_id, 0, has->instance_id);
   } else if (const Object* many = v2_ && u >= 0.26 && u < 0.30 ? repeated_content(room_id) : nullptr) {
     // "the kitchen with three stools": the exact count of one kind of object in the room.
     static const Strings kCount = {"", "", "two", "three", "four", "five"};
@@ -128,12 +124,7 @@ TaggedText Composer::room_np(int room_id, bool allow_size) {
     for (const Object& o : scene_.objects) n += o.room_id == room_id && lower_words(o.name) == kind;
     t.scene(name).other("with").landmark(kCount[static_cast<size_t>(n)]);
     add_noun_words(t, plural_noun(kind));
-    Statement f;
-    f.kind = Kind::kRoomCount;
-    f.room_id = room_id;
-    f.instance_id = many->instance_id;
-    f.direction = n;
-    facts_.push_back(f);
+    add_fact(Kind::kRoomCount, room_id, n, many->instance_id);
   } else if (const std::string floor = v2_ && u >= 0.30 && u < 0.33 ? floor_words(*r) : std::string(); !floor.empty()) {
     // "the kitchen with the white tile floor", "the bedroom with the walnut floor"
     t.scene(name).other("with the").landmark(floor);
@@ -250,32 +241,24 @@ TaggedText Composer::object_np(int instance_id, bool allow_plain, bool allow_rel
     const int shape = a <= 1.1 * b ? 0 : a >= 1.4 * b ? 1 : -1;
     if (kShaped.count(scene_name) && shape >= 0) {
       t.landmark(shape == 0 ? "square" : "rectangular");
-      Statement f;
-      f.kind = Kind::kObjectShape;
-      f.instance_id = instance_id;
-      f.direction = shape;
-      facts_.push_back(f);
+      add_object_fact(Kind::kObjectShape, instance_id, shape);
     }
   }
-  // Our beige is RGB (0.78, 0.70, 0.55), which is tan (0.82, 0.71, 0.55) as much as beige.
-  if (with_colour) t.landmark(colour == "gray" && chance(0.3) ? std::string("grey") : colour == "beige" && chance2(0.25) ? std::string("tan") : colour);
-  // Our blue, red and green (RGB 0.12 0.22 0.58, 0.62 0.08 0.08, 0.18 0.45 0.18) are dark shades.
-  if (with_colour && (colour == "blue" || colour == "red" || colour == "green") && chance2(0.15)) {
-    TaggedText dark;
-    for (size_t k = 0; k + 1 < t.pieces().size(); ++k) dark.add(t.pieces()[k].text, t.pieces()[k].component);
-    dark.landmark("dark").add(t.pieces().back().text, t.pieces().back().component);
-    t = dark;
+  if (with_colour) {
+    // Our beige is RGB (0.78, 0.70, 0.55), which is tan (0.82, 0.71, 0.55) as much as beige.
+    const std::string word = colour == "gray" && chance(0.3)    ? std::string("grey")
+                             : colour == "beige" && chance2(0.25) ? std::string("tan")
+                                                                  : colour;
+    // Our blue, red and green (RGB 0.12 0.22 0.58, 0.62 0.08 0.08, 0.18 0.45 0.18) are dark shades.
+    if ((colour == "blue" || colour == "red" || colour == "green") && chance2(0.15)) t.landmark("dark");
+    t.landmark(word);
   }
   if (chance2(0.15)) {
     // "the metal shelves", "the stone counter", "the glass shower"
     const int material = object_material(scene_, instance_id);
     if (material >= 0) {
       t.landmark(object_material_words()[static_cast<size_t>(material)]);
-      Statement f;
-      f.kind = Kind::kObjectMaterial;
-      f.instance_id = instance_id;
-      f.direction = material;
-      facts_.push_back(f);
+      add_object_fact(Kind::kObjectMaterial, instance_id, material);
     }
   }
   // One name per object and instruction, like rooms.
@@ -296,10 +279,7 @@ TaggedText Composer::object_np(int instance_id, bool allow_plain, bool allow_rel
     // "the picture hanging on the wall", "the tv mounted on the wall"
     const bool screen = scene_name == "tv" || scene_name == "monitor";
     t.other(screen ? pick({"mounted on the", "on the"}) : pick({"hanging on the", "on the"})).landmark("wall");
-    Statement f;
-    f.kind = Kind::kWallMounted;
-    f.instance_id = instance_id;
-    facts_.push_back(f);
+    add_object_fact(Kind::kWallMounted, instance_id);
     return t;
   }
   if (allow_relation && chance2(0.15)) {
@@ -333,10 +313,7 @@ TaggedText Composer::object_np(int instance_id, bool allow_plain, bool allow_rel
     }
     if (const Room* room = scene_.room(o->room_id); room && !wall_mounted(scene_, *o) && distance_to_wall(*o, *room) <= 0.15) {
       t.other("against the").landmark("wall");
-      Statement f;
-      f.kind = Kind::kAgainstWall;
-      f.instance_id = instance_id;
-      facts_.push_back(f);
+      add_object_fact(Kind::kAgainstWall, instance_id);
       return t;
     }
   }
@@ -347,11 +324,7 @@ TaggedText Composer::object_np(int instance_id, bool allow_plain, bool allow_rel
       if (lower_words(other.name) == scene_name || mentioned_.count(other.instance_id)) continue;
       if (footprint_gap(*o, other) > 0.6) continue;
       t.other(pick({"next to", "beside", "by", "near"})).append(object_np(other.instance_id, true, false));
-      Statement f;
-      f.kind = Kind::kNextTo;
-      f.instance_id = instance_id;
-      f.other_instance_id = other.instance_id;
-      facts_.push_back(f);
+      add_object_fact(Kind::kNextTo, instance_id, 0, other.instance_id);
       break;
     }
   }
@@ -372,11 +345,7 @@ std::string Composer::object_name_v2(const Object& o, const std::string& scene_n
   else if (scene_name == "bed" && narrow <= 1.05) kind = 0, name = "single bed";
   else if ((scene_name == "couch" || scene_name == "sofa") && wide <= 1.7) kind = 2, name = "loveseat";
   if (kind >= 0) {
-    Statement f;
-    f.kind = Kind::kObjectSize;
-    f.instance_id = o.instance_id;
-    f.direction = kind;
-    facts_.push_back(f);
+    add_object_fact(Kind::kObjectSize, o.instance_id, kind);
   }
   return name;
 }
