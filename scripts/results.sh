@@ -6,7 +6,8 @@
 # reference agents, and paired bootstraps. Every step resumes: rerun the script after an interruption
 # (collection skips stored episodes, training continues from its newest checkpoint, DAgger from its last
 # finished iteration). DAGGER=0 stops after stage 2. THREADS drives LibTorch, OpenBLAS, Embree and the
-# simulator together.
+# simulator together. EXPERT=search (ObjectNav only) collects and labels with the searching demonstrator
+# (src/task/search_expert.h) instead of the shortest-path follower, under separate run and store names.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 D=${D:-data}
@@ -23,6 +24,7 @@ LR=${LR:-5e-4}       # above the paper's 1e-4: this budget allows only ~1,000 up
 PHRASE_BANK=${PHRASE_BANK:-1}
 DAGGER_ITERATIONS=${DAGGER_ITERATIONS:-2}
 DAGGER_EPISODES=${DAGGER_EPISODES:-300}
+EXPERT=${EXPERT:-shortest}
 log() { echo "[$(date +%H:%M:%S)] $*"; }
 R="$B --threads $THREADS"
 
@@ -32,6 +34,7 @@ if [ "$TASK" = vln ]; then
 else
   P=objnav; STORE=objectnav_train; REF=objnav_; DATASET=objectnav_synth
 fi
+if [ "$EXPERT" != shortest ]; then P=${P}_$EXPERT; STORE=${STORE}_$EXPERT; fi
 
 [ -f "$D/scene_datasets/synth/synth_000039/synth_000039.glb" ] ||
   $R scenes generate --out "$D/scene_datasets/synth" --count 40 --seed 0
@@ -39,8 +42,10 @@ fi
   $R episodes generate --task "$TASK" --scenes "$D/scene_datasets/synth" --out "$D/datasets/$DATASET" --per-scene 90 --seed 0 \
     --phrase-bank "$PHRASE_BANK"
 [ -f "$D/encoders/encoders.pt" ] || $R train encoders --data "$D"
-log collect; $R collect --data "$D" --task "$TASK" --split train --episodes "$TRAIN_EPISODES" --store "$STORE"
-for agent in random forward; do
+log collect; $R collect --data "$D" --task "$TASK" --split train --episodes "$TRAIN_EPISODES" --store "$STORE" \
+  --expert "$EXPERT"
+refs="random forward"; [ "$EXPERT" = search ] && refs="$refs search"
+for agent in $refs; do
   [ -f "$D/results/$REF$agent/stats_ckpt_0_val_unseen.json" ] ||
     $R eval --data "$D" --task "$TASK" --agent $agent --split val_unseen --run "$REF$agent"
 done
@@ -65,7 +70,7 @@ if [ "${DAGGER:-1}" = 1 ]; then
   log dagger
   $R train dagger --data "$D" --task "$TASK" --run ${P}_dagger --store "$STORE" --init "$(latest ${P}_stage2)" \
     --iterations "$DAGGER_ITERATIONS" --episodes-per-iteration "$DAGGER_EPISODES" --epochs 1 \
-    --batch "$BATCH" --checkpoint-every 50 --val-episodes 0
+    --batch "$BATCH" --checkpoint-every 50 --val-episodes 0 --expert "$EXPERT"
   evaluate ${P}_dagger "$(ls "$D/checkpoints/${P}_dagger"/iter*/ckpt.[0-9]*.pt | sort -V | tail -1)"
   runs="$runs ${P}_dagger"
 fi

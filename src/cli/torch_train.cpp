@@ -163,6 +163,9 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   collect->add_option("--labels", ca->cfg.labels, "instruction components: gold | parser | other")->capture_default_str();
   collect->add_option("--batch", ca->cfg.batch, "episodes in flight")->capture_default_str();
   collect->add_option("--commit-every", ca->cfg.commit_every, "records per LMDB transaction")->capture_default_str();
+  collect->add_option("--expert", ca->cfg.expert, "demonstrator: shortest | search (ObjectNav: finds the goal first)")
+      ->check(CLI::IsMember({"shortest", "search"}))
+      ->capture_default_str();
   collect->callback([ca] { run_collect(*ca); });
 
   auto* train = cli::find_or_add_subcommand(app, "train", "encoder pretraining, behaviour cloning, DAgger");
@@ -184,6 +187,9 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   dagger->add_option("--dagger-lr", da->dagger.lr, "learning rate of the iterations")->capture_default_str();
   dagger->add_option("--dagger-store", da->dagger_store, "aggregate store name (default <run>_rollouts)");
   dagger->add_option("--train-split", da->train_split, "episodes the rollouts come from")->capture_default_str();
+  dagger->add_option("--expert", da->collect.expert, "labels from: shortest | search (ObjectNav)")
+      ->check(CLI::IsMember({"shortest", "search"}))
+      ->capture_default_str();
   dagger->callback([da] { run_train_dagger(*da); });
 });
 

@@ -58,8 +58,8 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   ExperimentProtocol p;
   check_keys(j,
              {"task", "preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
-              "dagger_iterations", "dagger_episodes", "dagger_epochs", "eval_split", "eval_episodes", "eval_batch",
-              "eval_seed"},
+              "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "eval_split", "eval_episodes",
+              "eval_batch", "eval_seed"},
              file, "protocol");
   get(j, "task", p.task, file, "protocol");
   get(j, "preset", p.preset, file, "protocol");
@@ -72,11 +72,15 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   get(j, "dagger_iterations", p.dagger_iterations, file, "protocol");
   get(j, "dagger_episodes", p.dagger_episodes, file, "protocol");
   get(j, "dagger_epochs", p.dagger_epochs, file, "protocol");
+  get(j, "expert", p.expert, file, "protocol");
   get(j, "eval_split", p.eval_split, file, "protocol");
   get(j, "eval_episodes", p.eval_episodes, file, "protocol");
   get(j, "eval_batch", p.eval_batch, file, "protocol");
   get(j, "eval_seed", p.eval_seed, file, "protocol");
   if (p.task != "vln" && p.task != "objectnav") fail(file, "protocol", "task", "must be vln or objectnav");
+  if (p.expert != "shortest" && p.expert != "search") fail(file, "protocol", "expert", "must be shortest or search");
+  if (p.expert == "search" && p.task != "objectnav")
+    fail(file, "protocol", "expert", "the search expert is for ObjectNav (VLN's goal is described, not searched for)");
   check_range(file + ": protocol", "train_episodes", p.train_episodes, 1, 1e8);
   check_range(file + ": protocol", "stage1_epochs", p.stage1_epochs, 0, 1e4);
   check_range(file + ": protocol", "stage2_epochs", p.stage2_epochs, 0, 1e4);
@@ -117,8 +121,10 @@ ExperimentSpec load_experiment(const std::string& path) {
     get(r, "note", run.note, path, where);
     if (run.name.empty()) fail(path, where, "name", "missing");
     if (!names.insert(run.name).second) fail(path, where, "name", "'" + run.name + "' appears twice");
-    if (!run.agent.empty() && run.agent != "random" && run.agent != "forward")
-      fail(path, where, "agent", "must be random or forward (or absent for a trained policy)");
+    if (!run.agent.empty() && run.agent != "random" && run.agent != "forward" && run.agent != "search")
+      fail(path, where, "agent", "must be random, forward or search (or absent for a trained policy)");
+    if (run.agent == "search" && s.protocol.task != "objectnav")
+      fail(path, where, "agent", "the search expert is an ObjectNav agent");
     if (run.labels != "gold" && run.labels != "parser" && run.labels != "other")
       fail(path, where, "labels", "must be gold, parser or other");
     if (run.seeds.empty()) fail(path, where, "seeds", "needs at least one seed");
@@ -192,7 +198,7 @@ void check_fingerprint(const Json& record, const Json& now, const std::string& f
 }
 
 Json protocol_json(const ExperimentProtocol& p) {
-  return Json{{"task", p.task},
+  Json j{{"task", p.task},
               {"preset", p.preset},
               {"store", p.store},
               {"train_episodes", p.train_episodes},
@@ -207,6 +213,10 @@ Json protocol_json(const ExperimentProtocol& p) {
               {"eval_episodes", p.eval_episodes},
               {"eval_batch", p.eval_batch},
               {"eval_seed", p.eval_seed}};
+  // Written only when it is not the default, so that the records measured before the field existed keep
+  // their keys.
+  if (p.expert != ExperimentProtocol{}.expert) j["expert"] = p.expert;
+  return j;
 }
 
 // What decides a (run, seed)'s numbers — the protocol, the resolved policy options (or the reference
@@ -218,7 +228,7 @@ std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t
     what["agent"] = r.agent;
     what.erase("labels");
     for (const char* k : {"preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
-                          "dagger_iterations", "dagger_episodes", "dagger_epochs"})
+                          "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert"})
       what["protocol"].erase(k);  // a reference agent trains on nothing
   } else {
     Json section = r.model;
@@ -242,6 +252,7 @@ void ensure_store(Context& c, const ExperimentRun& r) {
   CollectConfig cc;
   cc.scenes_dir = c.opt.scenes_dir;
   cc.labels = r.labels;
+  cc.expert = c.spec.protocol.expert;
   cc.max_episodes = c.spec.protocol.train_episodes;
   collect_trajectories(c.train_episodes, c.sim, *c.encoders, store_for(c, r), cc, nullptr,
                        Json{{"split", "train"}, {"task", c.spec.protocol.task}, {"labels", r.labels},
@@ -332,6 +343,7 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
       CollectConfig cc;
       cc.scenes_dir = c.opt.scenes_dir;
       cc.labels = r.labels;
+      cc.expert = p.expert;
       auto t0 = Clock::now();
       last = run_dagger(dc, base, last, c.train_episodes, c.sim, *c.encoders, cc).final_checkpoint;
       phases["dagger_s"] = since(t0);

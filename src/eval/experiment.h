@@ -33,6 +33,7 @@ struct ExperimentProtocol {
   int dagger_iterations = 0;       // DAgger after stage 2 (0: none)
   int dagger_episodes = 300;
   int dagger_epochs = 1;
+  std::string expert = "shortest"; // demonstrator of the trajectories and DAgger labels: shortest | search
   std::string eval_split = "val_unseen";
   int eval_episodes = -1;          // -1: the whole split
   int eval_batch = 32;

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "sim/scene_model.h"
+#include "task/search_expert.h"
 
 namespace rvinav {
 
@@ -36,7 +37,8 @@ std::unique_ptr<Agent> make_reference_agent(const std::string& name) {
   if (name == "random") return std::make_unique<RandomAgent>();
   if (name == "forward") return std::make_unique<ForwardAgent>();
   if (name == "expert") return std::make_unique<ExpertAgent>();
-  fail("--agent", "", "", "unknown agent '" + name + "' (expected random, forward, expert or ckpt:PATH)");
+  if (name == "search") return std::make_unique<SearchAgent>();
+  fail("--agent", "", "", "unknown agent '" + name + "' (expected random, forward, expert, search or ckpt:PATH)");
 }
 
 }  // namespace rvinav

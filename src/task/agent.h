@@ -30,6 +30,7 @@ struct EvalEpisode {
   std::vector<Component> component_labels;       // one per non-pad token when the file has gold labels
   std::vector<SubInstruction> sub_instructions;  // gold sub-instruction alignment (may be empty)
   int expert_steps = 0;             // length of the expert's action sequence when known (0: unknown)
+  int goal_category = 0;            // ObjectNav: mpcat40 index of the goal category (0: VLN or unknown)
 };
 
 // One active episode at one decision: its state, its observation (null when the agent does not need
@@ -99,7 +100,8 @@ class ExpertAgent : public Agent {
   void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) override;
 };
 
-// "random" | "forward" | "expert"; throws Error naming the flag otherwise.
+// "random" | "forward" | "expert" | "search" (ObjectNav's searching demonstrator, task/search_expert.h);
+// throws Error naming the flag otherwise.
 std::unique_ptr<Agent> make_reference_agent(const std::string& name);
 
 }  // namespace rvinav

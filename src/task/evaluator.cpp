@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/threads.h"
+#include "scene/mpcat40.h"
 
 namespace rvinav {
 
@@ -67,6 +68,12 @@ std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
     EvalEpisode e = eval_episode_base(ep, TaskKind::kObjectNav);
     e.goals = set.view_points_for(ep);
     e.success_distance = kObjectNavSuccessDistance;
+    // Our scenes label pixels with mpcat40 indices, which are MP3D's category ids.
+    auto id = set.category_to_scene_annotation_category_id.find(ep.object_category);
+    if (set.scene_annotation_key == "category_to_mp3d_category_id" && id != set.category_to_scene_annotation_category_id.end())
+      e.goal_category = static_cast<int>(id->second);
+    else
+      e.goal_category = mpcat40_index(ep.object_category).value_or(0);
     e.instruction_text = objectnav_instruction(ep.object_category);
     e.instruction_tokens = objectnav_vocab().encode(e.instruction_text, Vocab::kVlnceLength);
     out.push_back(std::move(e));

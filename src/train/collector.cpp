@@ -17,6 +17,8 @@ void to_json(Json& j, const CollectConfig& c) {
   j = Json{{"scenes_dir", c.scenes_dir}, {"labels", c.labels},   {"batch", c.batch},
            {"commit_every", c.commit_every}, {"max_episodes", c.max_episodes}, {"seed", c.seed},
            {"expert_probability", c.expert_probability}, {"key_prefix", c.key_prefix}, {"ego_map", c.ego_map}};
+  // Only written when it differs from the default, so that the headers of earlier stores stay as they were.
+  if (c.expert != CollectConfig{}.expert) j["expert"] = c.expert;
 }
 
 void from_json(const Json& j, CollectConfig& c) {
@@ -29,6 +31,7 @@ void from_json(const Json& j, CollectConfig& c) {
   c.seed = j.value("seed", d.seed);
   c.expert_probability = j.value("expert_probability", d.expert_probability);
   c.key_prefix = j.value("key_prefix", d.key_prefix);
+  c.expert = j.value("expert", d.expert);
   if (j.contains("ego_map")) c.ego_map = j["ego_map"].get<EgoMapSpec>();
 }
 
@@ -76,6 +79,7 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
   if (!todo.empty()) {
     RolloutOptions ro;
     ro.expert_probability = cfg.expert_probability;
+    ro.expert = cfg.expert;
     ro.sample = true;
     ro.record = true;
     ro.labels = cfg.labels;

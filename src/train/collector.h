@@ -26,6 +26,7 @@ struct CollectConfig {
   int max_episodes = -1;         // the first N episodes only (>= 0)
   uint64_t seed = 0;             // per-episode streams (DAgger's expert/policy choice and samples)
   double expert_probability = 1; // 1: expert demonstrations; DAgger: p^n
+  std::string expert = "shortest"; // shortest (the geodesic follower) | search (ObjectNav: task/search_expert.h)
   std::string key_prefix;        // record keys = key_prefix + episode_id ("dagger2/")
   bool progress = true;
   EgoMapSpec ego_map;

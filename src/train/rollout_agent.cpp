@@ -10,6 +10,7 @@
 #include "model/policy.h"
 #include "render/vsp_labels.h"
 #include "sim/scene_model.h"
+#include "task/search_expert.h"
 
 namespace rvinav {
 
@@ -19,6 +20,7 @@ struct RolloutAgent::SlotState {
   EgoMap map;
   TrajectoryRecord record;
   double d0 = -1;  // geodesic start → goal, set at the first step
+  std::unique_ptr<SearchExpert> search;  // the episode's searching expert (expert = search), built at step 0
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
 
@@ -79,6 +81,8 @@ RolloutAgent::RolloutAgent(const Simulator& sim, const FrozenEncoders& encoders,
     fail("rollout", "", "sim.render_semantic", "recording needs semantic images for the map and VSP targets");
   if (options_.record && !sink_) fail("rollout", "", "sink", "recording needs a sink");
   if (options_.batch < 1) fail("rollout", "", "batch", "must be >= 1");
+  if (options_.expert != "shortest" && options_.expert != "search")
+    fail("rollout", "", "expert", "unknown expert '" + options_.expert + "' (shortest|search)");
   options_.ego_map.validate("rollout.ego_map");
 }
 
@@ -95,6 +99,7 @@ void RolloutAgent::reset(size_t slot, const EvalEpisode& episode) {
   s->episode = &episode;
   s->maps.reset();
   s->d0 = -1;
+  s->search.reset();
   if (policy_) {
     if (!wave_pending_) wave_.clear();
     wave_pending_ = true;
@@ -224,8 +229,16 @@ void RolloutAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& ac
 
   bool need_expert = options_.record || options_.expert_probability > 0;
   std::vector<int> expert(steps.size(), -1);
-  if (need_expert)
+  if (need_expert && options_.expert == "search") {
+    // Stateful: it must see every step of its episode, whoever chose the action.
+    parallel_for(steps.size(), [&](size_t k) {
+      auto& search = slots_.at(steps[k].slot)->search;
+      if (!search) search = make_search_expert(steps[k]);
+      expert[k] = search->next_action(*steps[k].state, steps[k].observation->panorama.views.front().semantic);
+    });
+  } else if (need_expert) {
     parallel_for(steps.size(), [&](size_t k) { expert[k] = sim_.expert_action(*steps[k].state, steps[k].episode->goals); });
+  }
   std::vector<int> policy;
   if (policy_ && options_.expert_probability < 1) policy = policy_actions(steps, rgb, depth);
 

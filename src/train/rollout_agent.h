@@ -16,12 +16,14 @@
 #include "train/trajectory_record.h"
 
 namespace rvinav {
+class SearchExpert;
 namespace model {
 class Policy;
 }
 
 struct RolloutOptions {
   double expert_probability = 0;  // per step: execute the expert's action with this probability
+  std::string expert = "shortest"; // whose labels: shortest (geodesic follower) | search (ObjectNav searcher)
   bool sample = false;            // policy actions sampled from softmax(logits) instead of the argmax
   bool record = false;            // build TrajectoryRecords (needs the semantic images)
   std::string labels = "gold";    // instruction components: gold (parser when absent) | parser | other

@@ -66,6 +66,16 @@ TEST(Experiment, LoadsASpecAndRefusesWhatWouldSilentlyChangeARow) {
   j["runs"][0]["agent"] = "expert";
   EXPECT_NE(error_of(j).find("agent"), std::string::npos) << error_of(j);
   j = valid_spec();
+  j["protocol"]["expert"] = "search";  // VLN's goal is described, not searched for
+  EXPECT_NE(error_of(j).find("protocol: expert"), std::string::npos) << error_of(j);
+  j["protocol"]["task"] = "objectnav";
+  EXPECT_EQ(error_of(j), "");
+  j["protocol"]["expert"] = "oracle";
+  EXPECT_NE(error_of(j).find("protocol: expert"), std::string::npos) << error_of(j);
+  j = valid_spec();
+  j["runs"][0]["agent"] = "search";
+  EXPECT_NE(error_of(j).find("ObjectNav"), std::string::npos) << error_of(j);
+  j = valid_spec();
   j["protocol"]["task"] = "eqa";
   EXPECT_NE(error_of(j).find("task"), std::string::npos) << error_of(j);
   EXPECT_THROW(load_experiment("/nonexistent/x.json"), Error);

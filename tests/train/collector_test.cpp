@@ -12,6 +12,7 @@
 #include "test_support.h"
 #include "model/checkpoint.h"
 #include "core/json_io.h"
+#include "task/objectnav_episode.h"
 #include "train/batch_builder.h"
 #include "train/communicator.h"
 #include "train/dagger.h"
@@ -65,6 +66,17 @@ const Fixture& fixture() {
     return x;
   }();
   return f;
+}
+
+// An untrained tiny policy over the fixture's 16 + 8 feature dimensions, in eval mode.
+std::shared_ptr<model::Policy> untrained_policy(uint64_t seed) {
+  auto o = model::preset_options("tiny");
+  o.rgb_dim = 16;
+  o.depth_dim = 8;
+  torch::manual_seed(seed);
+  auto policy = model::make_policy(o);
+  policy->eval();
+  return policy;
 }
 
 CollectConfig config() {
@@ -158,12 +170,7 @@ TEST(Collector, RecordsTheExpertWithEveryTarget) {
 TEST(Collector, DaggerMixtureRecordsExpertLabelsFromTheAgentsState) {
   const auto& f = fixture();
   Simulator sim(f.sim_cfg);
-  auto o = model::preset_options("tiny");
-  o.rgb_dim = 16;
-  o.depth_dim = 8;
-  torch::manual_seed(1);
-  auto policy = model::make_policy(o);
-  policy->eval();
+  auto policy = untrained_policy(1);
   CollectConfig c = config();
   c.expert_probability = 0.3;
   c.key_prefix = "dagger1/";
@@ -320,4 +327,48 @@ TEST(Collector, ObjectNavEpisodesWithOneForwardView) {
   EvalResult er = evaluate_policy(model::load_checkpoint(tr.last_checkpoint).policy, *f.encoders, {e}, sim, pc);
   ASSERT_EQ(er.episodes.size(), 1u);
   EXPECT_TRUE(er.episodes[0].distance_to_success.has_value());
+}
+
+TEST(Collector, SearchExpertDemonstratesAndLabelsObjectNavEpisodes) {
+  // An episode to the counter's view points demonstrated by the searching expert, with a goal category the
+  // scene has none of (mpcat40 18, toilet) so that it never sees it and has to sweep both rooms: it reaches
+  // the goal too, takes more steps than the shortest-path follower, says so in the store's header, and labels
+  // a DAgger mixture from the agent's own states.
+  const auto& f = fixture();
+  SimConfig cfg = task_sim_config(TaskKind::kObjectNav, f.sim_cfg);
+  Simulator sim(cfg);
+  EvalEpisode e = f.episodes[0];
+  e.task = TaskKind::kObjectNav;
+  e.episode_id = "search1";
+  e.goal_category = 18;
+  e.instruction_text = objectnav_instruction("counter");
+  e.instruction_tokens = objectnav_vocab().encode(e.instruction_text, 200);
+  e.goals = {test::at(7.2, 1.5), test::at(7.2, 2.0), test::at(7.2, 2.5)};
+  e.success_distance = kObjectNavSuccessDistance;
+  CollectConfig c = config();
+  CollectSummary shortest = collect_trajectories({e}, sim, *f.encoders, (f.root / "on_shortest.lmdb").string(), c);
+  c.expert = "search";
+  std::string path = (f.root / "on_search.lmdb").string();
+  CollectSummary s = collect_trajectories({e}, sim, *f.encoders, path, c);
+  ASSERT_EQ(s.collected, 1);
+  EXPECT_DOUBLE_EQ(s.metrics.success.value_or(0), 1.0);
+  EXPECT_GT(s.steps, shortest.steps);
+  {
+    auto store = TrajectoryStore::open_for_read(path);
+    EXPECT_EQ(store.producer().at("collect").at("expert"), "search");
+    TrajectoryRecord r = store.get("search1");
+    EXPECT_EQ(r.expert_action, r.taken_action);
+    EXPECT_EQ(r.expert_action.back(), 0);
+  }
+
+  auto policy = untrained_policy(2);
+  c.expert_probability = 0.5;
+  c.key_prefix = "dagger1/";
+  CollectSummary mixed = collect_trajectories({e}, sim, *f.encoders, path, c, policy);
+  ASSERT_EQ(mixed.collected, 1);
+  TrajectoryRecord r = TrajectoryStore::open_for_read(path).get("dagger1/search1");
+  for (int8_t a : r.expert_action) EXPECT_TRUE(a >= 0 && a <= 3);
+
+  c.expert = "oracle";
+  EXPECT_THROW(collect_trajectories({e}, sim, *f.encoders, (f.root / "on_bad.lmdb").string(), c, policy), Error);
 }
