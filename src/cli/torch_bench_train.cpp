@@ -27,7 +27,10 @@ const cli::CommandRegistrar reg(910, [](CLI::App& app) {
   auto a = std::make_shared<BenchTrainArgs>();
   cmd->add_option("--preset", a->bench.preset, "model preset")->capture_default_str();
   cmd->add_option("--batch", a->bench.batch, "global batch (trajectories per update, over all ranks)")->capture_default_str();
-  cmd->add_option("--steps", a->bench.steps, "steps per trajectory (T)")->capture_default_str();
+  cmd->add_option("--steps", a->bench.steps, "steps of the longest trajectory (T)")->capture_default_str();
+  cmd->add_option("--min-steps", a->bench.min_steps,
+                  "shortest trajectory; lengths uniform in [min, T] (default T - 10; the default VLN train split's "
+                  "10th-90th percentiles of expert lengths are 32-69)");
   cmd->add_option("--views", a->bench.views, "views per step (K)")->capture_default_str();
   cmd->add_option("--iters", a->bench.iters, "timed updates")->capture_default_str();
   cmd->add_option("--out", a->out, "also write the result as JSON here (rank 0)");
@@ -39,6 +42,7 @@ const cli::CommandRegistrar reg(910, [](CLI::App& app) {
       std::vector<std::string> command{"bench", "train", "--preset", a->bench.preset,
                                        "--batch", std::to_string(a->bench.batch),
                                        "--steps", std::to_string(a->bench.steps),
+                                       "--min-steps", std::to_string(a->bench.min_steps),
                                        "--views", std::to_string(a->bench.views),
                                        "--iters", std::to_string(a->bench.iters)};
       if (!a->out.empty()) command.insert(command.end(), {"--out", a->out});

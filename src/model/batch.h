@@ -62,7 +62,10 @@ struct BatchOutput {
   torch::Tensor progress;        // [B, T]
   torch::Tensor word_weights;    // [B, T, L] W_t
   torch::Tensor affinity;        // [B, T, L, hw]
-  torch::Tensor map_logits;      // [B, T, C, H, W]
+  torch::Tensor map_logits;      // [B, T, C, H, W], or [1, N, C, H, W] when real_steps is defined
+  // [N] int64 b·T + t of the real steps, when map_logits holds only those (the ISR policy: the largest
+  // output, 40 KB per step, is not unpacked to the padded B × T just to be masked).
+  torch::Tensor real_steps;
   torch::Tensor vsp_presence;    // [B, T, K, cats] logits
   torch::Tensor vsp_area;        // [B, T, K, cats] logits
   torch::Tensor query_step;      // [B, T] t' used for VI

@@ -1,6 +1,7 @@
 #include "model/isr_policy.h"
 
 #include "core/error.h"
+#include "model/step_packing.h"
 
 namespace rvinav::model {
 
@@ -54,67 +55,77 @@ std::vector<int64_t> IsrPolicy::state_sizes() const {
 BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   auto b = prepare_batch(batch_in);
   const auto& lo = options_.loss;
-  const int64_t B = b.batch_size(), T = b.steps(), K = b.views(), d = options_.d, hw = isr_->grids();
+  const int64_t B = b.batch_size(), T = b.steps(), K = b.views(), d = options_.d;
   auto [tokens, pad] = prepare_instruction(b.instruction);
   const int64_t L = tokens.size(1);
   BatchOutput out;
   out.word_pad = pad;
 
+  // Only the real steps are computed (packed: a batch is as long as its longest trajectory, and the rest is
+  // padding the losses mask away). Packing is step-major with the longest trajectories first, so the
+  // trajectories still running at step t are the first running[t] rows of step t's block.
+  const StepPacking pk = pack_steps(b.step_mask);
+  auto real = [&](const torch::Tensor& x) { return x.flatten(0, 1).index_select(0, pk.flat); };
   auto lopt = torch::TensorOptions().dtype(torch::kLong).device(device_);
-  auto step = torch::arange(T, lopt).view({1, T}).expand({B, T}).reshape({B * T});
-  auto obs = obs_enc_->forward(b.rgb.reshape({B * T, K, -1}), b.depth.reshape({B * T, K, -1}),
-                               b.view_heading.reshape({B * T, K}), b.pose.reshape({B * T, 4}),
-                               b.prev_action.reshape({B * T}), step)
-                 .view({B, T, K + 1, d});
+  auto step = torch::arange(T, lopt).view({1, T}).expand({B, T}).reshape({B * T}).index_select(0, pk.flat);
+  auto obs = obs_enc_->forward(real(b.rgb), real(b.depth), real(b.view_heading), real(b.pose),
+                               real(b.prev_action), step);  // [N, K + 1, d]
 
   const bool vi_on = loss_enabled(lo, "con") || loss_enabled(lo, "kl");
   torch::Tensor query_tokens;
   if (vi_on) {
     out.query_step = query_steps(b);
     auto qpose = b.pose.gather(1, out.query_step.unsqueeze(-1).expand({B, T, 4}));  // [B, T, 4]
-    query_tokens = vi_->query_token(qpose);                                          // [B, T, d]
+    query_tokens = vi_->query_token(real(qpose)).unsqueeze(1);                       // [N, 1, d]
   }
 
-  // The recursion: only this loop is sequential; every head below runs on all B·T steps at once.
-  // unbind (one backward op) rather than select per step: each select's backward writes a zero tensor
-  // of the whole [B, T, ...] input, T times per update. The query mask is the same at every step.
+  // The recursion: only this loop is sequential; every head below runs on all N steps at once. The state
+  // is narrowed to the running prefix, not gathered; split (one backward op) rather than a narrow per step,
+  // whose backward would write a zero tensor of the whole [N, ...] input T times per update. The query mask
+  // is the same at every step.
+  std::vector<int64_t> sizes;
+  for (int64_t n : pk.running)
+    if (n > 0) sizes.push_back(n);
+  const auto obs_steps = obs.split_with_sizes(sizes, 0);
+  const auto query_steps_in = vi_on ? query_tokens.split_with_sizes(sizes, 0) : std::vector<torch::Tensor>{};
+  const auto mask = vi_on ? isr_->block_mask(K + 1, 1, device_) : torch::Tensor();
   auto m = isr_->initial(B);
   std::vector<torch::Tensor> ms, qs;
-  ms.reserve(T);
-  const auto obs_steps = obs.unbind(1);
-  const auto query_steps_in = vi_on ? query_tokens.unsqueeze(2).unbind(1) : std::vector<torch::Tensor>{};
-  const auto mask = vi_on ? isr_->block_mask(K + 1, 1, device_) : torch::Tensor();
-  for (int64_t t = 0; t < T; ++t) {
-    if (options_.truncation > 0 && t > 0 && t % options_.truncation == 0) m = m.detach();
-    auto q = vi_on ? query_steps_in[static_cast<size_t>(t)] : torch::Tensor();
-    auto [mt, qo] = isr_->forward(m, obs_steps[static_cast<size_t>(t)], q, mask);
+  ms.reserve(sizes.size());
+  for (size_t t = 0; t < sizes.size(); ++t) {
+    if (options_.truncation > 0 && t > 0 && t % static_cast<size_t>(options_.truncation) == 0) m = m.detach();
+    m = m.narrow(0, 0, sizes[t]);
+    auto q = vi_on ? query_steps_in[t] : torch::Tensor();
+    auto [mt, qo] = isr_->forward(m, obs_steps[t], q, mask);
     m = mt;
     ms.push_back(mt);
     if (vi_on) qs.push_back(qo.squeeze(1));
   }
-  auto grids = torch::stack(ms, 1).view({B * T, hw, d});
-  auto obs_flat = obs.view({B * T, K + 1, d});
+  auto grids = torch::cat(ms, 0);  // [N, hw, d], packed like obs
 
   auto words = text_->forward(tokens, pad);
-  auto prepared = fusion_->prepare(words, pad).repeat_interleave(T, 0);  // [B·T, L, d]
-  auto pad_rep = pad.repeat_interleave(T, 0);
+  auto prepared = fusion_->prepare(words, pad).index_select(0, pk.row);  // [N, L, d]
+  auto pad_real = pad.index_select(0, pk.row);
   torch::Tensor affinity;
-  auto fused = fusion_->forward(prepared, pad_rep, grids, &affinity);
-  out.action_logits = action_->forward(fused, pad_rep, grids, obs_flat).reshape({B, T, -1});
-  out.affinity = affinity.reshape({B, T, L, hw});
-  auto [w, p] = progress_->forward(fused, pad_rep);
-  out.word_weights = w.reshape({B, T, L});
-  out.progress = p.reshape({B, T});
+  auto fused = fusion_->forward(prepared, pad_real, grids, &affinity);
+  out.action_logits = unpack_steps(action_->forward(fused, pad_real, grids, obs), pk);
+  out.affinity = unpack_steps(affinity, pk);
+  auto [w, p] = progress_->forward(fused, pad_real);
+  out.word_weights = unpack_steps(w, pk);
+  out.progress = unpack_steps(p, pk);
 
-  if (loss_enabled(lo, "map")) out.map_logits = sli_->forward(grids).reshape({B, T, options_.map_classes, options_.map_size, options_.map_size});
+  if (loss_enabled(lo, "map")) {
+    out.map_logits = sli_->forward(grids).unsqueeze(0);  // [1, N, C, H, W]
+    out.real_steps = pk.flat;
+  }
   if (loss_enabled(lo, "sem")) {
-    auto [pres, area] = vsp_->forward(obs.narrow(2, 0, K));
-    out.vsp_presence = pres;
-    out.vsp_area = area;
+    auto [pres, area] = vsp_->forward(obs.narrow(1, 0, K));
+    out.vsp_presence = unpack_steps(pres, pk);
+    out.vsp_area = unpack_steps(area, pk);
   }
   if (vi_on) {
     if (!b.pano_rgb.defined()) fail("batch", "", "pano_rgb", "needed by the VI losses");
-    out.vq = vi_->predict(torch::stack(qs, 1));   // [B, T, d]
+    out.vq = unpack_steps(vi_->predict(torch::cat(qs, 0)), pk);  // [B, T, d]
     out.v_pano = vi_->project_panorama(b.pano_rgb);  // [B, T, d]
     if (loss_enabled(lo, "kl")) {
       auto v_target = out.v_pano.gather(1, out.query_step.unsqueeze(-1).expand({B, T, d}));
@@ -132,10 +143,10 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   }
   const bool pa_on = loss_enabled(lo, "pa"), sa_on = loss_enabled(lo, "sa");
   if (pa_on || sa_on) {
-    auto m_bar = selected_grid_mean(affinity, grids, pad_rep);  // [B·T, d]
-    out.m_bar = m_bar.reshape({B, T, d});
-    if (pa_on) out.pa_logits = pa_->forward(m_bar, L).reshape({B, T, L});
-    if (sa_on) out.fused_words = fused.reshape({B, T, L, d});
+    auto m_bar = selected_grid_mean(affinity, grids, pad_real);  // [N, d]
+    out.m_bar = unpack_steps(m_bar, pk);
+    if (pa_on) out.pa_logits = unpack_steps(pa_->forward(m_bar, L), pk);
+    if (sa_on) out.fused_words = unpack_steps(fused, pk);
   }
   return out;
 }

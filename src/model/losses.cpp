@@ -156,7 +156,11 @@ LossResult compute_losses(const LossOptions& o, int64_t k, const TrajectoryBatch
   }
   if (loss_enabled(o, "map") && out.map_logits.defined()) {
     need("ego_map", b.ego_map);
-    auto l = map_loss(out.map_logits, b.ego_map, mask);
+    // A masked mean over the real cells: the same value over the packed real steps.
+    auto l = out.real_steps.defined()
+                 ? map_loss(out.map_logits, b.ego_map.flatten(0, 1).index_select(0, out.real_steps).unsqueeze(0),
+                            torch::ones({1, out.real_steps.size(0)}, mask.options()))
+                 : map_loss(out.map_logits, b.ego_map, mask);
     add("map", l);
     beta_sum = beta_sum + l;
   }

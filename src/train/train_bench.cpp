@@ -37,7 +37,8 @@ Json run_train_bench(const TrainBenchOptions& o, Communicator& comm) {
   model::SyntheticBatchSpec spec;
   spec.batch = o.batch / world;
   spec.steps = o.steps;
-  spec.min_steps = std::max(1, o.steps - 10);
+  spec.min_steps = o.min_steps > 0 ? o.min_steps : std::max(1, o.steps - 10);
+  if (spec.min_steps > o.steps) fail("bench train", "", "--min-steps", "must be at most --steps");
   spec.views = o.views;
   int64_t steps = 0;
   double seconds = 0;
@@ -64,6 +65,7 @@ Json run_train_bench(const TrainBenchOptions& o, Communicator& comm) {
          {"threads_per_rank", num_threads()},
          {"batch", o.batch},
          {"T", o.steps},
+         {"min_steps", spec.min_steps},
          {"K", o.views},
          {"iterations", o.iters},
          {"gradient_buckets", averager ? static_cast<int>(averager->buckets()) : 0},

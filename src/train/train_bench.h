@@ -14,7 +14,8 @@ class Communicator;
 struct TrainBenchOptions {
   std::string preset = "cpu";
   int batch = 8;   // global: trajectories per update, over all ranks
-  int steps = 50;  // T (lengths drawn in [steps − 10, steps])
+  int steps = 50;  // T: the longest trajectory
+  int min_steps = -1;  // lengths drawn uniformly in [min_steps, steps]; -1: steps − 10
   int views = 12;  // K
   int iters = 5;   // timed updates after one warm-up
   uint64_t seed = 0;

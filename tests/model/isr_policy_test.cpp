@@ -82,9 +82,13 @@ TEST(IsrPolicy, BatchedForwardMatchesSteppingAct) {
       batched = policy->forward_batch(batch).action_logits;  // [B, T, A]
     }
     policy->reset(batch.instruction);
+    ASSERT_FALSE(batch.step_mask.all().item<bool>());  // some trajectories end early: padding is skipped
     for (int64_t t = 0; t < batch.steps(); ++t) {
       auto out = policy->act(step_of(batch, t));
-      EXPECT_LT(max_diff(out.logits, batched.select(1, t)), 1e-5) << type << " t=" << t;
+      // Only the real steps mean anything (the ISR policy leaves padded steps at zero).
+      auto real = batch.step_mask.select(1, t).unsqueeze(-1);
+      EXPECT_LT(max_diff(out.logits.masked_fill(~real, 0), batched.select(1, t).masked_fill(~real, 0)), 1e-5)
+          << type << " t=" << t;
     }
   }
 }
