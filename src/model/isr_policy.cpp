@@ -52,6 +52,33 @@ std::vector<int64_t> IsrPolicy::state_sizes() const {
           pad_.defined() ? pad_.numel() : 0};
 }
 
+torch::Tensor IsrPolicy::fuse_by_trajectory(const torch::Tensor& prepared, const torch::Tensor& pad,
+                                            const torch::Tensor& grids, const StepPacking& pk,
+                                            torch::Tensor* affinity) {
+  // The words are the queries of every fusion layer, and a batch is padded to its longest instruction
+  // (20–52 tokens as generated): fused per trajectory, each step attends with its own words only. Needs
+  // the real words to be a prefix (they are: tokens, then <pad>; vision_only keeps position 0).
+  const int64_t B = prepared.size(0), L = prepared.size(1), d = prepared.size(2);
+  auto words = (~pad).sum(1).to(torch::kCPU);
+  auto prefix = torch::arange(L, words.options()).view({1, L}) < words.view({B, 1});
+  if (!torch::equal(prefix, (~pad).to(torch::kCPU))) {  // not a prefix: fuse with the padded words
+    return fusion_->forward(prepared.index_select(0, pk.row), pad.index_select(0, pk.row), grids, affinity);
+  }
+  const auto steps = grids.index_select(0, pk.by_trajectory).split_with_sizes(pk.lengths, 0);
+  std::vector<torch::Tensor> fused, aff;
+  for (int64_t b = 0; b < B; ++b) {
+    const int64_t n = pk.lengths[static_cast<size_t>(b)], w = words[b].item<int64_t>();
+    if (n == 0) continue;
+    auto x = prepared[b].narrow(0, 0, w).unsqueeze(0).expand({n, w, d});
+    torch::Tensor a;
+    auto f = fusion_->forward(x, torch::zeros({n, w}, pad.options()), steps[static_cast<size_t>(b)], &a);
+    fused.push_back(torch::constant_pad_nd(f, {0, 0, 0, L - w}));        // [n, L, d]
+    aff.push_back(torch::constant_pad_nd(a, {0, 0, 0, L - w}));          // [n, L, hw]
+  }
+  if (affinity) *affinity = torch::cat(aff, 0).index_select(0, pk.from_trajectory);
+  return torch::cat(fused, 0).index_select(0, pk.from_trajectory);
+}
+
 BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   auto b = prepare_batch(batch_in);
   const auto& lo = options_.loss;
@@ -104,10 +131,10 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   auto grids = torch::cat(ms, 0);  // [N, hw, d], packed like obs
 
   auto words = text_->forward(tokens, pad);
-  auto prepared = fusion_->prepare(words, pad).index_select(0, pk.row);  // [N, L, d]
+  auto prepared = fusion_->prepare(words, pad);  // [B, L, d]
   auto pad_real = pad.index_select(0, pk.row);
   torch::Tensor affinity;
-  auto fused = fusion_->forward(prepared, pad_real, grids, &affinity);
+  auto fused = fuse_by_trajectory(prepared, pad, grids, pk, &affinity);
   out.action_logits = unpack_steps(action_->forward(fused, pad_real, grids, obs), pk);
   out.affinity = unpack_steps(affinity, pk);
   auto [w, p] = progress_->forward(fused, pad_real);

@@ -14,6 +14,7 @@
 #include "model/policy.h"
 #include "model/progress_tracker.h"
 #include "model/rvi_heads.h"
+#include "model/step_packing.h"
 
 namespace rvinav::model {
 
@@ -40,6 +41,10 @@ class IsrPolicy : public Policy {
   PositionAlignHead pa_{nullptr};
 
  private:
+  // Fusion of the packed steps, each trajectory with its own words only: [N, L, d], zero at padded words;
+  // affinity ← [N, L, hw].
+  torch::Tensor fuse_by_trajectory(const torch::Tensor& prepared, const torch::Tensor& pad,
+                                   const torch::Tensor& grids, const StepPacking& pk, torch::Tensor* affinity);
   // Episode state between act() calls.
   torch::Tensor m_;         // [B, hw, d]
   torch::Tensor prepared_;  // [B, L, d] instruction after the first fusion self-attention

@@ -28,7 +28,22 @@ StepPacking pack_steps(const torch::Tensor& step_mask) {
       row.push_back(ord[r]);
     }
   }
+  // Packed position of step s of the trajectory at rank r: the rows of the steps before s, plus r.
+  std::vector<int64_t> offset(static_cast<size_t>(p.steps) + 1, 0), rank(static_cast<size_t>(p.batch));
+  for (int64_t s = 0; s < p.steps; ++s) offset[static_cast<size_t>(s) + 1] = offset[static_cast<size_t>(s)] + p.running[static_cast<size_t>(s)];
+  for (int64_t r = 0; r < p.batch; ++r) rank[static_cast<size_t>(ord[r])] = r;
+  const int64_t* len_b = lengths.data_ptr<int64_t>();
+  std::vector<int64_t> by, from(flat.size());
+  for (int64_t b = 0; b < p.batch; ++b) {
+    p.lengths.push_back(len_b[b]);
+    for (int64_t s = 0; s < len_b[b]; ++s) {
+      from[static_cast<size_t>(offset[static_cast<size_t>(s)] + rank[static_cast<size_t>(b)])] = static_cast<int64_t>(by.size());
+      by.push_back(offset[static_cast<size_t>(s)] + rank[static_cast<size_t>(b)]);
+    }
+  }
   auto opts = torch::TensorOptions().dtype(torch::kLong);
+  p.by_trajectory = torch::tensor(by, opts).to(step_mask.device());
+  p.from_trajectory = torch::tensor(from, opts).to(step_mask.device());
   p.flat = torch::tensor(flat, opts).to(step_mask.device());
   p.row = torch::tensor(row, opts).to(step_mask.device());
   p.order = p.order.to(step_mask.device());

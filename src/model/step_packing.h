@@ -16,6 +16,10 @@ struct StepPacking {
   std::vector<int64_t> running;  // [T]: trajectories still running at step t (a prefix of `order`)
   torch::Tensor flat;            // [N] int64: b·T + t of every real step, step-major (t, then rank in order)
   torch::Tensor row;             // [N] int64: the trajectory b of every real step
+  // The same steps grouped by trajectory (b = 0, 1, …, each in step order): packed index of each, its
+  // inverse, and each trajectory's length.
+  torch::Tensor by_trajectory, from_trajectory;  // [N] int64
+  std::vector<int64_t> lengths;                  // [B]
   int64_t size() const { return flat.size(0); }
 };
 

@@ -23,6 +23,10 @@ TEST(StepPacking, LongestFirstStepMajorAndBack) {
   // Step 0 of rows 1, 3, 0, 2; step 1 of rows 1, 3, 0; steps 2 and 3 of rows 1, 3.
   EXPECT_TRUE(torch::equal(p.flat, torch::tensor({4, 12, 0, 8, 5, 13, 1, 6, 14, 7, 15})));
   EXPECT_TRUE(torch::equal(p.row, torch::tensor({1, 3, 0, 2, 1, 3, 0, 1, 3, 1, 3})));
+  // Grouped by trajectory: b = 0's two steps, b = 1's four, b = 2's one, b = 3's four; and back.
+  EXPECT_TRUE(torch::equal(p.by_trajectory, torch::tensor({2, 6, 0, 4, 7, 9, 3, 1, 5, 8, 10})));
+  EXPECT_EQ(p.lengths, (std::vector<int64_t>{2, 4, 1, 4}));
+  EXPECT_TRUE(torch::equal(p.by_trajectory.index_select(0, p.from_trajectory), torch::arange(11)));
 
   // A [B, T, 2] tensor packed by flat and unpacked again: the real steps come back, the rest is zero.
   auto x = torch::arange(32, torch::kFloat).view({4, 4, 2});
