@@ -30,15 +30,16 @@ StepPacking pack_steps(const torch::Tensor& step_mask) {
   }
   // Packed position of step s of the trajectory at rank r: the rows of the steps before s, plus r.
   std::vector<int64_t> offset(static_cast<size_t>(p.steps) + 1, 0), rank(static_cast<size_t>(p.batch));
-  for (int64_t s = 0; s < p.steps; ++s) offset[static_cast<size_t>(s) + 1] = offset[static_cast<size_t>(s)] + p.running[static_cast<size_t>(s)];
+  for (size_t s = 0; s < p.running.size(); ++s) offset[s + 1] = offset[s] + p.running[s];
   for (int64_t r = 0; r < p.batch; ++r) rank[static_cast<size_t>(ord[r])] = r;
   const int64_t* len_b = lengths.data_ptr<int64_t>();
   std::vector<int64_t> by, from(flat.size());
   for (int64_t b = 0; b < p.batch; ++b) {
     p.lengths.push_back(len_b[b]);
     for (int64_t s = 0; s < len_b[b]; ++s) {
-      from[static_cast<size_t>(offset[static_cast<size_t>(s)] + rank[static_cast<size_t>(b)])] = static_cast<int64_t>(by.size());
-      by.push_back(offset[static_cast<size_t>(s)] + rank[static_cast<size_t>(b)]);
+      const int64_t at = offset[static_cast<size_t>(s)] + rank[static_cast<size_t>(b)];
+      from[static_cast<size_t>(at)] = static_cast<int64_t>(by.size());
+      by.push_back(at);
     }
   }
   auto opts = torch::TensorOptions().dtype(torch::kLong);

@@ -27,7 +27,6 @@ SearchExpert::SearchExpert(const SceneModel& scene, int goal_category, std::vect
     auto p = scene.navmesh().snap(centre, kLookPointSnap);
     if (!p) continue;  // no floor near the centre: a room the agent cannot stand in
     Sweep s;
-    s.room_id = room.id;
     s.look_point = *p;
     s.headings.assign(static_cast<size_t>(bins_), false);
     sweeps_.push_back(std::move(s));
@@ -115,15 +114,17 @@ std::unique_ptr<SearchExpert> make_search_expert(const AgentStep& step, SearchEx
   return std::make_unique<SearchExpert>(*step.state->scene, ep.goal_category, ep.goals, cfg);
 }
 
-int SearchExperts::action(const AgentStep& step) {
-  auto& e = experts_[step.slot];
-  if (!e) e = make_search_expert(step, cfg_);
-  return e->next_action(*step.state, step.observation->panorama.views.front().semantic);
+int SearchExpert::next_action(const AgentStep& step) {
+  return next_action(*step.state, step.observation->panorama.views.front().semantic);
 }
 
 void SearchAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& actions) {
   actions.resize(steps.size());
-  for (size_t i = 0; i < steps.size(); ++i) actions[i] = experts_.action(steps[i]);
+  for (size_t i = 0; i < steps.size(); ++i) {
+    auto& e = experts_[steps[i].slot];
+    if (!e) e = make_search_expert(steps[i]);
+    actions[i] = e->next_action(steps[i]);
+  }
 }
 
 }  // namespace rvinav

@@ -41,13 +41,14 @@ class SearchExpert {
   // Takes in the agent's current state and its forward view's semantic image (mpcat40 per pixel), then returns the
   // action (0 STOP, 1 FORWARD, 2 LEFT, 3 RIGHT). Call once per step, in order.
   int next_action(const AgentState& agent, const ImageU8& forward_semantic);
+  // The same for one evaluation step: its state and its observation's forward view.
+  int next_action(const AgentStep& step);
 
   bool goal_seen() const { return seen_; }
   int rooms_swept() const;
 
  private:
   struct Sweep {
-    int room_id = -1;
     Vec3 look_point;
     std::vector<bool> headings;  // heading bins observed at the look point
     bool done = false;           // covered, or unreachable
@@ -71,29 +72,16 @@ class SearchExpert {
 // has no goal category id, or the step has no forward view.
 std::unique_ptr<SearchExpert> make_search_expert(const AgentStep& step, SearchExpertConfig cfg = {});
 
-// One SearchExpert per evaluation slot, built at an episode's first step (its scene is known only then). What the
-// reference agent "search" and the recording RolloutAgent share.
-class SearchExperts {
- public:
-  explicit SearchExperts(SearchExpertConfig cfg = {}) : cfg_(cfg) {}
-  void reset(size_t slot) { experts_.erase(slot); }
-  // The expert's action for this step of the slot's episode (needs the observation's forward view).
-  int action(const AgentStep& step);
-
- private:
-  SearchExpertConfig cfg_;
-  std::map<size_t, std::unique_ptr<SearchExpert>> experts_;
-};
-
-// The search expert as an evaluation agent ("search"): what its demonstrations score.
+// The search expert as an evaluation agent ("search"): what its demonstrations score. One expert per slot,
+// built at the episode's first step (its scene is known only then).
 class SearchAgent : public Agent {
  public:
   std::string name() const override { return "search"; }
-  void reset(size_t slot, const EvalEpisode&) override { experts_.reset(slot); }
+  void reset(size_t slot, const EvalEpisode&) override { experts_.erase(slot); }
   void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) override;
 
  private:
-  SearchExperts experts_;
+  std::map<size_t, std::unique_ptr<SearchExpert>> experts_;
 };
 
 }  // namespace rvinav

@@ -234,7 +234,7 @@ void RolloutAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& ac
     parallel_for(steps.size(), [&](size_t k) {
       auto& search = slots_.at(steps[k].slot)->search;
       if (!search) search = make_search_expert(steps[k]);
-      expert[k] = search->next_action(*steps[k].state, steps[k].observation->panorama.views.front().semantic);
+      expert[k] = search->next_action(steps[k]);
     });
   } else if (need_expert) {
     parallel_for(steps.size(), [&](size_t k) { expert[k] = sim_.expert_action(*steps[k].state, steps[k].episode->goals); });
