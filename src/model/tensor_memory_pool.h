@@ -16,7 +16,11 @@ struct TensorMemoryPoolStats {
 
 // Makes the pool LibTorch's CPU allocator (once per process; later calls do nothing). Blocks below
 // `min_bytes` go straight to c10's aligned malloc; the cache never holds more than `max_cached_bytes`.
-void install_tensor_memory_pool(size_t min_bytes = size_t{1} << 20, size_t max_cached_bytes = size_t{4} << 30);
+// The default leaves everything glibc keeps in its heap (below 32 MiB, apply_torch_threads' mallopt) to
+// glibc: its free chunks coalesce, while the pool's size-matched blocks do not, and a pool from 1 MiB
+// grew 52 MB of fresh, page-faulted memory per update for the first ten updates of `bench train` (1.44
+// against 0.98 GB at the plateau; BENCHMARKS.md).
+void install_tensor_memory_pool(size_t min_bytes = size_t{32} << 20, size_t max_cached_bytes = size_t{4} << 30);
 
 TensorMemoryPoolStats tensor_memory_pool_stats();
 
