@@ -404,6 +404,27 @@ std::vector<std::string> metric_keys(TaskKind task) {
   return {"success", "spl", "distance_to_success"};
 }
 
+}  // namespace
+
+std::pair<std::vector<Json>, std::vector<Json>> records_on_common_seeds(const std::vector<Json>& a,
+                                                                        const std::vector<Json>& b) {
+  auto has_seed = [](const std::vector<Json>& ds, const Json& seed) {
+    return std::any_of(ds.begin(), ds.end(), [&](const Json& d) { return d.at("seed") == seed; });
+  };
+  std::pair<std::vector<Json>, std::vector<Json>> out;
+  std::copy_if(a.begin(), a.end(), std::back_inserter(out.first), [&](const Json& d) { return has_seed(b, d.at("seed")); });
+  std::copy_if(b.begin(), b.end(), std::back_inserter(out.second), [&](const Json& d) { return has_seed(a, d.at("seed")); });
+  return out;
+}
+
+namespace {
+
+const ExperimentRun& find_run(const ExperimentSpec& spec, const std::string& name) {
+  for (const auto& r : spec.runs)
+    if (r.name == name) return r;
+  fail(spec.file, "comparisons", name, "no run of that name");  // the loader checked this already
+}
+
 Json build_report(const Context& c, const std::map<std::string, std::vector<Json>>& done) {
   const auto& spec = c.spec;
   Json rows = Json::array();
@@ -445,11 +466,19 @@ Json build_report(const Context& c, const std::map<std::string, std::vector<Json
   Json comparisons = Json::array();
   for (const auto& [a, b] : spec.comparisons) {
     auto ia = done.find(a), ib = done.find(b);
-    if (ia == done.end() || ib == done.end() || ia->second.empty() || ib->second.empty()) {
+    std::vector<Json> da = ia == done.end() ? std::vector<Json>{} : ia->second;
+    std::vector<Json> db = ib == done.end() ? std::vector<Json>{} : ib->second;
+    // Rows that list the same seeds are a paired design: the seed fixes the initial weights and the order of
+    // the demonstrations, and moves SR by more than most loss terms do, so while some seeds are still
+    // missing the rows are compared on the seeds both have finished, not one row's seed 0 against the
+    // other's seeds 0 and 1.
+    const ExperimentRun &ra = find_run(spec, a), &rb = find_run(spec, b);
+    if (ra.agent.empty() && rb.agent.empty() && ra.seeds == rb.seeds) std::tie(da, db) = records_on_common_seeds(da, db);
+    if (da.empty() || db.empty()) {
       comparisons.push_back(Json{{"a", a}, {"b", b}, {"pending", true}});
       continue;
     }
-    auto ea = seed_mean_episodes(ia->second), eb = seed_mean_episodes(ib->second);
+    auto ea = seed_mean_episodes(da), eb = seed_mean_episodes(db);
     for (const std::string metric : {"success", "spl"}) {
       PairedBootstrapConfig bc;
       bc.metric = metric;
@@ -464,8 +493,8 @@ Json build_report(const Context& c, const std::map<std::string, std::vector<Json
                                  {"lo", pc.lo},
                                  {"hi", pc.hi},
                                  {"real", pc.real},
-                                 {"seeds_a", static_cast<int>(ia->second.size())},
-                                 {"seeds_b", static_cast<int>(ib->second.size())}});
+                                 {"seeds_a", static_cast<int>(da.size())},
+                                 {"seeds_b", static_cast<int>(db.size())}});
     }
   }
   double total = 0;
@@ -706,16 +735,17 @@ std::string experiment_markdown(const Json& report) {
          "counted here too):" + shared + "\n";
   if (!report["comparisons"].empty()) {
     s += "\nPaired bootstrap over episodes of the seed-averaged per-episode metric (10,000 resamples, seed 0); a\n"
-         "difference is real only when its 95% interval excludes 0.\n\n";
-    s += "| A | B | metric | A | B | A − B | 95% interval | real |\n|---|---|---|---|---|---|---|---|\n";
+         "difference is real only when its 95% interval excludes 0. Rows that list the same seeds are compared on the\n"
+         "seeds both have finished (seeds: how many of A's and B's went in).\n\n";
+    s += "| A | B | metric | seeds | A | B | A − B | 95% interval | real |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : report["comparisons"]) {
       if (c.value("pending", false)) {
-        s += "| " + c["a"].get<std::string>() + " | " + c["b"].get<std::string>() + " | | pending | | | | |\n";
+        s += "| " + c["a"].get<std::string>() + " | " + c["b"].get<std::string>() + " | | | pending | | | | |\n";
         continue;
       }
       auto pct = [&](const char* k) { return fmt(100 * c[k].get<double>(), 1); };
       s += "| " + c["a"].get<std::string>() + " | " + c["b"].get<std::string>() + " | " + c["metric"].get<std::string>() +
-           " | " + pct("mean_a") + " | " + pct("mean_b") + " | " + (c["diff"].get<double>() >= 0 ? "+" : "") +
+           " | " + c["seeds_a"].dump() + " vs " + c["seeds_b"].dump() + " | " + pct("mean_a") + " | " + pct("mean_b") + " | " + (c["diff"].get<double>() >= 0 ? "+" : "") +
            pct("diff") + " | [" + pct("lo") + ", " + pct("hi") + "] | " + (c["real"].get<bool>() ? "yes" : "no") +
            " |\n";
     }

@@ -83,4 +83,9 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& options
 // The Markdown report of a results JSON (as run_experiment writes it).
 std::string experiment_markdown(const Json& report);
 
+// Two rows' finished records restricted to the seeds both have (matched on "seed"): the report compares rows
+// that list the same seeds this way, since the seed moves a row's SR by more than most loss terms do.
+std::pair<std::vector<Json>, std::vector<Json>> records_on_common_seeds(const std::vector<Json>& a,
+                                                                        const std::vector<Json>& b);
+
 }  // namespace rvinav

@@ -105,5 +105,19 @@ TEST(Experiment, ReportMarksPendingRowsAndComparisons) {
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| cma | 0/1 | pending"), std::string::npos) << md;
-  EXPECT_NE(md.find("| full | cma | | pending |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| full | cma | | | pending |"), std::string::npos) << md;
+}
+
+TEST(Experiment, RowsAreComparedOnTheSeedsBothHaveFinished) {
+  auto rec = [](int seed) { return Json{{"seed", seed}, {"metrics", {{"success", 0.1 * seed}}}}; };
+  auto [a, b] = records_on_common_seeds({rec(0), rec(1), rec(2)}, {rec(2), rec(0)});
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(a[0]["seed"], 0);
+  EXPECT_EQ(a[1]["seed"], 2);
+  EXPECT_EQ(b[0]["seed"], 2);
+  EXPECT_EQ(b[1]["seed"], 0);
+  auto [c, d] = records_on_common_seeds({rec(1)}, {rec(0)});  // nothing in common: the comparison is pending
+  EXPECT_TRUE(c.empty());
+  EXPECT_TRUE(d.empty());
 }
