@@ -412,8 +412,9 @@ std::pair<std::vector<Json>, std::vector<Json>> records_on_common_seeds(const st
     return std::any_of(ds.begin(), ds.end(), [&](const Json& d) { return d.at("seed") == seed; });
   };
   std::pair<std::vector<Json>, std::vector<Json>> out;
-  std::copy_if(a.begin(), a.end(), std::back_inserter(out.first), [&](const Json& d) { return has_seed(b, d.at("seed")); });
-  std::copy_if(b.begin(), b.end(), std::back_inserter(out.second), [&](const Json& d) { return has_seed(a, d.at("seed")); });
+  auto in = [&](const std::vector<Json>& other) { return [&](const Json& d) { return has_seed(other, d.at("seed")); }; };
+  std::copy_if(a.begin(), a.end(), std::back_inserter(out.first), in(b));
+  std::copy_if(b.begin(), b.end(), std::back_inserter(out.second), in(a));
   return out;
 }
 
@@ -745,8 +746,8 @@ std::string experiment_markdown(const Json& report) {
       }
       auto pct = [&](const char* k) { return fmt(100 * c[k].get<double>(), 1); };
       s += "| " + c["a"].get<std::string>() + " | " + c["b"].get<std::string>() + " | " + c["metric"].get<std::string>() +
-           " | " + c["seeds_a"].dump() + " vs " + c["seeds_b"].dump() + " | " + pct("mean_a") + " | " + pct("mean_b") + " | " + (c["diff"].get<double>() >= 0 ? "+" : "") +
-           pct("diff") + " | [" + pct("lo") + ", " + pct("hi") + "] | " + (c["real"].get<bool>() ? "yes" : "no") +
+           " | " + c["seeds_a"].dump() + " vs " + c["seeds_b"].dump() + " | " + pct("mean_a") + " | " + pct("mean_b") +
+           " | " + (c["diff"].get<double>() >= 0 ? "+" : "") + pct("diff") + " | [" + pct("lo") + ", " + pct("hi") + "] | " + (c["real"].get<bool>() ? "yes" : "no") +
            " |\n";
     }
   }
