@@ -411,11 +411,13 @@ std::pair<std::vector<Json>, std::vector<Json>> records_on_common_seeds(const st
   auto has_seed = [](const std::vector<Json>& ds, const Json& seed) {
     return std::any_of(ds.begin(), ds.end(), [&](const Json& d) { return d.at("seed") == seed; });
   };
-  std::pair<std::vector<Json>, std::vector<Json>> out;
-  auto in = [&](const std::vector<Json>& other) { return [&](const Json& d) { return has_seed(other, d.at("seed")); }; };
-  std::copy_if(a.begin(), a.end(), std::back_inserter(out.first), in(b));
-  std::copy_if(b.begin(), b.end(), std::back_inserter(out.second), in(a));
-  return out;
+  auto keep = [&](const std::vector<Json>& from, const std::vector<Json>& other) {
+    std::vector<Json> kept;
+    for (const auto& d : from)
+      if (has_seed(other, d.at("seed"))) kept.push_back(d);
+    return kept;
+  };
+  return {keep(a, b), keep(b, a)};
 }
 
 namespace {
@@ -747,8 +749,8 @@ std::string experiment_markdown(const Json& report) {
       auto pct = [&](const char* k) { return fmt(100 * c[k].get<double>(), 1); };
       s += "| " + c["a"].get<std::string>() + " | " + c["b"].get<std::string>() + " | " + c["metric"].get<std::string>() +
            " | " + c["seeds_a"].dump() + " vs " + c["seeds_b"].dump() + " | " + pct("mean_a") + " | " + pct("mean_b") +
-           " | " + (c["diff"].get<double>() >= 0 ? "+" : "") + pct("diff") + " | [" + pct("lo") + ", " + pct("hi") + "] | " + (c["real"].get<bool>() ? "yes" : "no") +
-           " |\n";
+           " | " + (c["diff"].get<double>() >= 0 ? "+" : "") + pct("diff") + " | [" + pct("lo") + ", " + pct("hi") +
+           "] | " + (c["real"].get<bool>() ? "yes" : "no") + " |\n";
     }
   }
   return s;
