@@ -1,5 +1,6 @@
 // `rvinav show grounding`: the progress tracker's word weights against the gold sub-instruction alignment,
-// the top-6 words per step and predicted vs true egocentric maps for one stored trajectory
+// the top-6 words per step and predicted vs true egocentric maps for one stored trajectory, and the numbers
+// averaged over several (`--records N`)
 // (eval/grounding_figure.h), with any checkpoint.
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include "cli/command_registry.h"
 #include "cli/torch_support.h"
 #include "core/error.h"
+#include "core/json_io.h"
 #include "eval/grounding_figure.h"
 #include "lang/vocab.h"
 #include "model/checkpoint.h"
@@ -23,38 +25,60 @@ using namespace rvinav;
 struct GroundingArgs {
   std::string checkpoint, store, key, out;
   std::string data = "data";
+  int records = 1;
 };
 
+void print_report(const std::string& what, const GroundingReport& r) {
+  std::printf("%s: %d steps; weight inside the step's sub-instruction %.1f%% (uniform weights: %.1f%%), "
+              "most weighted word inside it at %.1f%% of steps; on the words executed so far %.1f%% (uniform: "
+              "%.1f%%); correlation of the weights' centre with t %.2f",
+              what.c_str(), r.steps, 100 * r.aligned_mass, 100 * r.uniform_mass, 100 * r.top1_in_span,
+              100 * r.executed_mass, 100 * r.uniform_executed_mass, r.centroid_correlation);
+  if (r.map_accuracy >= 0)
+    std::printf("; ego map cells right %.1f%% (all free: %.1f%%)", 100 * r.map_accuracy, 100 * r.map_free_share);
+  std::printf("\n");
+}
+
 void run(const GroundingArgs& a) {
+  if (a.records < 1) fail("show grounding", "", "--records", "must be at least 1");
   std::string store_path = fs::exists(a.store) ? a.store : cli::store_path(a.data, a.store);
   auto store = TrajectoryStore::open_for_read(store_path);
-  std::string key = a.key;
-  if (key.empty()) {  // the first expert trajectory (DAgger rollouts carry no alignment)
-    for (const auto& k : store.keys())
-      if (!store.get(k).sub_instructions.empty()) {
-        key = k;
-        break;
-      }
-    if (key.empty()) fail(store_path, "", "sub_instructions", "no record has a sub-instruction alignment");
+  // --key (or the first expert trajectory: DAgger rollouts carry no alignment), then the next aligned ones.
+  std::vector<TrajectoryRecord> recs;
+  if (!a.key.empty()) recs.push_back(store.get(a.key));
+  for (const auto& k : store.keys()) {
+    if (static_cast<int>(recs.size()) >= a.records) break;
+    if (k == a.key) continue;
+    TrajectoryRecord rec = store.get(k);
+    if (!rec.sub_instructions.empty()) recs.push_back(std::move(rec));
   }
-  TrajectoryRecord rec = store.get(key);
+  if (recs.empty()) fail(store_path, "", "sub_instructions", "no record has a sub-instruction alignment");
   // Token ids back to words through the vocabulary of the split the store was collected from.
   std::string split = store.producer().value("split", "train");
   std::string episodes = (fs::path(cli::default_dataset_dir(a.data, TaskKind::kVln)) / split / (split + ".json.gz")).string();
   Vocab vocab = Vocab::from_json(load_vln_episodes(episodes).instruction_vocab, episodes);
-  std::vector<std::string> words;
-  for (int id : rec.instruction) words.push_back(vocab.word(id));
   auto policy = model::load_checkpoint(a.checkpoint).policy;
-  std::string out = a.out.empty() ? (fs::path(a.data) / "figures" / "grounding" / rec.episode_id).string() : a.out;
-  GroundingReport r = draw_grounding_figures(*policy, rec, words, out);
-  std::printf("%s: %d steps; weight inside the step's sub-instruction %.1f%% (uniform weights: %.1f%%), "
-              "most weighted word inside it at %.1f%% of steps; on the words executed so far %.1f%% (uniform: "
-              "%.1f%%); correlation of the weights' centre with t %.2f",
-              rec.key.c_str(), r.steps, 100 * r.aligned_mass, 100 * r.uniform_mass, 100 * r.top1_in_span,
-              100 * r.executed_mass, 100 * r.uniform_executed_mass, r.centroid_correlation);
-  if (r.map_accuracy >= 0)
-    std::printf("; ego map cells right %.1f%% (all free: %.1f%%)", 100 * r.map_accuracy, 100 * r.map_free_share);
-  std::printf("\nwrote %s/{word_weights.png, top_words.md, ego_map_t*.png, grounding.json}\n", out.c_str());
+  std::string out = a.out.empty() ? (fs::path(a.data) / "figures" / "grounding" / recs.front().episode_id).string() : a.out;
+  std::vector<GroundingReport> reports;
+  for (const auto& rec : recs) {
+    std::vector<std::string> words;
+    for (int id : rec.instruction) words.push_back(vocab.word(id));
+    // Figures for the first record only; the rest are measured for the mean.
+    reports.push_back(draw_grounding_figures(*policy, rec, words, reports.empty() ? out : std::string()));
+  }
+  print_report(recs.front().key, reports.front());
+  std::printf("wrote %s/{word_weights.png, top_words.md, ego_map_t*.png, grounding.json}\n", out.c_str());
+  if (reports.size() > 1) {
+    GroundingReport m = mean_grounding(reports);
+    print_report("mean over " + std::to_string(reports.size()) + " records", m);
+    Json j = to_json(m);
+    j.erase("top_words");
+    j.erase("map_steps");
+    j["records"] = static_cast<int>(reports.size());
+    j["checkpoint"] = a.checkpoint;
+    write_json((fs::path(out) / "grounding_mean.json").string(), j, 2);
+    std::printf("wrote %s/grounding_mean.json\n", out.c_str());
+  }
 }
 
 const cli::CommandRegistrar reg(71, [](CLI::App& app) {
@@ -65,6 +89,9 @@ const cli::CommandRegistrar reg(71, [](CLI::App& app) {
   cmd->add_option("--checkpoint", a->checkpoint, "policy checkpoint (ckpt.<N>.pt)")->required();
   cmd->add_option("--store", a->store, "trajectory store: a name under <data>/trajectories or a path")->required();
   cmd->add_option("--key", a->key, "record key (default: the first with a sub-instruction alignment)");
+  cmd->add_option("--records", a->records,
+                  "measure this many records (--key, then the next aligned ones) and print their mean; figures "
+                  "for the first")->capture_default_str();
   cmd->add_option("--data", a->data, "data root")->capture_default_str();
   cmd->add_option("--out", a->out, "output folder (default <data>/figures/grounding/<episode>)");
   cmd->callback([a] { run(*a); });

@@ -125,7 +125,8 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
     fail("grounding", rec.key, "sub_instructions", "the record has no sub-instruction alignment (a DAgger rollout?)");
   if (words.size() != rec.instruction.size())
     fail("grounding", rec.key, "instruction", "the words do not match the record's tokens");
-  fs::create_directories(out_dir);
+  const bool write = !out_dir.empty();
+  if (write) fs::create_directories(out_dir);
   torch::NoGradGuard no_grad;
   bool was_training = policy.is_training();
   policy.eval();
@@ -195,8 +196,10 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
     r.uniform_executed_mass = uniform_executed / r.aligned_steps;
   }
   r.centroid_correlation = pearson_with_index(centroid);
-  draw_word_weights(w, words, rec.sub_instructions, (fs::path(out_dir) / "word_weights.png").string());
-  write_file_atomic((fs::path(out_dir) / "top_words.md").string(), md);
+  if (write) {
+    draw_word_weights(w, words, rec.sub_instructions, (fs::path(out_dir) / "word_weights.png").string());
+    write_file_atomic((fs::path(out_dir) / "top_words.md").string(), md);
+  }
 
   if (out.map_logits.defined()) {
     const int H = rec.map_size;
@@ -213,6 +216,7 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
     r.map_accuracy = seen > 0 ? static_cast<double>(right) / static_cast<double>(seen) : 0;
     r.map_free_share = seen > 0 ? static_cast<double>(free_cells) / static_cast<double>(seen) : 0;
     for (int t : {T / 4, T / 2, (3 * T) / 4}) {
+      if (!write) break;
       if (!r.map_steps.empty() && r.map_steps.back() == t) continue;
       std::vector<int> p(static_cast<size_t>(H * H));
       for (int c = 0; c < H * H; ++c) p[static_cast<size_t>(c)] = static_cast<int>(pred[t].view(-1)[c].item<int64_t>());
@@ -222,8 +226,29 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
       r.map_steps.push_back(t);
     }
   }
-  write_json((fs::path(out_dir) / "grounding.json").string(), to_json(r), 2);
+  if (write) write_json((fs::path(out_dir) / "grounding.json").string(), to_json(r), 2);
   return r;
+}
+
+GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
+  GroundingReport m;
+  int with_map = 0;
+  for (const auto& r : reports) {
+    m.steps += r.steps;
+    m.aligned_steps += r.aligned_steps;
+    for (auto [sum, x] : {std::pair{&m.aligned_mass, r.aligned_mass}, {&m.uniform_mass, r.uniform_mass},
+                          {&m.top1_in_span, r.top1_in_span}, {&m.executed_mass, r.executed_mass},
+                          {&m.uniform_executed_mass, r.uniform_executed_mass},
+                          {&m.centroid_correlation, r.centroid_correlation}})
+      *sum += x / static_cast<double>(reports.size());
+    if (r.map_accuracy >= 0) {
+      with_map += 1;
+      m.map_accuracy = (with_map == 1 ? 0 : m.map_accuracy) + r.map_accuracy;
+      m.map_free_share = (with_map == 1 ? 0 : m.map_free_share) + r.map_free_share;
+    }
+  }
+  if (with_map > 0) m.map_accuracy /= with_map, m.map_free_share /= with_map;
+  return m;
 }
 
 }  // namespace rvinav

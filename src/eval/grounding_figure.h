@@ -37,10 +37,15 @@ struct GroundingReport {
 };
 Json to_json(const GroundingReport& r);
 
-// Writes word_weights.png, top_words.md, ego_map_t<N>.png and grounding.json into out_dir. `words` are the
-// record's instruction tokens as text. Error naming the record when the policy has no progress tracker
-// (L_Pro off) or the record no sub-instruction alignment.
+// Writes word_weights.png, top_words.md, ego_map_t<N>.png and grounding.json into out_dir (an empty out_dir:
+// measure only, write nothing). `words` are the record's instruction tokens as text. Error naming the record
+// when the policy has no progress tracker (L_Pro off) or the record no sub-instruction alignment.
 GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRecord& record,
                                        const std::vector<std::string>& words, const std::string& out_dir);
+
+// The numbers of many records' reports averaged with each record counting once (one trajectory's weights
+// are too few to say whether a policy grounds its instruction); steps and aligned_steps are summed, the
+// per-step lists left empty, map_accuracy / map_free_share averaged over the records that have them.
+GroundingReport mean_grounding(const std::vector<GroundingReport>& reports);
 
 }  // namespace rvinav

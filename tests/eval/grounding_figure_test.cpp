@@ -52,3 +52,26 @@ TEST(GroundingFigure, WeightsAgainstTheAlignmentTopWordsAndMaps) {
   words.pop_back();
   EXPECT_THROW(draw_grounding_figures(*policy, test::synthetic_record("ep", 10, 1), words, out.string()), Error);
 }
+
+TEST(GroundingFigure, AnEmptyFolderMeasuresOnlyAndReportsAverageWithEachRecordOnce) {
+  torch::manual_seed(0);
+  auto policy = model::make_policy(test::tiny_options());
+  TrajectoryRecord a = test::synthetic_record("a", 10, 1), b = test::synthetic_record("b", 6, 2);
+  a.sub_instructions = {0, 4, 0, 6, 4, 9, 6, 10};
+  b.sub_instructions = {0, 9, 0, 6};  // one span covering every word: uniform weights put all mass in it
+  std::vector<std::string> words;
+  for (size_t i = 0; i < a.instruction.size(); ++i) words.push_back("w" + std::to_string(i));
+  ASSERT_EQ(b.instruction.size(), a.instruction.size());
+  GroundingReport ra = draw_grounding_figures(*policy, a, words, "");
+  GroundingReport rb = draw_grounding_figures(*policy, b, words, "");
+  EXPECT_TRUE(ra.map_steps.empty());  // nothing drawn
+  EXPECT_NEAR(rb.uniform_mass, 1.0, 1e-9);
+  EXPECT_NEAR(rb.aligned_mass, 1.0, 1e-6);  // the weights sum to one over the words
+  GroundingReport m = mean_grounding({ra, rb});
+  EXPECT_EQ(m.steps, 16);
+  EXPECT_EQ(m.aligned_steps, 16);
+  EXPECT_NEAR(m.uniform_mass, (ra.uniform_mass + 1.0) / 2, 1e-9);  // per record, not per step
+  EXPECT_NEAR(m.aligned_mass, (ra.aligned_mass + rb.aligned_mass) / 2, 1e-9);
+  EXPECT_NEAR(m.map_accuracy, (ra.map_accuracy + rb.map_accuracy) / 2, 1e-9);
+  EXPECT_TRUE(m.top_words.empty());
+}
