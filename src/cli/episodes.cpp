@@ -1,13 +1,17 @@
 // `rvinav episodes generate`: VLN (R2R-CE) or ObjectNav episodes over a folder of scenes, with the
-// instruction statistics against R2R's train vocabulary printed per split.
+// instruction statistics against R2R's train vocabulary printed per split. `rvinav episodes
+// swap-instructions`: a copy of a VLN split whose episodes carry other episodes' instructions (the language
+// control, task/instruction_swap.h).
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
 #include "core/config.h"
+#include "core/error.h"
 #include "core/threads.h"
 #include "task/episode_generator.h"
+#include "task/instruction_swap.h"
 
 namespace {
 
@@ -64,6 +68,33 @@ void run(const Options& o) {
   std::printf("wrote %s\n", out.c_str());
 }
 
+struct SwapOptions {
+  std::string dataset, split = "val_unseen", out;
+  uint64_t seed = 0;
+};
+
+void run_swap(const SwapOptions& o) {
+  using namespace rvinav;
+  namespace fs = std::filesystem;
+  const fs::path in_dir = fs::path(o.dataset) / o.split, out_dir = fs::path(o.out) / o.split;
+  if (fs::weakly_canonical(in_dir) == fs::weakly_canonical(out_dir))
+    fail(out_dir.string(), "", "--out", "is the input dataset: the swapped split must not replace the original");
+  const std::string in = (in_dir / (o.split + ".json.gz")).string();
+  VlnEpisodeSet set = load_vln_episodes(in);
+  InstructionSwapSummary s = swap_instructions(set, o.seed);
+  fs::create_directories(out_dir);
+  save_vln_episodes((out_dir / (o.split + ".json.gz")).string(), set);
+  // The expert paths are the episodes' own: the _gt file is copied unchanged.
+  const fs::path gt = in_dir / (o.split + "_gt.json.gz");
+  if (fs::exists(gt)) {
+    const fs::path tmp = out_dir / (o.split + "_gt.json.gz.tmp");
+    fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing);
+    fs::rename(tmp, out_dir / gt.filename());
+  }
+  std::printf("%s: %d of %d episodes carry another episode's instruction from the same house\nwrote %s\n",
+              in.c_str(), s.swapped, s.episodes, out_dir.string().c_str());
+}
+
 const rvinav::cli::CommandRegistrar reg(40, [](CLI::App& app) {
   auto* episodes = rvinav::cli::find_or_add_subcommand(app, "episodes", "episode datasets");
   auto* gen = episodes->add_subcommand("generate", "generate train / val_seen / val_unseen / test episodes");
@@ -78,6 +109,14 @@ const rvinav::cli::CommandRegistrar reg(40, [](CLI::App& app) {
                   "experiments in docs/results were measured on)");
   gen->add_option("--reference-vocab", o->reference_vocab,
                   "R2R train_vocab.txt for the statistics (default ../shared/data/r2r/train_vocab.txt)");
+  auto* swap = episodes->add_subcommand(
+      "swap-instructions", "copy a VLN split, each episode with another episode's instruction from the same house");
+  auto so = std::make_shared<SwapOptions>();
+  swap->add_option("--dataset", so->dataset, "dataset folder holding <split>/<split>.json.gz")->required();
+  swap->add_option("--split", so->split, "split to copy")->capture_default_str();
+  swap->add_option("--out", so->out, "output dataset folder (gets <split>/<split>.json.gz and its _gt file)")->required();
+  swap->add_option("--seed", so->seed, "seed of the pairing")->capture_default_str();
+  swap->callback([so] { run_swap(*so); });
   gen->callback([o] { run(*o); });
   episodes->require_subcommand(1);
 });
