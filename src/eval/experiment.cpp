@@ -724,7 +724,10 @@ std::string experiment_markdown(const Json& report) {
     s += " " + (have == 0 ? std::string("–") : fmt(r["seconds_per_seed"].get<double>() / 60, 1) + " min") + " | " +
          r["note"].get<std::string>() + " |\n";
   }
-  s += "\nMean ± sample standard deviation over the finished seeds. Total wall time so far: " +
+  bool complete = true;
+  for (const auto& r : report["rows"]) complete &= r["finished_seeds"].get<int>() == static_cast<int>(r["seeds"].size());
+  s += "\nMean ± sample standard deviation over the finished seeds. Total wall time" +
+       std::string(complete ? " (every run finished): " : " so far: ") +
        fmt(report["seconds_total"].get<double>() / 60, 1) + " min.\n";
   s += loss_trend_markdown(report);
   std::string shared;

@@ -106,6 +106,11 @@ TEST(Experiment, ReportMarksPendingRowsAndComparisons) {
       << md;
   EXPECT_NE(md.find("| cma | 0/1 | pending"), std::string::npos) << md;
   EXPECT_NE(md.find("| full | cma | | | pending |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Total wall time so far: "), std::string::npos) << md;  // cma's seed is missing
+  report["rows"].erase(1);
+  report["comparisons"] = Json::array();
+  md = experiment_markdown(report);
+  EXPECT_NE(md.find("Total wall time (every run finished): "), std::string::npos) << md;
 }
 
 TEST(Experiment, RowsAreComparedOnTheSeedsBothHaveFinished) {
