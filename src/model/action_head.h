@@ -1,6 +1,8 @@
 #pragma once
 // The decision token (DESIGN §6.7): a learned token attends to the fused words, the ISR grids and the o^t
-// tokens and gives logits over the ActionSpace's actions.
+// tokens and gives logits over the ActionSpace's actions. `words_only` is a diagnostic outside the paper's
+// model (issue 7): the token sees the fused words alone, so what it knows of the grids and o^t reaches it
+// through the words' cross-attention — the instruction bottleneck CMA has.
 #include <torch/torch.h>
 
 #include "core/config.h"
@@ -14,8 +16,9 @@ struct ActionHeadOptions {
   int64_t ffn = 256;
   double dropout = 0.1;
   int64_t num_actions = 4;
+  bool words_only = false;
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ActionHeadOptions, d, heads, ffn, dropout, num_actions)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ActionHeadOptions, d, heads, ffn, dropout, num_actions, words_only)
 
 struct ActionHeadImpl : torch::nn::Module {
   explicit ActionHeadImpl(const ActionHeadOptions& o);

@@ -17,7 +17,8 @@ IsrPolicy::IsrPolicy(const PolicyOptions& o) : Policy(o) {
                                       o.d, o.vocab_size, o.max_instruction_len, o.layers, o.heads, ffn, o.dropout}));
   fusion_ = register_module("fusion", Fusion(FusionOptions{o.d, o.layers, o.heads, ffn, o.dropout}));
   action_ = register_module("action", ActionHead(ActionHeadOptions{o.d, o.heads, ffn, o.dropout,
-                                                                   action_space_->num_actions()}));
+                                                                   action_space_->num_actions(),
+                                                                   o.decision_context == "words"}));
   progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d}));
   pa_ = register_module("pa", PositionAlignHead(PositionAlignHeadOptions{o.d, o.max_instruction_len}));
 }

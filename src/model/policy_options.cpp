@@ -83,6 +83,9 @@ void to_json(Json& j, const PolicyOptions& o) {
            {"weight_decay", o.weight_decay},
            {"batch", o.batch},
            {"loss", o.loss}};
+  // Written only when not the default, so every options hash (experiment run keys) made before the
+  // switch existed is unchanged.
+  if (o.decision_context != "all") j["decision_context"] = o.decision_context;
 }
 
 void from_json(const Json& j, PolicyOptions& o) {
@@ -90,6 +93,7 @@ void from_json(const Json& j, PolicyOptions& o) {
   read_field(j, "preset", o.preset, s);
   read_field(j, "type", o.type, s);
   read_field(j, "modality", o.modality, s);
+  read_field(j, "decision_context", o.decision_context, s);
   read_field(j, "device", o.device, s);
   read_field(j, "action_space", o.action_space, s);
   read_field(j, "d", o.d, s);
@@ -201,6 +205,11 @@ void validate(const PolicyOptions& o, const std::string& source) {
   };
   one_of("type", o.type, {"isr", "seq2seq", "cma", "history"});
   one_of("modality", o.modality, {"both", "vision_only", "language_only"});
+  one_of("decision_context", o.decision_context, {"all", "words"});
+  if (o.decision_context != "all" && o.type != "isr")
+    fail(source, "model", "decision_context", "only the ISR policy has a decision token");
+  if (o.decision_context == "words" && o.modality == "vision_only")
+    fail(source, "model", "decision_context", "'words' needs the instruction (modality is vision_only)");
   one_of("action_space", o.action_space, {"low_level"});
   one_of("loss.alg_priority", o.loss.alg_priority, {"scene", "action"});
   if (o.device != "cpu" && o.device.rfind("cuda", 0) != 0)

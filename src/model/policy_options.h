@@ -34,6 +34,8 @@ struct LossOptions {
 struct PolicyOptions {
   std::string preset = "cpu";           // the preset these options started from (informational)
   std::string type = "isr";             // isr | seq2seq | cma | history
+  // all (DESIGN §6.7: fused words, grids and o^t) | words (issue 7's diagnostic: the fused words only).
+  std::string decision_context = "all";
   std::string modality = "both";        // both | vision_only (instruction → padding) | language_only (obs zeroed)
   std::string device = "cpu";           // cpu | cuda | cuda:N
   std::string action_space = "low_level";

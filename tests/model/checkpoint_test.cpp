@@ -145,4 +145,17 @@ TEST(Presets, ValuesAndOverrides) {
   rvinav::Config prio;
   prio.apply_overrides({"model.loss.alg_priority=words"});
   EXPECT_THROW(resolve_policy_options(prio), rvinav::Error);
+  // The diagnostic decision token: written only when set (older options hashes stay valid), ISR only.
+  EXPECT_FALSE(Json(o).contains("decision_context"));
+  rvinav::Config words;
+  words.apply_overrides({"model.decision_context=words"});
+  auto w = resolve_policy_options(words);
+  EXPECT_EQ(w.decision_context, "words");
+  EXPECT_EQ(Json(w)["decision_context"], "words");
+  EXPECT_EQ(Json(Json(w).get<PolicyOptions>()), Json(w));
+  for (const char* bad : {"model.decision_context=grids", "model.type=cma"}) {
+    rvinav::Config c;
+    c.apply_overrides({"model.decision_context=words", bad});
+    EXPECT_THROW(resolve_policy_options(c), rvinav::Error) << bad;
+  }
 }

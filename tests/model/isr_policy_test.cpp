@@ -69,9 +69,10 @@ TEST(IsrPolicy, HistoryBaselineStateGrowsWithT) {
 }
 
 TEST(IsrPolicy, BatchedForwardMatchesSteppingAct) {
-  for (const char* type : {"isr", "seq2seq", "cma", "history"}) {
+  for (std::string type : {"isr", "isr words", "seq2seq", "cma", "history"}) {
     torch::manual_seed(2);
-    auto o = tiny(type);
+    auto o = tiny(type.substr(0, type.find(' ')));
+    if (type == "isr words") o.decision_context = "words";  // issue 7's diagnostic decision token
     o.dropout = 0.1;  // eval() must switch it off in both paths
     auto policy = make_policy(o);
     policy->eval();
