@@ -7,6 +7,7 @@
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
+#include "core/atomic_file.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "core/threads.h"
@@ -86,11 +87,10 @@ void run_swap(const SwapOptions& o) {
   save_vln_episodes((out_dir / (o.split + ".json.gz")).string(), set);
   // The expert paths are the episodes' own: the _gt file is copied unchanged.
   const fs::path gt = in_dir / (o.split + "_gt.json.gz");
-  if (fs::exists(gt)) {
-    const fs::path tmp = out_dir / (o.split + "_gt.json.gz.tmp");
-    fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing);
-    fs::rename(tmp, out_dir / gt.filename());
-  }
+  if (fs::exists(gt))
+    write_atomic_with((out_dir / gt.filename()).string(), [&](const std::string& tmp) {
+      fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing);
+    });
   std::printf("%s: %d of %d episodes carry another episode's instruction from the same house\nwrote %s\n",
               in.c_str(), s.swapped, s.episodes, out_dir.string().c_str());
 }

@@ -233,6 +233,7 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
 GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
   GroundingReport m;
   int with_map = 0;
+  double map_accuracy = 0, map_free_share = 0;  // sums over the records that have a map head
   for (const auto& r : reports) {
     m.steps += r.steps;
     m.aligned_steps += r.aligned_steps;
@@ -241,13 +242,9 @@ GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
                           {&m.uniform_executed_mass, r.uniform_executed_mass},
                           {&m.centroid_correlation, r.centroid_correlation}})
       *sum += x / static_cast<double>(reports.size());
-    if (r.map_accuracy >= 0) {
-      with_map += 1;
-      m.map_accuracy = (with_map == 1 ? 0 : m.map_accuracy) + r.map_accuracy;
-      m.map_free_share = (with_map == 1 ? 0 : m.map_free_share) + r.map_free_share;
-    }
+    if (r.map_accuracy >= 0) with_map += 1, map_accuracy += r.map_accuracy, map_free_share += r.map_free_share;
   }
-  if (with_map > 0) m.map_accuracy /= with_map, m.map_free_share /= with_map;
+  if (with_map > 0) m.map_accuracy = map_accuracy / with_map, m.map_free_share = map_free_share / with_map;
   return m;
 }
 

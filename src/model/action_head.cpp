@@ -12,13 +12,12 @@ ActionHeadImpl::ActionHeadImpl(const ActionHeadOptions& o) : options(o) {
 torch::Tensor ActionHeadImpl::forward(const torch::Tensor& fused, const torch::Tensor& pad,
                                       const torch::Tensor& grids, const torch::Tensor& obs) {
   const int64_t n = fused.size(0);
-  if (options.words_only) {
-    auto x = attend_->forward(token_.view({1, 1, -1}).expand({n, 1, -1}), fused, pad.unsqueeze(1));
-    return logits_->forward(norm_->forward(x.squeeze(1)));
+  torch::Tensor context = fused, block = pad.unsqueeze(1);  // [N, L, d], [N, 1, L]
+  if (!options.words_only) {
+    context = torch::cat({fused, grids, obs}, 1);
+    auto open = torch::zeros({n, grids.size(1) + obs.size(1)}, pad.options());
+    block = torch::cat({pad, open}, 1).unsqueeze(1);  // [N, 1, S]
   }
-  auto context = torch::cat({fused, grids, obs}, 1);
-  auto open = torch::zeros({n, grids.size(1) + obs.size(1)}, pad.options());
-  auto block = torch::cat({pad, open}, 1).unsqueeze(1);  // [N, 1, S]
   auto x = attend_->forward(token_.view({1, 1, -1}).expand({n, 1, -1}), context, block);
   return logits_->forward(norm_->forward(x.squeeze(1)));
 }
