@@ -97,6 +97,9 @@ if(NOT RVINAV_WITH_TORCH)
   list(FILTER cli_srcs EXCLUDE REGEX ".*/torch_.*\\.cpp$")
 endif()
 add_executable(rvinav ${cli_srcs})
+# Where the shipped models/ live (cli_support.cpp: models_dir); one file, so no other unit's ccache entry changes.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/cli/cli_support.cpp PROPERTIES
+  COMPILE_DEFINITIONS RVINAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_compile_options(rvinav PRIVATE ${RVINAV_WARNINGS})
 target_link_libraries(rvinav PRIVATE ${RVINAV_CLI_LIBS} CLI11::CLI11)
 set_target_properties(rvinav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

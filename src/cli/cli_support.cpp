@@ -1,5 +1,6 @@
 #include "cli/cli_support.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "cli/command_registry.h"
@@ -37,6 +38,23 @@ SimConfig sim_config_for(TaskKind task) {
   s.validate("config sim");
   return s;
 }
+
+std::string models_dir() {
+  if (const char* env = std::getenv("RVINAV_MODELS"); env && *env) return env;
+  namespace fs = std::filesystem;
+  // The checkout this binary was built from, then models/ beside the build folder of an installed copy.
+  const fs::path source = fs::path(RVINAV_SOURCE_DIR) / "models";
+  if (fs::is_directory(source)) return source.string();
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && fs::is_directory(exe.parent_path().parent_path() / "models"))
+    return (exe.parent_path().parent_path() / "models").string();
+  return source.string();
+}
+
+std::string shipped_encoders_path() { return (std::filesystem::path(models_dir()) / kShippedEncoders).string(); }
+
+std::string encoders_or_shipped(const std::string& given) { return given.empty() ? shipped_encoders_path() : given; }
 
 AgentFactory& checkpoint_agent_factory() {
   static AgentFactory f;

@@ -19,6 +19,14 @@ TaskKind parse_task(const std::string& name);
 std::string default_dataset_dir(const std::string& data, TaskKind task);
 // task_sim_config(task), then the config's `sim` section.
 SimConfig sim_config_for(TaskKind task);
+// The frozen encoders shipped in the repository (models/encoders-v1.pt, trained by `rvinav train encoders
+// --preset full`): the default of every --encoders option.
+constexpr const char* kShippedEncoders = "encoders-v1.pt";
+// $RVINAV_MODELS, else <the checkout this binary was built from>/models, else models/ beside the build folder.
+std::string models_dir();
+std::string shipped_encoders_path();
+// `given` when set, otherwise shipped_encoders_path().
+std::string encoders_or_shipped(const std::string& given);
 // Makes `ckpt:PATH` agents; set by the LibTorch CLI files (empty in a build without LibTorch).
 using AgentFactory = std::function<std::unique_ptr<Agent>(const std::string& checkpoint, TaskKind task,
                                                           const Simulator& sim, const std::string& encoders)>;

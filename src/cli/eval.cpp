@@ -19,7 +19,7 @@ struct EvalArgs {
   std::string dataset;  // default: <data>/datasets/r2r_synth or objectnav_synth
   std::string run;      // default: the agent name
   std::string tag = "0";
-  std::string encoders;  // default: <data>/encoders/encoders.pt
+  std::string encoders;  // default: the shipped models/encoders-v1.pt
   int episodes = -1;
   int batch = 16;
   uint64_t seed = 0;
@@ -32,7 +32,7 @@ void run_eval(const EvalArgs& a) {
   std::vector<EvalEpisode> episodes = load_eval_episodes(dataset, a.split, task);
   SimConfig sim_cfg = cli::sim_config_for(task);
   Simulator sim(sim_cfg);
-  std::string encoders = !a.encoders.empty() ? a.encoders : (fs::path(a.data) / "encoders" / "encoders.pt").string();
+  std::string encoders = cli::encoders_or_shipped(a.encoders);
   std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task, sim, encoders);
   EvalConfig cfg;
   cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
@@ -59,7 +59,7 @@ const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, results/)");
   cmd->add_option("--dataset", a->dataset, "dataset folder holding <split>/<split>.json.gz");
   cmd->add_option("--run", a->run, "results go to <data>/results/<run> (default: the agent name)");
-  cmd->add_option("--encoders", a->encoders, "frozen encoders of ckpt: agents (default <data>/encoders/encoders.pt)");
+  cmd->add_option("--encoders", a->encoders, "frozen encoders of ckpt: agents (default: the shipped models/encoders-v1.pt)");
   cmd->add_option("--tag", a->tag, "checkpoint tag N in stats_ckpt_<N>_<split>.json");
   cmd->add_option("--episodes", a->episodes, "evaluate only the first N episodes");
   cmd->add_option("--batch", a->batch, "episodes in flight")->check(CLI::Range(1, 4096));

@@ -1,6 +1,6 @@
 // `rvinav demo`: the main job on the embedded default dataset, end to end on a laptop CPU — generate houses
-// and R2R-style episodes, render what the agent sees at the first episode's start, pretrain the frozen
-// encoders, collect expert trajectories, train the RVI + ALG policy (stage 1, then stage 2), evaluate it
+// and R2R-style episodes, render what the agent sees at the first episode's start, load the shipped frozen
+// encoders (models/encoders-v1.pt; --encoders F for others), collect expert trajectories, train the RVI + ALG policy (stage 1, then stage 2), evaluate it
 // next to the reference agents on val_unseen, and draw its episodes and training curves. Everything lands
 // under --out in DESIGN §3's data layout.
 #include <cstdio>
@@ -40,9 +40,7 @@ struct DemoArgs {
   int stage2_epochs = 2;
   int batch = 4;       // trajectories per update: more updates from the demo's 96 trajectories
   double lr = 5e-4;    // above the paper's 1e-4, which needs far more updates than a demo can make
-  int encoder_scenes = 8;
-  int encoder_views = 100;
-  int encoder_epochs = 3;
+  std::string encoders;  // default: the shipped models/encoders-v1.pt
 };
 
 constexpr int kSteps = 8;
@@ -95,19 +93,20 @@ void run_demo(const DemoArgs& a) {
   std::printf("instruction of episode %s: %s\n", episodes.front().episode_id.c_str(),
               episodes.front().instruction_text.c_str());
 
-  spdlog::info("4/{} pretraining the frozen encoders", kSteps);
-  EncoderPretrainConfig ecfg_enc;
-  ecfg_enc.scenes_dir = (root / "scene_datasets" / "synth_encoders").string();
-  ecfg_enc.num_scenes = a.encoder_scenes;
-  ecfg_enc.views_per_scene = a.encoder_views;
-  ecfg_enc.epochs = a.encoder_epochs;
-  ecfg_enc.seed = a.seed;
-  ecfg_enc.probe_scenes_dir = (root / "scene_datasets").string();
-  ecfg_enc.probe_scene_ids = episode_split_scene_ids(ep_path);
-  ecfg_enc.sim = sim_cfg;
-  EncoderPretrainReport enc_report = run_encoder_pretraining(ecfg_enc, cli::encoders_path(a.out));
-  std::printf("%s", format_probe_table(enc_report).c_str());
-  FrozenEncoders encoders = FrozenEncoders::load(cli::encoders_path(a.out));
+  const std::string encoders_file = cli::encoders_or_shipped(a.encoders);
+  spdlog::info("4/{} loading the frozen encoders {}", kSteps, encoders_file);
+  FrozenEncoders encoders = FrozenEncoders::load(encoders_file);
+  if (encoders.info().contains("report")) {
+    const Json& rep = encoders.info()["report"];
+    std::vector<ProbeResult> probes;
+    for (const auto& p : rep.value("probes", Json::array())) probes.push_back(p.get<ProbeResult>());
+    std::printf("encoders %s (fingerprint %s), probed when they were trained:\n", encoders_file.c_str(),
+                encoders.weights_fingerprint().c_str());
+    std::printf("%s", format_probe_table(probes, rep.value("fit_views", rep.value("train_views", int64_t{0})),
+                                         rep.value("probe_views", int64_t{0}),
+                                         rep["config"].value("probe_scene_ids", Json::array()).size())
+                          .c_str());
+  }
 
   spdlog::info("5/{} collecting expert trajectories of the train split", kSteps);
   Simulator sim(sim_cfg);
@@ -186,7 +185,7 @@ void run_demo(const DemoArgs& a) {
   }
   write_json((fs::path(demo_dir) / "config.json").string(),
              {{"scenes", a.scenes}, {"per_scene", a.per_scene}, {"seed", a.seed}, {"house", house},
-              {"episodes", epcfg}, {"sim", sim_cfg}, {"encoders", ecfg_enc}, {"collect", ccfg}, {"stage1", t1},
+              {"episodes", epcfg}, {"sim", sim_cfg}, {"encoders", Json{{"file", encoders_file}, {"fingerprint", encoders.weights_fingerprint()}}}, {"collect", ccfg}, {"stage1", t1},
               {"stage2", t2}, {"model", policy->options()}},
              2);
   std::printf("\n%s\nresults in %s, pictures in %s\n", table.c_str(), (root / "results").string().c_str(),
@@ -206,9 +205,7 @@ const cli::CommandRegistrar reg(5, [](CLI::App& app) {
   cmd->add_option("--stage2-epochs", a->stage2_epochs, "epochs of stage 2")->capture_default_str();
   cmd->add_option("--batch", a->batch, "trajectories per update")->capture_default_str();
   cmd->add_option("--lr", a->lr, "learning rate of both stages")->capture_default_str();
-  cmd->add_option("--encoder-scenes", a->encoder_scenes, "encoder pretraining houses")->capture_default_str();
-  cmd->add_option("--encoder-views", a->encoder_views, "pretraining views per house")->capture_default_str();
-  cmd->add_option("--encoder-epochs", a->encoder_epochs, "pretraining epochs")->capture_default_str();
+  cmd->add_option("--encoders", a->encoders, "frozen encoders (default: the shipped models/encoders-v1.pt)");
   cmd->callback([a] { run_demo(*a); });
 });
 

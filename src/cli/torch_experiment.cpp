@@ -41,7 +41,11 @@ void run(ExperimentArgs& a) {
   o.dataset_dir = cli::default_dataset_dir(a.data, task);
   o.scenes_dir = cli::scenes_path(a.data);
   o.trajectories_dir = (fs::path(a.data) / "trajectories").string();
-  o.encoders_file = a.encoders.empty() ? cli::encoders_path(a.data) : a.encoders;
+  // --encoders, else the protocol's file under models/ (encoders v1 and later), else what protocols v1/v2
+  // were measured with: the encoders `train encoders --preset small` writes to <data>/encoders/encoders.pt.
+  o.encoders_file = !a.encoders.empty()                 ? a.encoders
+                    : !spec.protocol.encoders.empty() ? (fs::path(cli::models_dir()) / spec.protocol.encoders).string()
+                                                        : cli::encoders_path(a.data);
   o.work_dir = (fs::path(a.data) / "experiments").string();
   Config c = cli::resolved_config();
   if (c.has("sim")) o.sim = c.at("sim");
@@ -56,7 +60,7 @@ const cli::CommandRegistrar reg(230, [](CLI::App& app) {
   cmd->add_option("name", a->name, "experiment name: experiments/<name>.json");
   cmd->add_option("--data", a->data, "data root (DESIGN §3 layout)")->capture_default_str();
   cmd->add_option("--experiments", a->experiments, "folder of experiment files")->capture_default_str();
-  cmd->add_option("--encoders", a->encoders, "frozen encoders (default <data>/encoders/encoders.pt)");
+  cmd->add_option("--encoders", a->encoders, "frozen encoders (default: the protocol's models/<encoders>, or <data>/encoders/encoders.pt for protocols without one)");
   cmd->add_option("--out", a->options.out_dir, "report folder")->capture_default_str();
   cmd->add_option("--only", a->options.only, "run only this row");
   cmd->add_option("--max-runs", a->options.max_runs, "stop after this many (run, seed) pairs")->capture_default_str();

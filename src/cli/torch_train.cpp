@@ -23,15 +23,15 @@ using namespace rvinav;
 struct CommonArgs {
   std::string data = "data";
   std::string task = "vln";
-  std::string encoders;  // default <data>/encoders/encoders.pt
+  std::string encoders;  // default: the shipped models/encoders-v1.pt
   uint64_t seed = 0;
-  std::string encoders_file() const { return encoders.empty() ? cli::encoders_path(data) : encoders; }
+  std::string encoders_file() const { return cli::encoders_or_shipped(encoders); }
 };
 
 void add_common(CLI::App* cmd, CommonArgs& a) {
   cmd->add_option("--data", a.data, "data root (DESIGN §3 layout)")->capture_default_str();
   cmd->add_option("--task", a.task, "vln | objectnav")->capture_default_str();
-  cmd->add_option("--encoders", a.encoders, "frozen encoders file (default <data>/encoders/encoders.pt)");
+  cmd->add_option("--encoders", a.encoders, "frozen encoders file (default: the shipped models/encoders-v1.pt)");
   cmd->add_option("--seed", a.seed, "seed of every random choice");
 }
 

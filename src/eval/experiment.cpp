@@ -58,8 +58,8 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   ExperimentProtocol p;
   check_keys(j,
              {"task", "preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
-              "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "eval_split", "eval_episodes",
-              "eval_batch", "eval_seed"},
+              "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "encoders", "eval_split",
+              "eval_episodes", "eval_batch", "eval_seed"},
              file, "protocol");
   get(j, "task", p.task, file, "protocol");
   get(j, "preset", p.preset, file, "protocol");
@@ -73,12 +73,15 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   get(j, "dagger_episodes", p.dagger_episodes, file, "protocol");
   get(j, "dagger_epochs", p.dagger_epochs, file, "protocol");
   get(j, "expert", p.expert, file, "protocol");
+  get(j, "encoders", p.encoders, file, "protocol");
   get(j, "eval_split", p.eval_split, file, "protocol");
   get(j, "eval_episodes", p.eval_episodes, file, "protocol");
   get(j, "eval_batch", p.eval_batch, file, "protocol");
   get(j, "eval_seed", p.eval_seed, file, "protocol");
   if (p.task != "vln" && p.task != "objectnav") fail(file, "protocol", "task", "must be vln or objectnav");
   if (p.expert != "shortest" && p.expert != "search") fail(file, "protocol", "expert", "must be shortest or search");
+  if (p.encoders.find('/') != std::string::npos || p.encoders.find("..") != std::string::npos)
+    fail(file, "protocol", "encoders", "a file name under models/, e.g. encoders-v1.pt");
   if (p.expert == "search" && p.task != "objectnav")
     fail(file, "protocol", "expert", "the search expert is for ObjectNav (VLN's goal is described, not searched for)");
   check_range(file + ": protocol", "train_episodes", p.train_episodes, 1, 1e8);
@@ -216,6 +219,7 @@ Json protocol_json(const ExperimentProtocol& p) {
   // Written only when it is not the default, so that the records measured before the field existed keep
   // their keys.
   if (p.expert != ExperimentProtocol{}.expert) j["expert"] = p.expert;
+  if (!p.encoders.empty()) j["encoders"] = p.encoders;
   return j;
 }
 
@@ -228,7 +232,7 @@ std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t
     what["agent"] = r.agent;
     what.erase("labels");
     for (const char* k : {"preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
-                          "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert"})
+                          "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "encoders"})
       what["protocol"].erase(k);  // a reference agent trains on nothing
   } else {
     Json section = r.model;

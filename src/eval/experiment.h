@@ -34,6 +34,8 @@ struct ExperimentProtocol {
   int dagger_episodes = 300;
   int dagger_epochs = 1;
   std::string expert = "shortest"; // demonstrator of the trajectories and DAgger labels: shortest | search
+  std::string encoders;            // frozen encoders under models/ (e.g. encoders-v1.pt); empty: the
+                                   // <data>/encoders/encoders.pt that protocols v1 and v2 were measured on
   std::string eval_split = "val_unseen";
   int eval_episodes = -1;          // -1: the whole split
   int eval_batch = 32;

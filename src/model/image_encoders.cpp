@@ -6,26 +6,70 @@
 
 namespace rvinav::model {
 
+namespace {
+
+namespace nn = torch::nn;
+
+nn::GroupNorm group_norm(int64_t channels) {
+  return nn::GroupNorm(nn::GroupNormOptions(std::min<int64_t>(8, channels), channels));
+}
+
+// The basic block of ResNet-18 (two 3×3 convolutions and an identity shortcut), with GroupNorm: the
+// encoders are used on one view at a time and on batches of every size, where batch statistics would
+// differ between training and collection.
+struct ResidualBlockImpl : nn::Module {
+  explicit ResidualBlockImpl(int64_t c)
+      : conv1(register_module("conv1", nn::Conv2d(nn::Conv2dOptions(c, c, 3).padding(1).bias(false)))),
+        norm1(register_module("norm1", group_norm(c))),
+        conv2(register_module("conv2", nn::Conv2d(nn::Conv2dOptions(c, c, 3).padding(1).bias(false)))),
+        norm2(register_module("norm2", group_norm(c))) {}
+  torch::Tensor forward(const torch::Tensor& x) {
+    auto y = torch::relu(norm1->forward(conv1->forward(x)));
+    return torch::relu(x + norm2->forward(conv2->forward(y)));
+  }
+  nn::Conv2d conv1;
+  nn::GroupNorm norm1;
+  nn::Conv2d conv2;
+  nn::GroupNorm norm2;
+};
+TORCH_MODULE(ResidualBlock);
+
+constexpr int64_t kResnetGrid = 4;  // the resnet's pooled map is kResnetGrid × kResnetGrid
+
+}  // namespace
+
 CnnEncoderImpl::CnnEncoderImpl(const CnnEncoderOptions& o) : options(o) {
-  namespace nn = torch::nn;
   const int64_t w = o.width;
   nn::Sequential seq;
-  auto block = [&seq](int64_t in, int64_t out, int64_t k) {
+  auto down = [&seq](int64_t in, int64_t out, int64_t k) {
     seq->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, k).stride(2).padding(k / 2)));
-    seq->push_back(nn::GroupNorm(nn::GroupNormOptions(std::min<int64_t>(8, out), out)));
+    seq->push_back(group_norm(out));
     seq->push_back(nn::ReLU());
   };
-  block(o.in_channels, w, 5);
-  block(w, 2 * w, 3);
-  block(2 * w, 4 * w, 3);
-  block(4 * w, 4 * w, 3);
-  features_ = register_module("features", seq);
-  proj_ = register_module("proj", nn::Linear(4 * w, o.out_dim));
+  if (o.arch == "conv4") {
+    down(o.in_channels, w, 5);
+    down(w, 2 * w, 3);
+    down(2 * w, 4 * w, 3);
+    down(4 * w, 4 * w, 3);
+    features_ = register_module("features", seq);
+    proj_ = register_module("proj", nn::Linear(4 * w, o.out_dim));
+  } else if (o.arch == "resnet") {
+    down(o.in_channels, w, 3);
+    for (int64_t c : {2 * w, 4 * w, 8 * w}) {
+      down(c / 2, c, 3);
+      seq->push_back(ResidualBlock(c));
+    }
+    seq->push_back(nn::AdaptiveAvgPool2d(nn::AdaptiveAvgPool2dOptions({kResnetGrid, kResnetGrid})));
+    features_ = register_module("features", seq);
+    proj_ = register_module("proj", nn::Linear(8 * w * kResnetGrid * kResnetGrid, o.out_dim));
+  } else {
+    throw Error("image encoder: unknown arch '" + o.arch + "' (conv4 or resnet)");
+  }
 }
 
 torch::Tensor CnnEncoderImpl::forward(const torch::Tensor& images) {
   auto x = features_->forward(images);
-  return proj_->forward(x.mean({2, 3}));
+  return proj_->forward(options.arch == "conv4" ? x.mean({2, 3}) : x.flatten(1));
 }
 
 torch::Tensor CnnImageEncoder::encode(const torch::Tensor& images) {

@@ -26,12 +26,18 @@ class ImageEncoder {
 struct CnnEncoderOptions {
   int64_t in_channels = 3;
   int64_t out_dim = 256;
-  int64_t width = 32;  // channels of the first conv; doubled twice
+  int64_t width = 32;         // channels of the first conv; doubled at every stride-2 stage
+  std::string arch = "conv4";  // "conv4" (encoders v0) | "resnet" (encoders v1); files without it are conv4
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CnnEncoderOptions, in_channels, out_dim, width)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CnnEncoderOptions, in_channels, out_dim, width, arch)
 
-// conv5×5/2 → conv3×3/2 → conv3×3/2 → conv3×3/2 (GroupNorm + ReLU each), global average pool, linear.
-// Works for any H, W ≥ 16 (64×64 for `tiny`/`cpu` views, 224×224 for `paper`).
+// Two architectures; both work for any H, W ≥ 16 (64×64 for `tiny`/`cpu` views, 224×224 for `paper`).
+//   conv4:  conv5×5/2 → conv3×3/2 → conv3×3/2 → conv3×3/2 (GroupNorm + ReLU each, widths w, 2w, 4w, 4w),
+//           global average pool, linear.
+//   resnet: conv3×3/2 (w) → three stages of [conv3×3/2 doubling the width, one basic residual block]
+//           (2w, 4w, 8w; GroupNorm), average-pooled to a 4×4 map that is flattened into the linear
+//           projection, so the feature keeps where things are in the view (layout, free space per column),
+//           which a global pool throws away.
 struct CnnEncoderImpl : torch::nn::Module {
   explicit CnnEncoderImpl(const CnnEncoderOptions& o);
   torch::Tensor forward(const torch::Tensor& images);  // [N, C, H, W] → [N, out_dim]

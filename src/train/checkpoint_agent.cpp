@@ -26,6 +26,12 @@ class CheckpointAgent final : public Agent {
            "encoder features " + std::to_string(encoders_.rgb_dim()) + "/" + std::to_string(encoders_.depth_dim()) +
                " but checkpoint " + checkpoint + " expects " + std::to_string(o.rgb_dim) + "/" +
                std::to_string(o.depth_dim));
+    // Same dimensions are not the same features: a policy trained on one encoder pair reads another's as noise.
+    const std::string trained_on = ck.counters.extra.value("encoders_fingerprint", std::string());
+    if (!trained_on.empty() && trained_on != encoders_.weights_fingerprint())
+      fail(encoders, "", "fingerprint",
+           "these encoders are " + encoders_.weights_fingerprint() + ", checkpoint " + checkpoint +
+               " was trained on features of " + trained_on + " (pass the encoders it was trained with: --encoders)");
     policy_->eval();
     RolloutOptions ro;
     ro.batch = batch;

@@ -52,6 +52,7 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
   header["collect"] = cfg;
   header["sim"] = sim.config();
   header["encoders"] = encoders.info();
+  header["encoders_fingerprint"] = encoders.weights_fingerprint();
   // The policy's embedding and instruction length must cover the data (the trainer reads these).
   int max_token = 1, max_length = 1;
   for (const auto& e : all) {
@@ -62,6 +63,14 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
   header["vocab_size"] = std::max(header.value("vocab_size", 0), max_token + 1);
   header["instruction_length"] = std::max(header.value("instruction_length", 0), max_length);
   TrajectoryStore store = TrajectoryStore::open_for_write(store_path, schema, header, cfg.commit_every);
+  // The schema checks dimensions only: features of other encoders with the same dimensions would mix
+  // silently (stores written before the fingerprint was recorded are not checked).
+  const Json& kept = store.producer();
+  if (kept.contains("encoders_fingerprint") && kept["encoders_fingerprint"] != header["encoders_fingerprint"])
+    fail(store_path, "header", "encoders_fingerprint",
+         "the store holds features of encoders " + kept["encoders_fingerprint"].get<std::string>() +
+             ", these are " + header["encoders_fingerprint"].get<std::string>() +
+             ": collect into another store (--store) or use the encoders it was collected with");
 
   CollectSummary sum;
   size_t n = all.size();

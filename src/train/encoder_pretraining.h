@@ -1,15 +1,15 @@
 #pragma once
-// Pretraining of the frozen image encoders (DESIGN §6.2) on rvinav's own renders, and the linear probe that
-// says whether they learned anything. Single 64x64 views at random navigable points of a separate set of
-// generated "encoder houses" (no episode split uses them) are labelled from the renderer and the navmesh:
-//   RGB:   presence of each mpcat40 category 1..40 in the view (BCE) and the type of the room the camera
-//          stands in (CE over encoder_room_types());
-//   depth: free space ahead, i.e. per image-column bin the z-depth of the nearest obstacle point (a depth
-//          pixel 0.1-1.8 m above the floor), / max_depth (regression), and whether the agent is blocked
-//          within `blocked_distance` metres straight ahead (the navmesh's sliding move stops short; BCE).
-// The probe is a logistic regression on the frozen features, fitted on encoder-scene views and scored on
-// views of the probe scenes (val_unseen's by default): room type from RGB features, blocked-ahead from
-// depth features, next to the majority-class rate and the same probe on randomly initialised encoders.
+// Pretraining of the frozen image encoders (DESIGN §6.2) on rvinav's own renders, and the linear probes
+// that say whether they learned anything. Single views at random navigable points of a separate set of
+// generated "encoder houses" (no episode split uses them), labelled from the renderer and the navmesh
+// (train/encoder_views.h: objects, room types, layout; free space, blocked ahead, floor occupancy), train
+// an RGB and a depth network with one linear head per target. The probes (train/encoder_probe.h) are
+// fitted on encoder-house views and scored on the probe houses (val_unseen's by default).
+//
+// Two presets: `small` (encoders v0: 16 houses x 150 views, 4 epochs, the 4-layer CNN, the v0 targets;
+// kept for the fast pipeline test and for the records measured with it) and `full` (encoders v1, the
+// shipped models/encoders-v1.pt: 150 houses, >= 100,000 views, residual networks, every target,
+// augmentation, a cosine learning-rate schedule).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +17,8 @@
 #include "core/config.h"
 #include "scene/house_generator.h"
 #include "sim/sim_config.h"
+#include "train/encoder_probe.h"
+#include "train/encoder_views.h"
 
 namespace rvinav {
 
@@ -35,13 +37,23 @@ struct EncoderPretrainConfig {
   double weight_decay = 1e-4;
   uint64_t seed = 0;                 // views, initial weights, batch order, probe
   int64_t rgb_dim = 256, depth_dim = 128;
-  int64_t width = 32;                // CnnEncoderOptions::width of both encoders
+  std::string arch = "conv4";        // CnnEncoderOptions::arch of both encoders: conv4 | resnet
+  int64_t width = 32;                // CnnEncoderOptions::width of the RGB encoder (and of depth when depth_width is 0)
+  int64_t depth_width = 0;           // of the depth encoder; 0: `width`
   int depth_bins = 8;                // image-column bins of the free-space target
   double blocked_distance = 0.5;     // metres straight ahead for the blocked class
+  bool full_targets = false;         // also view room, layout (RGB) and floor occupancy (depth)
+  bool augment = false;              // colour/brightness jitter and vertical shifts at batch time
+  double height_jitter = 0;          // metres: camera height nominal ± U(0, jitter) per rendered view
+  int max_shift_px = 0;              // vertical image shift of up to this many pixels (a small pitch change)
+  bool cosine_lr = false;            // lr decays from `lr` to 0 over the run (cosine); otherwise constant
   std::string probe_scenes_dir = "data/scene_datasets";  // probe_scene_ids are relative to it
   std::vector<std::string> probe_scene_ids;  // e.g. "synth/synth_000001/synth_000001.glb"; empty: no probe
   int probe_views_per_scene = 150;
   int probe_iters = 300;             // full-batch optimiser steps of each logistic regression
+  int64_t probe_fit_views = 0;       // encoder-house views the probes are fitted on, evenly spread (0: all)
+  int place_pairs_per_scene = 0;     // place-retrieval panorama pairs per probe house (0: no retrieval probe)
+  double place_radius = 0.5;         // metres: a pair within it is the same place
   SimConfig sim;                     // camera (view size, HFOV, max depth) and navmesh settings
 
   // Throws Error naming `source` and the field when a value is out of range.
@@ -50,33 +62,22 @@ struct EncoderPretrainConfig {
 void to_json(Json& j, const EncoderPretrainConfig& c);
 void from_json(const Json& j, EncoderPretrainConfig& c);  // missing keys keep their defaults
 
-// One linear probe: accuracy on the probe views of the trained and of the random-init encoder's features,
-// and the share of the most common class among the probe views (what a constant guess can reach).
-struct ProbeResult {
-  std::string task;          // "room_type (rgb)" | "blocked_ahead (depth)"
-  int64_t train_views = 0, eval_views = 0;
-  int64_t classes = 0;
-  double accuracy = 0;       // [0, 1]
-  double random_init_accuracy = 0;
-  double majority_rate = 0;
-};
-void to_json(Json& j, const ProbeResult& p);
+// The settings of a preset (`small` or `full`) over the defaults; Error naming the preset otherwise.
+// scenes_dir, probe_* locations and sim are left as they are.
+void apply_encoder_preset(EncoderPretrainConfig& c, const std::string& preset);
 
 struct EncoderPretrainReport {
   EncoderPretrainConfig config;
   std::vector<std::string> encoder_scene_ids;
-  int64_t train_views = 0, probe_views = 0;
+  int64_t train_views = 0, probe_views = 0, fit_views = 0;
   std::vector<double> rgb_loss, depth_loss;  // mean training loss per epoch
   double blocked_rate = 0;                   // share of blocked training views
   std::vector<ProbeResult> probes;           // empty when no probe scenes were given
+  std::string weights_fingerprint;           // FrozenEncoders::weights_fingerprint() of what was saved
   double seconds_render = 0, seconds_train = 0, seconds_probe = 0;
   std::string encoders_path, report_path;
 };
 void to_json(Json& j, const EncoderPretrainReport& r);
-
-// The room-type classes of the RGB target: the house generator's room types, then "other" (unknown types
-// of other datasets and points outside every room polygon).
-const std::vector<std::string>& encoder_room_types();
 
 // The distinct scene_ids of a VLN-CE episode file (sorted), e.g. data/datasets/r2r_synth/val_unseen/
 // val_unseen.json.gz. Errors name the file.

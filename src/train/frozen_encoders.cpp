@@ -24,10 +24,34 @@ void load_module(torch::nn::Module& m, torch::serialize::InputArchive& a, const 
   try {
     m.load(a);
   } catch (const c10::Error& e) {
-    fail(path, key, "", std::string("weights do not match the stored options: ") + e.what_without_backtrace());
+    std::string why = e.what_without_backtrace();
+    fail(path, key, "", "weights do not match the stored options: " + why.substr(0, why.find('\n')));
   }
   for (const auto& p : m.named_parameters())
     if (p.value().sizes().vec() != want[p.key()]) fail(path, key, p.key(), "shape differs from the stored options");
+}
+
+// FNV-1a of a tensor's shape and bytes: the per-tensor checksum of the file.
+std::string tensor_hash(const torch::Tensor& t) {
+  auto c = t.detach().to(torch::kCPU).contiguous();
+  uint64_t h = hash_string(torch::str(c.sizes()));
+  h = hash_combine(h, hash_string(std::string_view(static_cast<const char*>(c.data_ptr()), c.nbytes())));
+  return hash_hex(h);
+}
+
+Json tensor_hashes(model::CnnEncoder& m) {
+  Json j = Json::object();
+  for (const auto& [name, t] : m->named_parameters().pairs()) j[name] = tensor_hash(t);
+  for (const auto& [name, t] : m->named_buffers().pairs()) j[name] = tensor_hash(t);
+  return j;
+}
+
+void verify_hashes(model::CnnEncoder& m, const Json& want, const std::string& path, const std::string& key) {
+  if (want.is_null()) return;  // files written before checksums were stored
+  const Json have = tensor_hashes(m);
+  for (auto it = have.begin(); it != have.end(); ++it)
+    if (!want.contains(it.key()) || want.at(it.key()) != it.value())
+      fail(path, key, it.key(), "tensor data does not match the checksum stored with it: the file is corrupt");
 }
 
 }  // namespace
@@ -104,6 +128,7 @@ void FrozenEncoders::save(const std::string& path) const {
     };
     save_cpu(rgb->module(), wr, device_);
     save_cpu(depth->module(), wd, device_);
+    meta["checksums"] = Json{{"rgb", tensor_hashes(rgb->module())}, {"depth", tensor_hashes(depth->module())}};
     a.write("rgb", wr);
     a.write("depth", wd);
   } else {
@@ -123,7 +148,11 @@ FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& 
   try {
     a.load_from(path, torch::Device(torch::kCPU));
   } catch (const c10::Error& e) {
-    fail(path, "", "", std::string("not an encoder file: ") + e.what_without_backtrace());
+    // The archive's index sits at its end, so a truncated file cannot be opened at all.
+    std::string why = e.what_without_backtrace();
+    why = why.substr(0, why.find('\n'));
+    fail(path, "", "", "not a readable encoder file (truncated or not a zip archive, " +
+                           std::to_string(std::filesystem::file_size(path)) + " bytes): " + why);
   }
   c10::IValue v;
   if (!a.try_read("file_kind", v) || !v.isString() || v.toStringRef() != kFileKind)
@@ -150,6 +179,8 @@ FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& 
         torch::serialize::InputArchive w;
         if (!a.try_read(key, w)) fail(path, "encoders", key, "weights missing");
         load_module(*enc->module(), w, path, key);
+        verify_hashes(enc->module(), meta.contains("checksums") ? meta["checksums"].value(key, Json()) : Json(), path,
+                      key);
       }
       out = std::make_unique<FrozenEncoders>(std::move(rgb), std::move(depth), std::move(info));
     } else if (kind == "torchscript") {

@@ -25,10 +25,12 @@ class FrozenEncoders {
   // paths are recorded in info() as rgb_path / depth_path so that save() can write a file naming them.
   static FrozenEncoders from_specs(const std::string& rgb_spec, const std::string& depth_spec,
                                    int64_t rgb_dim = 256, int64_t depth_dim = 128, Json info = Json::object());
-  // Reads a file written by save(); Error naming the file when it is missing, corrupt or of another kind.
+  // Reads a file written by save(); Error naming the file when it is missing, truncated, corrupt or of
+  // another kind, and naming the tensor whose shape differs from the stored options or whose bytes differ
+  // from the checksum save() stored (a flipped bit loads silently otherwise).
   static FrozenEncoders load(const std::string& path, const std::string& device = "cpu");
-  // Atomic write (temporary sibling + rename): both networks' weights and options, and info(). A TorchScript
-  // pair writes only the paths (and dims) it was built from.
+  // Atomic write (temporary sibling + rename): both networks' weights and options, a checksum per tensor,
+  // and info(). A TorchScript pair writes only the paths (and dims) it was built from.
   void save(const std::string& path) const;
 
   // Moves both networks; encode() then feeds them there and still returns CPU tensors.
@@ -44,6 +46,7 @@ class FrozenEncoders {
 
   // What the encoders were trained on (scenes, seed, epochs) and their linear-probe accuracies.
   const Json& info() const { return info_; }
+  void set_info(Json info) { info_ = info.is_object() ? std::move(info) : Json::object(); }
 
   // Features of N panoramas of K views each (all with the same K and view size; RGB and depth images must
   // be rendered): {rgb [N, K, rgb_dim], depth [N, K, depth_dim]} float32 on the CPU.

@@ -271,6 +271,9 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     counters.dagger_iteration = cfg.dagger_iteration;
     counters.extra = Json{{"batch_in_epoch", 0}, {"best_spl", -1.0}, {"best_checkpoint", ""}, {"bad_in_a_row", 0},
                           {"skipped", 0}, {"train_seconds", 0.0}};
+    // Which encoders' features the policy learns from, so that `ckpt:` agents refuse other encoders.
+    const Json& producer = stores.front().producer();
+    if (producer.contains("encoders_fingerprint")) counters.extra["encoders_fingerprint"] = producer["encoders_fingerprint"];
     if (root) {
       if (fs::exists(log_path)) fs::remove(log_path);
       write_json((fs::path(cfg.run_dir) / "config.json").string(),

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
@@ -61,16 +62,22 @@ TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
   EXPECT_TRUE(fs::exists(fs::path(cfg.scenes_dir) / "synth_900001" / "synth_900001.glb"));
   ASSERT_EQ(r.rgb_loss.size(), 1u);
   EXPECT_GT(r.rgb_loss[0], 0.0);
-  ASSERT_EQ(r.probes.size(), 2u);
+  // The v0 targets: room type, object presence, blocked ahead, free space (no view room, no retrieval).
+  ASSERT_EQ(r.probes.size(), 4u);
+  EXPECT_EQ(r.probes[0].task, "room_type (rgb)");
   EXPECT_EQ(r.probes[0].classes, static_cast<int64_t>(encoder_room_types().size()));
-  EXPECT_EQ(r.probes[1].classes, 2);
+  EXPECT_TRUE(r.probes[0].ceiling.has_value());
+  EXPECT_EQ(r.probes[1].metric, "mAP");
+  EXPECT_EQ(r.probes[2].classes, 2);
+  EXPECT_EQ(r.probes[3].metric, "R2");
   for (const auto& p : r.probes) {
-    for (double v : {p.accuracy, p.random_init_accuracy, p.majority_rate}) {
-      EXPECT_GE(v, 0.0) << p.task;
-      EXPECT_LE(v, 1.0) << p.task;
+    EXPECT_TRUE(std::isfinite(p.trained) && std::isfinite(p.random_init) && std::isfinite(p.baseline)) << p.task;
+    if (p.metric != "R2") {
+      EXPECT_GT(p.baseline, 0.0) << p.task;  // at least one probe view has some class
+      EXPECT_LE(p.baseline, 1.0) << p.task;
     }
-    EXPECT_GT(p.majority_rate, 0.0) << p.task;  // at least one probe view has some class
     EXPECT_EQ(p.eval_views, 16);
+    EXPECT_EQ(p.train_views, 48);
   }
 
   // The encoders load, carry the report, and the report JSON lies beside them.
@@ -78,7 +85,8 @@ TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
   EXPECT_EQ(a.rgb_dim(), 32);
   EXPECT_EQ(a.depth_dim(), 16);
   ASSERT_TRUE(a.info().contains("report"));
-  EXPECT_EQ(a.info()["report"]["probes"].size(), 2u);
+  EXPECT_EQ(a.info()["report"]["probes"].size(), 4u);
+  EXPECT_EQ(a.info()["report"]["weights_fingerprint"], a.weights_fingerprint());
   EXPECT_EQ(r.report_path, (root / "a" / "encoders.report.json").string());
   Json rep = read_json(r.report_path);
   EXPECT_EQ(rep["train_views"], 48);
@@ -88,7 +96,7 @@ TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
   const std::string out_b = (root / "b" / "encoders.pt").string();
   EncoderPretrainReport r2 = run_encoder_pretraining(cfg, out_b);
   EXPECT_EQ(r2.rgb_loss, r.rgb_loss);
-  EXPECT_EQ(r2.probes[0].accuracy, r.probes[0].accuracy);
+  EXPECT_EQ(r2.probes[0].trained, r.probes[0].trained);
   FrozenEncoders b = FrozenEncoders::load(out_b);
   auto fa = features_of(a, root), fb = features_of(b, root);
   EXPECT_TRUE(torch::equal(fa.first, fb.first));
@@ -113,6 +121,63 @@ TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("other settings"), std::string::npos) << e.what();
   }
+}
+
+// The full preset's machinery at a toy size: residual networks, every target, augmentation, the cosine
+// schedule and the place-retrieval probe.
+TEST(EncoderPretraining, FullTargetsTrainResidualNetworksAndProbeEverything) {
+  const fs::path root = test::scratch_dir("enc_pretrain_full");
+  EncoderPretrainConfig cfg = tiny_config(root);
+  cfg.arch = "resnet";
+  cfg.depth_width = 4;
+  cfg.depth_bins = 16;
+  cfg.full_targets = true;
+  cfg.augment = true;
+  cfg.height_jitter = 0.1;
+  cfg.max_shift_px = 3;
+  cfg.cosine_lr = true;
+  cfg.place_pairs_per_scene = 6;
+  cfg.probe_fit_views = 40;
+  EncoderPretrainReport r = run_encoder_pretraining(cfg, (root / "e" / "encoders.pt").string());
+  EXPECT_EQ(r.fit_views, 40);
+  std::vector<std::string> tasks;
+  for (const auto& p : r.probes) {
+    tasks.push_back(p.task);
+    EXPECT_TRUE(std::isfinite(p.trained) && std::isfinite(p.random_init)) << p.task;
+  }
+  EXPECT_EQ(tasks, (std::vector<std::string>{"room_type (rgb)", "view_room_type (rgb)", "object_presence (rgb)",
+                                             "blocked_ahead (depth)", "free_space (depth)",
+                                             "place_retrieval (rgb+depth)"}));
+  const ProbeResult& place = r.probes.back();
+  EXPECT_EQ(place.metric, "AUC");
+  EXPECT_EQ(place.eval_views, 6 * 2 * 12);  // 6 pairs of 12-view panoramas in the one probe house
+  ASSERT_TRUE(place.ceiling.has_value());
+  EXPECT_GE(place.trained, 0.0);
+  EXPECT_LE(place.trained, 1.0);
+  FrozenEncoders e = FrozenEncoders::load((root / "e" / "encoders.pt").string());
+  EXPECT_EQ(e.info()["report"]["config"]["arch"], "resnet");
+  auto f = features_of(e, root);
+  EXPECT_EQ(f.first.size(2), 32);
+  EXPECT_EQ(f.second.size(2), 16);
+}
+
+TEST(EncoderPretraining, PresetsAreTheV0DefaultsAndTheShippedV1) {
+  EncoderPretrainConfig small;
+  small.scenes_dir = "x";
+  apply_encoder_preset(small, "small");
+  EncoderPretrainConfig d;
+  d.scenes_dir = "x";
+  EXPECT_EQ(Json(small), Json(d));  // `small` reproduces encoders v0's settings exactly
+  EncoderPretrainConfig full = d;
+  apply_encoder_preset(full, "full");
+  EXPECT_GE(static_cast<int64_t>(full.num_scenes) * full.views_per_scene, 100000);
+  EXPECT_GE(full.num_scenes, 150);
+  EXPECT_GE(full.depth_bins, 16);
+  EXPECT_EQ(full.arch, "resnet");
+  EXPECT_TRUE(full.full_targets && full.augment);
+  EXPECT_EQ(full.scenes_dir, "x");
+  EXPECT_NO_THROW(full.validate());
+  EXPECT_THROW(apply_encoder_preset(full, "huge"), Error);
 }
 
 TEST(EncoderPretraining, ConfigValidatesAndRoundTripsThroughJson) {

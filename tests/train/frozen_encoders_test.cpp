@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/json_io.h"
 #include "sim/scene_model.h"
 #include "test_scenes.h"
 #include "test_support.h"
@@ -155,6 +156,76 @@ TEST(FrozenEncoders, MissingCorruptOrForeignFilesAreErrorsNamingTheFile) {
   std::filesystem::copy_file(good, cut);
   std::filesystem::resize_file(cut, size / 2);
   expect_error_naming(cut);
+}
+
+// Errors must be one line naming the file and, where one is to blame, the tensor.
+std::string load_error(const std::string& path) {
+  try {
+    FrozenEncoders::load(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
+  const auto dir = test::scratch_dir("frozen_flip");
+  auto rgb = std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 16, 8, "resnet"});
+  auto depth = std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 8, 4, "resnet"});
+  {
+    // A recognisable value, to find the tensor's bytes in the archive.
+    torch::NoGradGuard g;
+    rgb->module()->proj_->bias.fill_(1234.5678f);
+  }
+  FrozenEncoders enc(std::move(rgb), std::move(depth));
+  const std::string good = (dir / "good.pt").string();
+  enc.save(good);
+  EXPECT_EQ(FrozenEncoders::load(good).weights_fingerprint(), enc.weights_fingerprint());
+
+  std::string bytes = read_file(good);
+  const float marker = 1234.5678f;
+  const std::string pattern(reinterpret_cast<const char*>(&marker), sizeof marker);
+  const size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 1] = static_cast<char>(bytes[at + 1] ^ 0x04);  // one bit of the bias's first value
+  const std::string flipped = (dir / "flipped.pt").string();
+  std::ofstream(flipped, std::ios::binary) << bytes;
+  std::string e = load_error(flipped);
+  EXPECT_NE(e.find(flipped), std::string::npos) << e;
+  EXPECT_NE(e.find("proj.bias"), std::string::npos) << e;
+  EXPECT_NE(e.find("checksum"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+
+  // Options that say one shape and weights of another (a file edited or written by another version).
+  const std::string cut = (dir / "cut.pt").string();
+  std::filesystem::copy_file(good, cut);
+  std::filesystem::resize_file(cut, std::filesystem::file_size(good) - 100);
+  e = load_error(cut);
+  EXPECT_NE(e.find(cut), std::string::npos) << e;
+  EXPECT_NE(e.find("truncated"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(FrozenEncoders, WeightsOfAnotherShapeThanTheOptionsNameTheTensor) {
+  const auto dir = test::scratch_dir("frozen_shape");
+  // Save conv4 weights of width 8 under options that claim width 4: every tensor's shape differs.
+  torch::serialize::OutputArchive a, wr, wd;
+  model::CnnEncoder rgb(model::CnnEncoderOptions{3, 16, 8}), depth(model::CnnEncoderOptions{1, 8, 4});
+  rgb->save(wr);
+  depth->save(wd);
+  a.write("format", c10::IValue(int64_t{1}));
+  a.write("file_kind", c10::IValue(std::string("rvinav_frozen_encoders")));
+  a.write("rgb", wr);
+  a.write("depth", wd);
+  Json meta{{"kind", "cnn"}, {"rgb", model::CnnEncoderOptions{3, 16, 4}}, {"depth", model::CnnEncoderOptions{1, 8, 4}}};
+  a.write("meta", c10::IValue(meta.dump()));
+  const std::string path = (dir / "shape.pt").string();
+  a.save_to(path);
+  const std::string e = load_error(path);
+  EXPECT_NE(e.find(path), std::string::npos) << e;
+  EXPECT_NE(e.find("rgb"), std::string::npos) << e;
+  EXPECT_NE(e.find("features.0.weight"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 }
 
 TEST(FrozenEncoders, TorchScriptSpecThatIsNotAFileIsAnErrorNamingIt) {

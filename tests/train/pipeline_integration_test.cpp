@@ -35,9 +35,11 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
   run("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
       "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 10 --reference-vocab " +
       (test::shared_dir() / "data" / "r2r" / "train_vocab.txt").string());
-  run("train encoders --data " + R + " --scenes 2 --views-per-scene 40 --epochs 1 --probe-split none");
+  // The small preset (encoders v0) keeps this test fast; the shipped encoders are the other tests' default.
+  const std::string enc = " --encoders " + R + "/encoders/encoders.pt";
+  run("train encoders --preset small --data " + R + " --scenes 2 --views-per-scene 40 --epochs 1 --probe-split none");
   const std::string sim = "--set sim.num_views=4 ";
-  run(sim + "collect --data " + R + " --split train --episodes 20 --store t20");
+  run(sim + "collect --data " + R + " --split train --episodes 20 --store t20" + enc);
   const std::string common = " --store t20 --preset tiny --val-episodes 0 --batch 2 --grad-clip 5";
   run("train bc --data " + R + " --run stage1 --stage 1 --epochs 90 --lr 3e-3" + common);
   std::string s1 = latest_checkpoint(R + "/checkpoints/stage1");
@@ -45,7 +47,7 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
   run("train bc --data " + R + " --run stage2 --stage 2 --epochs 20 --lr 1e-3 --init " + s1 + common);
   std::string s2 = latest_checkpoint(R + "/checkpoints/stage2");
   ASSERT_FALSE(s2.empty());
-  run(sim + "eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy");
+  run(sim + "eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy" + enc);
   run(sim + "eval --data " + R + " --agent forward --split train --episodes 20 --run forward");
   double policy = success(root, "policy"), forward = success(root, "forward");
   std::printf("train-episode SR: policy %.1f%%, forward-only %.1f%%\n", 100 * policy, 100 * forward);
