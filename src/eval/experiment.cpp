@@ -705,7 +705,9 @@ std::string experiment_markdown(const Json& report) {
                   " episodes") +
        "; evaluation on " + std::to_string(p["eval_episodes"].get<int>()) + " " + p["eval_split"].get<std::string>() +
        " episodes, argmax, seed " + std::to_string(p["eval_seed"].get<uint64_t>()) + "; " +
-       std::to_string(report["threads"].get<int>()) + " thread(s).\n\n";
+       std::to_string(report["threads"].get<int>()) + " thread(s)" +
+       (p.contains("encoders") ? "; encoders `models/" + p["encoders"].get<std::string>() + "`" : std::string()) +
+       ".\n\n";
   auto keys = metric_keys(task);
   s += "| run | seeds |";
   for (const auto& k : keys) s += " " + header_name(k) + " |";

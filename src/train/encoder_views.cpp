@@ -39,6 +39,16 @@ void free_space_bins(const ImageF& depth, const CameraSpec& cam, int bins, float
   }
 }
 
+// View `i`'s RGB, depth (/ max_depth, clipped to [0, 1]) and category fractions (the probe's ceiling input).
+void store_images(const Frame& f, double max_depth, size_t i, ViewSet& vs) {
+  const size_t px = static_cast<size_t>(vs.width) * vs.height;
+  std::copy(f.rgb.data.begin(), f.rgb.data.end(), vs.rgb.begin() + static_cast<std::ptrdiff_t>(i * px * 3));
+  for (size_t p = 0; p < px; ++p)
+    vs.depth[i * px + p] = static_cast<float>(std::clamp(f.depth.data[p] / max_depth, 0.0, 1.0));
+  for (uint8_t s : f.semantic.data) vs.fraction[i * kLayoutClasses + static_cast<size_t>(clamp_class(s))] += 1.0f;
+  for (int c = 0; c < kLayoutClasses; ++c) vs.fraction[i * kLayoutClasses + c] /= static_cast<float>(px);
+}
+
 // The full targets that need each pixel's 3D point: the view's majority room type, the layout cells and
 // the floor occupancy ahead.
 void spatial_targets(const Frame& f, const Scene& scene, const CameraSpec& cam, const Vec3& pos, double heading,
@@ -126,17 +136,13 @@ void label_view(const SceneModel& model, const EncoderViewOptions& o, const Vec3
   flags.instance = false;
   thread_local Frame f;  // reused: rendering into it allocates nothing after the first view
   const Scene& scene = model.scene();
-  const size_t px = static_cast<size_t>(vs.width) * vs.height, i = static_cast<size_t>(index);
+  const size_t i = static_cast<size_t>(index);
   CameraSpec cam = o.camera;
   cam.sensor_height = sensor_height;
   model.renderer().render(pos, heading, cam, flags, f);
-  std::copy(f.rgb.data.begin(), f.rgb.data.end(), vs.rgb.begin() + static_cast<std::ptrdiff_t>(i * px * 3));
-  for (size_t p = 0; p < px; ++p)
-    vs.depth[i * px + p] = static_cast<float>(std::clamp(f.depth.data[p] / cam.max_depth, 0.0, 1.0));
+  store_images(f, cam.max_depth, i, vs);
   const VspLabels v = vsp_labels(f.semantic);
   for (int c = 1; c <= kVspCategories; ++c) vs.presence[i * kVspCategories + c - 1] = v.present[c];
-  for (uint8_t s : f.semantic.data) vs.fraction[i * kLayoutClasses + static_cast<size_t>(clamp_class(s))] += 1.0f;
-  for (int c = 0; c < kLayoutClasses; ++c) vs.fraction[i * kLayoutClasses + c] /= static_cast<float>(px);
   const int room = scene.room_at(habitat_to_planar(pos));
   const Room* r = room >= 0 ? scene.room(room) : nullptr;
   vs.room[i] = r ? room_type_index(r->type) : static_cast<int64_t>(encoder_room_types().size()) - 1;
@@ -197,7 +203,6 @@ PlaceSet render_place_pairs(const std::vector<std::string>& glb_paths, const Sim
   RenderFlags flags;
   flags.rgb = flags.depth = flags.semantic = true;
   flags.instance = false;
-  const size_t px = static_cast<size_t>(camera.width) * camera.height;
   Progress bar("render place pairs", panoramas, "panoramas");
   parallel_for(glb_paths.size(), [&](size_t s) {
     auto model = SceneModel::load(glb_paths[s], sim);
@@ -221,13 +226,8 @@ PlaceSet render_place_pairs(const std::vector<std::string>& glb_paths, const Sim
         const Vec2 planar = habitat_to_planar(at);
         ps.positions[2 * p] = planar.x, ps.positions[2 * p + 1] = planar.y;
         for (int v = 0; v < K; ++v) {
-          const Frame& f = pano.views[static_cast<size_t>(v)];
-          const size_t view = p * static_cast<size_t>(K) + static_cast<size_t>(v);
-          std::copy(f.rgb.data.begin(), f.rgb.data.end(), ps.views.rgb.begin() + static_cast<std::ptrdiff_t>(view * px * 3));
-          for (size_t q = 0; q < px; ++q)
-            ps.views.depth[view * px + q] = static_cast<float>(std::clamp(f.depth.data[q] / camera.max_depth, 0.0, 1.0));
-          for (uint8_t c : f.semantic.data) ps.views.fraction[view * kLayoutClasses + static_cast<size_t>(clamp_class(c))] += 1.0f;
-          for (int c = 0; c < kLayoutClasses; ++c) ps.views.fraction[view * kLayoutClasses + c] /= static_cast<float>(px);
+          store_images(pano.views[static_cast<size_t>(v)], camera.max_depth,
+                       p * static_cast<size_t>(K) + static_cast<size_t>(v), ps.views);
         }
         bar.tick();
       }

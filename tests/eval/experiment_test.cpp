@@ -78,6 +78,15 @@ TEST(Experiment, LoadsASpecAndRefusesWhatWouldSilentlyChangeARow) {
   j = valid_spec();
   j["protocol"]["task"] = "eqa";
   EXPECT_NE(error_of(j).find("task"), std::string::npos) << error_of(j);
+  // The encoders a protocol names are a file under models/, never a path out of it.
+  j = valid_spec();
+  EXPECT_EQ(load_experiment(write_spec("enc0", j)).protocol.encoders, "");  // v1/v2: <data>/encoders/encoders.pt
+  j["protocol"]["encoders"] = "encoders-v1.pt";
+  EXPECT_EQ(load_experiment(write_spec("enc1", j)).protocol.encoders, "encoders-v1.pt");
+  for (const char* bad : {"../encoders.pt", "/tmp/encoders.pt", "sub/encoders.pt"}) {
+    j["protocol"]["encoders"] = bad;
+    EXPECT_NE(error_of(j).find("protocol: encoders"), std::string::npos) << bad << ": " << error_of(j);
+  }
   EXPECT_THROW(load_experiment("/nonexistent/x.json"), Error);
 }
 
