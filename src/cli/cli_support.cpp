@@ -12,6 +12,16 @@ Config resolved_config() {
   const GlobalOptions& g = global_options();
   Config c = g.config_file.empty() ? Config() : Config::load(g.config_file);
   c.apply_overrides(g.overrides);
+  // The sections subcommands read; any other top-level key is a typo that would be ignored silently.
+  static const char* const kSections[] = {"model", "sim", "house", "episodes", "encoders"};
+  for (auto it = c.json().begin(); it != c.json().end(); ++it) {
+    bool known = false;
+    for (const char* s : kSections) known = known || it.key() == s;
+    if (!known) {
+      fail(g.config_file.empty() ? "config" : g.config_file, "", it.key(),
+           "unknown section (expected model, sim, house, episodes or encoders)");
+    }
+  }
   return c;
 }
 
@@ -31,8 +41,14 @@ SimConfig sim_config_for(TaskKind task) {
   Config c = resolved_config();
   if (c.has("sim")) {
     Json merged = s;
+    // Unknown keys, wrong types and integers that do not fit are refused with the key's name.
+    check_against_defaults(merged, c.at("sim"), "config sim");
     merged.merge_patch(c.at("sim"));
-    s = merged.get<SimConfig>();
+    try {
+      s = merged.get<SimConfig>();
+    } catch (const nlohmann::json::exception& e) {
+      fail("config sim", "", "", e.what());
+    }
   }
   s.validate("config sim");
   return s;

@@ -35,12 +35,19 @@ void run(const Options& o) {
   // The `episodes` section of --config / --set (e.g. --set episodes.min_geodesic=5) over the defaults.
   Config c = cli::resolved_config();
   Json j = cfg;
-  if (c.has("episodes")) j.merge_patch(c.at("episodes"));
+  if (c.has("episodes")) {
+    check_against_defaults(j, c.at("episodes"), "config episodes");
+    j.merge_patch(c.at("episodes"));
+  }
   j["task"] = o.task;
   j["seed"] = o.seed;
   if (o.per_scene >= 0) j["per_scene"] = o.per_scene;
   if (o.phrase_bank >= 0) j["instructions"]["phrase_bank"] = o.phrase_bank;
-  cfg = j.get<EpisodeGeneratorConfig>();
+  try {
+    cfg = j.get<EpisodeGeneratorConfig>();
+  } catch (const nlohmann::json::exception& e) {
+    fail("config episodes", "", "", e.what());
+  }
   std::string out = o.out.empty() ? cli::default_dataset_dir("data", kind) : o.out;
   std::vector<std::string> vocab;
   std::string vocab_path = o.reference_vocab;

@@ -3,12 +3,14 @@
 #include <exception>
 
 #include "cli/command_registry.h"
+#include "cli/wait_policy.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/threads.h"
 
 int main(int argc, char** argv) {
   using namespace rvinav;
+  cli::ensure_passive_wait_policy(argv);
   CLI::App app{"rvinav: vision-language navigation in continuous 3D indoor scenes, on a CPU"};
   app.require_subcommand(1);
   auto& g = cli::global_options();

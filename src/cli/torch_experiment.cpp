@@ -6,6 +6,7 @@
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
 #include "cli/torch_support.h"
+#include "core/path_guard.h"
 #include "core/error.h"
 #include "eval/experiment.h"
 
@@ -33,6 +34,7 @@ void run(ExperimentArgs& a) {
     return;
   }
   if (a.name.empty()) fail("experiment", "", "name", "give an experiment name (or --list)");
+  check_plain_name(a.name, "experiment", "", "name");
   std::string file = (fs::path(a.experiments) / (a.name + ".json")).string();
   ExperimentSpec spec = load_experiment(file);
   if (spec.name != a.name) fail(file, "", "name", "is '" + spec.name + "', not the file's name '" + a.name + "'");

@@ -1,5 +1,6 @@
 #include "core/config.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "core/error.h"
@@ -75,6 +76,63 @@ const Json& Config::at(const std::string& dotted) const {
 
 void Config::throw_type_error(const std::string& source, const std::string& key, const std::string& what) {
   fail(source, "", key, what);
+}
+
+namespace {
+
+std::string kind_of(const Json& v) {
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "true or false";
+  if (v.is_number_integer() || v.is_number_unsigned()) return "an integer";
+  if (v.is_number()) return "a number";
+  return "null";
+}
+
+}  // namespace
+
+void check_against_defaults(const Json& defaults, const Json& given, const std::string& source,
+                            const std::string& prefix) {
+  const std::string key = prefix.empty() ? "(section)" : prefix;
+  if (defaults.is_null()) return;
+  auto mismatch = [&]() {
+    fail(source, "", key, "expected " + kind_of(defaults) + ", got " + given.dump());
+  };
+  if (defaults.is_object()) {
+    if (!given.is_object()) mismatch();
+    for (auto it = given.begin(); it != given.end(); ++it) {
+      const std::string sub = prefix.empty() ? it.key() : prefix + "." + it.key();
+      if (!defaults.contains(it.key())) fail(source, "", sub, "unknown key");
+      check_against_defaults(defaults.at(it.key()), it.value(), source, sub);
+    }
+    return;
+  }
+  if (defaults.is_number_integer() || defaults.is_number_unsigned()) {
+    if (!given.is_number()) mismatch();
+    const bool unsigned_field = defaults.is_number_unsigned();
+    double x = given.get<double>();
+    const double lo = unsigned_field ? 0.0 : -2147483648.0;
+    const double hi = unsigned_field ? 18446744073709551615.0 : 2147483647.0;
+    if (!given.is_number_integer() && !given.is_number_unsigned() && std::floor(x) != x)
+      fail(source, "", key, "expected an integer, got " + given.dump());
+    if (given.is_number_unsigned() && unsigned_field) return;
+    if (!(x >= lo && x <= hi)) {
+      std::ostringstream os;
+      os << "must be an integer in [" << (unsigned_field ? "0" : "-2147483648") << ", "
+         << (unsigned_field ? "18446744073709551615" : "2147483647") << "], got " << given.dump();
+      fail(source, "", key, os.str());
+    }
+    return;
+  }
+  if (defaults.is_number()) {
+    if (!given.is_number()) mismatch();
+    if (!std::isfinite(given.get<double>())) fail(source, "", key, "must be a finite number");
+    return;
+  }
+  if (defaults.is_boolean() && !given.is_boolean()) mismatch();
+  if (defaults.is_string() && !given.is_string()) mismatch();
+  if (defaults.is_array() && !given.is_array()) mismatch();
 }
 
 void check_range(const std::string& source, const std::string& key, double value, double lo, double hi) {

@@ -50,6 +50,14 @@ class Config {
   Json root_;
 };
 
+// Checks a config section against the JSON of its defaults before it is converted: every key must be
+// one the defaults have (objects recursively), and each value of the default's kind (an integer field
+// takes only an integral number that fits an int32, or a uint64 for unsigned defaults; booleans,
+// strings, arrays, objects alike). Errors name `source` and the dotted key ("config sim: max_steps: ...")
+// instead of nlohmann's "type_error.302" or a silently wrapped integer. Null defaults accept anything.
+void check_against_defaults(const Json& defaults, const Json& given, const std::string& source,
+                            const std::string& prefix = "");
+
 // Range checks for config values: throw Error("<source>: <key>: must be in [lo, hi], got v").
 void check_range(const std::string& source, const std::string& key, double value, double lo, double hi);
 

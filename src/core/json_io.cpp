@@ -56,8 +56,11 @@ std::string gzip_decompress(const std::string& data, const std::string& source) 
     }
     out.append(buf, sizeof(buf) - zs.avail_out);
   } while (ret != Z_STREAM_END && zs.avail_in > 0);
+  const uInt trailing = zs.avail_in;
   inflateEnd(&zs);
   if (ret != Z_STREAM_END) fail(source, "", "", "truncated gzip data");
+  // Bytes after the gzip member are not data: a file with something appended is corrupt, not a dataset.
+  if (trailing > 0) fail(source, "", "", std::to_string(trailing) + " bytes of trailing garbage after the gzip data");
   return out;
 }
 
@@ -75,7 +78,8 @@ nlohmann::json read_json(const std::string& path) {
   std::string text = read_file(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range.406 for a number that overflows a double (1e999).
     fail(path, "", "", std::string("invalid JSON: ") + e.what());
   }
 }

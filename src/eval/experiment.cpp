@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "core/path_guard.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
@@ -105,6 +106,8 @@ ExperimentSpec load_experiment(const std::string& path) {
   get(j, "version", s.version, path, "");
   get(j, "description", s.description, path, "");
   if (s.name.empty()) fail(path, "", "name", "missing");
+  // The name becomes docs/results/<name>.md and a folder: a path ("../../escape") would write elsewhere.
+  check_plain_name(s.name, path, "", "name");
   s.protocol = parse_protocol(j.value("protocol", Json::object()), path);
   if (!j.contains("runs") || !j["runs"].is_array() || j["runs"].empty()) fail(path, "", "runs", "needs at least one run");
   std::set<std::string> names;
@@ -120,6 +123,7 @@ ExperimentSpec load_experiment(const std::string& path) {
     get(r, "seeds", run.seeds, path, where);
     get(r, "note", run.note, path, where);
     if (run.name.empty()) fail(path, where, "name", "missing");
+    check_plain_name(run.name, path, where, "name");
     if (!names.insert(run.name).second) fail(path, where, "name", "'" + run.name + "' appears twice");
     if (!run.agent.empty() && run.agent != "random" && run.agent != "forward" && run.agent != "search")
       fail(path, where, "agent", "must be random, forward or search (or absent for a trained policy)");

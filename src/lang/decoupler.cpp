@@ -70,7 +70,9 @@ struct Decoupler::Impl {
     if (it != spelling.end()) return it->second;
     std::string out = w;
     // Only words link-grammar does not know are misspellings: "bedrrom", "stiars", "kitchn".
-    if (w.size() >= 4 && !(parser && parser->known(w))) {
+    // Spelling correction compares against every lexicon word: only for word-sized tokens (an
+    // over-long one from a hostile file would cost time quadratic in its length for nothing).
+    if (w.size() >= 4 && w.size() <= 32 && !(parser && parser->known(w))) {
       if (auto c = lex.correct(w)) out = *c;
     }
     spelling.emplace(w, out);

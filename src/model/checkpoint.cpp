@@ -1,9 +1,12 @@
 #include "model/checkpoint.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/zip_integrity.h"
 
 namespace rvinav::model {
 namespace {
@@ -26,6 +29,8 @@ Json parse_json(const std::string& path, const char* key, const std::string& tex
 
 torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!std::filesystem::exists(path)) fail(path, "", "", "no such checkpoint");
+  // LibTorch's reader ignores the zip entries' CRC-32: check them first so a flipped bit is an error.
+  verify_zip_crcs(path);
   torch::serialize::InputArchive a;
   try {
     a.load_from(path, torch::Device(torch::kCPU));
@@ -76,7 +81,18 @@ void save_checkpoint(const std::string& path, const Policy& policy, const torch:
     optimizer->save(opt);
     a.write("optimizer", opt);
   }
-  write_atomic_with(path, [&](const std::string& tmp) { a.save_to(tmp); });
+  // Serialised in memory first: LibTorch's file writer throws from its destructor when a write fails
+  // (a full disk, `ulimit -f`), which terminates the process; our own stream reports the failure.
+  std::ostringstream bytes;
+  a.save_to(bytes);
+  const std::string blob = bytes.str();
+  write_atomic_with(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail(tmp, "", "", "cannot open for writing");
+    out.write(blob.data(), static_cast<std::streamsize>(blob.size()));
+    out.flush();
+    if (!out) fail(path, "", "", "write failed (disk full or file size limit?)");
+  });
 }
 
 PolicyOptions read_checkpoint_options(const std::string& path) {

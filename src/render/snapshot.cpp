@@ -1,5 +1,6 @@
 #include "render/snapshot.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -24,6 +25,11 @@ Pose2 parse_planar_pose(const std::string& text, const std::string& flag) {
     }
   }
   if (v.size() != 3) fail(flag, "", "", "'" + text + "' is not x,y,heading (three comma-separated numbers)");
+  // stod accepts "nan" and "inf"; a non-finite heading would reach Embree as an invalid ray direction.
+  const char* names[] = {"x", "y", "heading"};
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(v[i])) fail(flag, "", names[i], "'" + text + "': must be a finite number");
+  }
   return {v[0], v[1], v[2] * kPi / 180.0};
 }
 

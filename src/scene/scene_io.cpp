@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <limits>
 #include <sstream>
 
@@ -64,7 +65,10 @@ struct Reader {
   int integer(const Json& obj, const std::string& record, const std::string& key) const {
     const Json& v = field(obj, record, key);
     if (!v.is_number_integer()) fail(file, record, key, "expected an integer");
-    return v.get<int>();
+    // get<int> would wrap a larger value (2^62 becomes 0) into something that passes later checks.
+    const int64_t x = v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX) ? INT64_MAX : v.get<int64_t>();
+    if (x < INT32_MIN || x > INT32_MAX) fail(file, record, key, "integer out of range: " + v.dump());
+    return static_cast<int>(x);
   }
   std::string str(const Json& obj, const std::string& record, const std::string& key) const {
     const Json& v = field(obj, record, key);
@@ -365,6 +369,10 @@ Scene load_scene(const std::string& glb_path) {
     room.wall_material = r.integer(rooms[i], rec, "wall_material");
     s.rooms.push_back(std::move(room));
   }
+  // Objects, doorways and surfaces name rooms by id; -1 means none (a wall between rooms, outside).
+  std::set<int> room_ids;
+  for (const Room& room : s.rooms)
+    if (!room_ids.insert(room.id).second) fail(side_path, "room " + std::to_string(room.id), "id", "appears twice");
   const Json& objs = r.array(j, "scene", "objects");
   for (size_t i = 0; i < objs.size(); ++i) {
     const std::string rec = "object " + std::to_string(i);
@@ -377,6 +385,8 @@ Scene load_scene(const std::string& glb_path) {
     o.bbox.lo = r.vec3(objs[i], rec, "bbox_min");
     o.bbox.hi = r.vec3(objs[i], rec, "bbox_max");
     o.yaw = r.num(objs[i], rec, "yaw");
+    if (o.category < 0 || o.category > 41) fail(side_path, rec, "category", "not an mpcat40 index: " + std::to_string(o.category));
+    if (o.room_id != -1 && !room_ids.count(o.room_id)) fail(side_path, rec, "room_id", "no room " + std::to_string(o.room_id));
     s.objects.push_back(std::move(o));
   }
   const Json& doors = r.array(j, "scene", "doorways");
@@ -387,6 +397,8 @@ Scene load_scene(const std::string& glb_path) {
     d.room_b = r.integer(doors[i], rec, "room_b");
     d.center = r.vec2(r.field(doors[i], rec, "center"), rec, "center");
     d.width = r.num(doors[i], rec, "width");
+    for (const auto& [field, id] : {std::pair<const char*, int>{"room_a", d.room_a}, {"room_b", d.room_b}})
+      if (id != -1 && !room_ids.count(id)) fail(side_path, rec, field, "no room " + std::to_string(id));
     s.doorways.push_back(d);
   }
   const Json& surfs = r.array(j, "scene", "surfaces");
@@ -399,8 +411,12 @@ Scene load_scene(const std::string& glb_path) {
     f.instance_id = r.integer(surfs[i], rec, "instance_id");
     f.room_id = r.integer(surfs[i], rec, "room_id");
     f.material = r.integer(surfs[i], rec, "material");
-    f.first_triangle = static_cast<uint32_t>(r.integer(surfs[i], rec, "first_triangle"));
-    f.triangle_count = static_cast<uint32_t>(r.integer(surfs[i], rec, "triangle_count"));
+    const int first = r.integer(surfs[i], rec, "first_triangle"), count = r.integer(surfs[i], rec, "triangle_count");
+    if (first < 0) fail(side_path, rec, "first_triangle", "must be >= 0");
+    if (count < 0) fail(side_path, rec, "triangle_count", "must be >= 0");
+    f.first_triangle = static_cast<uint32_t>(first);
+    f.triangle_count = static_cast<uint32_t>(count);
+    if (f.room_id != -1 && !room_ids.count(f.room_id)) fail(side_path, rec, "room_id", "no room " + std::to_string(f.room_id));
     if (f.first_triangle != next_tri) fail(side_path, rec, "first_triangle", "surfaces must tile the triangle list");
     if (f.category < 0 || f.category > 41) fail(side_path, rec, "category", "not an mpcat40 index");
     if (f.material < 0 || (!s.materials.empty() && f.material >= static_cast<int>(s.materials.size())))

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <set>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/log.h"
@@ -343,12 +344,29 @@ std::vector<std::string> episode_splits_of(const std::string& scene_split) {
   return {scene_split};
 }
 
+// Generation replaces the whole output folder: refuse one that holds anything a dataset does not
+// (someone's --out data/ would otherwise be swapped away).
+void refuse_replacing_foreign_folder(const std::string& out_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(out_dir, ec)) return;
+  std::set<std::string> ours = {"config.json", "summary.json"};
+  for (const std::string& split : episode_split_names()) ours.insert(split);
+  for (const auto& entry : fs::directory_iterator(out_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!ours.count(name)) {
+      fail(out_dir, "", "", "holds '" + name + "', which is not part of an episode dataset: refusing to replace the "
+                            "folder (give --out an empty or dataset folder)");
+    }
+  }
+}
+
 }  // namespace
 
 GenerationSummary generate_episodes(const EpisodeGeneratorConfig& cfg, const std::string& scenes_dir,
                                     const std::string& out_dir, const std::vector<std::string>& reference_vocab,
                                     int threads) {
   cfg.validate();
+  refuse_replacing_foreign_folder(out_dir);
   std::vector<SceneJob> jobs = list_scenes(scenes_dir);
   std::vector<std::string> ids;
   for (const SceneJob& j : jobs) ids.push_back(j.id);
@@ -383,102 +401,105 @@ GenerationSummary generate_episodes(const EpisodeGeneratorConfig& cfg, const std
   progress.finish();
 
   GenerationSummary summary;
-  fs::create_directories(out_dir);
-  Vocab vocab;
-  if (vln) {
-    std::vector<std::string> train_texts;
-    for (const SceneResult& r : results) {
-      auto it = r.vln.find("train");
-      if (it == r.vln.end()) continue;
-      for (const VlnSample& s : it->second) train_texts.push_back(s.episode.instruction.instruction_text);
-    }
-    vocab = Vocab::build(train_texts, cfg.vocab_min_count);
-  }
-  const std::vector<int>& goal_cats = objectnav_goal_categories();
-  for (const std::string& split : episode_split_names()) {
-    SplitSummary sum;
-    sum.split = split;
-    const fs::path dir = fs::path(out_dir) / split;
-    fs::create_directories(dir);
-    double geo = 0, acts = 0, cross = 0;
-    std::vector<std::string> texts;
+  // The dataset is written into a temporary sibling folder swapped in at the end: a failure midway
+  // leaves the previous dataset whole instead of new splits beside old ones.
+  write_dir_atomic(out_dir, [&](const std::string& dest) {
+    Vocab vocab;
     if (vln) {
-      VlnEpisodeSet set;
-      GroundTruthSet gt;
-      int next_id = 1;
-      for (size_t k = 0; k < jobs.size(); ++k) {
-        auto it = results[k].vln.find(split);
-        if (it == results[k].vln.end()) continue;
-        ++sum.scenes;
-        sum.failed += results[k].failed.at(split);
-        for (const VlnSample& s : it->second) {
-          VlnEpisode ep = s.episode;
-          ep.episode_id = std::to_string(next_id);
-          ep.trajectory_id = ep.episode_id;
-          ++next_id;
-          const GeneratedInstruction& g = s.instruction;
-          ep.instruction.instruction_tokens = vocab.encode_tokens(g.tokens, cfg.max_tokens);
-          size_t kept = std::min(g.tokens.size(), static_cast<size_t>(cfg.max_tokens));
-          ep.info.component_labels.assign(g.components.begin(), g.components.begin() + static_cast<long>(kept));
-          for (SubInstruction sub : g.sub_instructions) {
-            if (sub.token_start >= static_cast<int>(kept)) break;
-            sub.token_end = std::min(sub.token_end, static_cast<int>(kept));
-            ep.info.sub_instructions.push_back(sub);
+      std::vector<std::string> train_texts;
+      for (const SceneResult& r : results) {
+        auto it = r.vln.find("train");
+        if (it == r.vln.end()) continue;
+        for (const VlnSample& s : it->second) train_texts.push_back(s.episode.instruction.instruction_text);
+      }
+      vocab = Vocab::build(train_texts, cfg.vocab_min_count);
+    }
+    const std::vector<int>& goal_cats = objectnav_goal_categories();
+    for (const std::string& split : episode_split_names()) {
+      SplitSummary sum;
+      sum.split = split;
+      const fs::path dir = fs::path(dest) / split;
+      fs::create_directories(dir);
+      double geo = 0, acts = 0, cross = 0;
+      std::vector<std::string> texts;
+      if (vln) {
+        VlnEpisodeSet set;
+        GroundTruthSet gt;
+        int next_id = 1;
+        for (size_t k = 0; k < jobs.size(); ++k) {
+          auto it = results[k].vln.find(split);
+          if (it == results[k].vln.end()) continue;
+          ++sum.scenes;
+          sum.failed += results[k].failed.at(split);
+          for (const VlnSample& s : it->second) {
+            VlnEpisode ep = s.episode;
+            ep.episode_id = std::to_string(next_id);
+            ep.trajectory_id = ep.episode_id;
+            ++next_id;
+            const GeneratedInstruction& g = s.instruction;
+            ep.instruction.instruction_tokens = vocab.encode_tokens(g.tokens, cfg.max_tokens);
+            size_t kept = std::min(g.tokens.size(), static_cast<size_t>(cfg.max_tokens));
+            ep.info.component_labels.assign(g.components.begin(), g.components.begin() + static_cast<long>(kept));
+            for (SubInstruction sub : g.sub_instructions) {
+              if (sub.token_start >= static_cast<int>(kept)) break;
+              sub.token_end = std::min(sub.token_end, static_cast<int>(kept));
+              ep.info.sub_instructions.push_back(sub);
+            }
+            gt[ep.episode_id] = s.gt;
+            geo += ep.info.geodesic_distance;
+            acts += static_cast<double>(s.gt.actions.size());
+            cross += s.cross_room ? 1 : 0;
+            texts.push_back(ep.instruction.instruction_text);
+            set.episodes.push_back(std::move(ep));
           }
-          gt[ep.episode_id] = s.gt;
-          geo += ep.info.geodesic_distance;
-          acts += static_cast<double>(s.gt.actions.size());
-          cross += s.cross_room ? 1 : 0;
-          texts.push_back(ep.instruction.instruction_text);
-          set.episodes.push_back(std::move(ep));
         }
-      }
-      set.instruction_vocab = vocab.to_json();
-      sum.episodes = static_cast<int>(set.episodes.size());
-      save_vln_episodes((dir / (split + ".json.gz")).string(), set);
-      save_ground_truth((dir / (split + "_gt.json.gz")).string(), gt);
-      sum.instructions = instruction_stats(texts, reference_vocab);
-    } else {
-      ObjectNavEpisodeSet set;
-      for (size_t c = 0; c < goal_cats.size(); ++c) {
-        std::string name(mpcat40_name(goal_cats[c]));
-        set.category_to_task_category_id[name] = static_cast<int64_t>(c);
-        set.category_to_scene_annotation_category_id[name] = goal_cats[c];
-      }
-      int next_id = 0;
-      for (size_t k = 0; k < jobs.size(); ++k) {
-        auto it = results[k].objectnav.find(split);
-        if (it == results[k].objectnav.end()) continue;
-        ++sum.scenes;
-        sum.failed += results[k].failed.at(split);
-        std::set<std::string> used;
-        for (const ObjectNavEpisode& e : it->second) {
-          ObjectNavEpisode ep = e;
-          ep.episode_id = std::to_string(next_id++);
-          geo += ep.info.geodesic_distance;
-          used.insert(ep.object_category);
-          texts.push_back(ep.extra["instruction"]["instruction_text"].get<std::string>());
-          set.episodes.push_back(std::move(ep));
+        set.instruction_vocab = vocab.to_json();
+        sum.episodes = static_cast<int>(set.episodes.size());
+        save_vln_episodes((dir / (split + ".json.gz")).string(), set);
+        save_ground_truth((dir / (split + "_gt.json.gz")).string(), gt);
+        sum.instructions = instruction_stats(texts, reference_vocab);
+      } else {
+        ObjectNavEpisodeSet set;
+        for (size_t c = 0; c < goal_cats.size(); ++c) {
+          std::string name(mpcat40_name(goal_cats[c]));
+          set.category_to_task_category_id[name] = static_cast<int64_t>(c);
+          set.category_to_scene_annotation_category_id[name] = goal_cats[c];
         }
-        // goals_by_category for the categories this scene's episodes use ("<scene>.glb_<category>").
-        for (const ObjectGoal& g : results[k].goals) {
-          if (!used.count(g.object_category)) continue;
-          set.goals_by_category[jobs[k].id + ".glb_" + g.object_category].push_back(g);
+        int next_id = 0;
+        for (size_t k = 0; k < jobs.size(); ++k) {
+          auto it = results[k].objectnav.find(split);
+          if (it == results[k].objectnav.end()) continue;
+          ++sum.scenes;
+          sum.failed += results[k].failed.at(split);
+          std::set<std::string> used;
+          for (const ObjectNavEpisode& e : it->second) {
+            ObjectNavEpisode ep = e;
+            ep.episode_id = std::to_string(next_id++);
+            geo += ep.info.geodesic_distance;
+            used.insert(ep.object_category);
+            texts.push_back(ep.extra["instruction"]["instruction_text"].get<std::string>());
+            set.episodes.push_back(std::move(ep));
+          }
+          // goals_by_category for the categories this scene's episodes use ("<scene>.glb_<category>").
+          for (const ObjectGoal& g : results[k].goals) {
+            if (!used.count(g.object_category)) continue;
+            set.goals_by_category[jobs[k].id + ".glb_" + g.object_category].push_back(g);
+          }
         }
+        sum.episodes = static_cast<int>(set.episodes.size());
+        save_objectnav_episodes((dir / (split + ".json.gz")).string(), set);
       }
-      sum.episodes = static_cast<int>(set.episodes.size());
-      save_objectnav_episodes((dir / (split + ".json.gz")).string(), set);
+      if (sum.episodes > 0) {
+        sum.mean_geodesic = geo / sum.episodes;
+        sum.mean_actions = acts / sum.episodes;
+        sum.cross_room_fraction = cross / sum.episodes;
+      }
+      summary.splits.push_back(sum);
     }
-    if (sum.episodes > 0) {
-      sum.mean_geodesic = geo / sum.episodes;
-      sum.mean_actions = acts / sum.episodes;
-      sum.cross_room_fraction = cross / sum.episodes;
-    }
-    summary.splits.push_back(sum);
-  }
-  Json resolved = cfg;
-  write_json((fs::path(out_dir) / "config.json").string(), Json{{"episodes", resolved}}, 2);
-  write_json((fs::path(out_dir) / "summary.json").string(), summary.to_json(), 2);
+    Json resolved = cfg;
+    write_json((fs::path(dest) / "config.json").string(), Json{{"episodes", resolved}}, 2);
+    write_json((fs::path(dest) / "summary.json").string(), summary.to_json(), 2);
+  });
   return summary;
 }
 

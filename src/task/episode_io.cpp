@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/path_guard.h"
 #include "task/detail/episode_json.h"
 #include "task/episode.h"
 
@@ -72,6 +73,9 @@ VlnEpisode read_episode(const Json& e, const JsonChecker& c, size_t vocab_size) 
   ep.trajectory_id = c.id(c.require(e, "trajectory_id", "trajectory_id"), "trajectory_id");
   ep.scene_id = c.string(c.require(e, "scene_id", "scene_id"), "scene_id");
   if (ep.scene_id.empty()) c.fail("scene_id", "must not be empty");
+  // Scenes are read (and their navmesh cached) at <scenes dir>/<scene_id>: an id that leaves that folder
+  // would make rvinav read or write elsewhere.
+  if (!stays_under(ep.scene_id)) c.fail("scene_id", "'" + ep.scene_id + "' leaves the scenes folder (absolute paths and '..' are refused)");
   ep.start_position = c.vec3(c.require(e, "start_position", "start_position"), "start_position");
   ep.start_rotation = c.quat(c.require(e, "start_rotation", "start_rotation"), "start_rotation");
 
@@ -89,6 +93,8 @@ VlnEpisode read_episode(const Json& e, const JsonChecker& c, size_t vocab_size) 
     NavGoal g;
     g.position = c.vec3(c.require(goals[i], "position", f + ".position"), f + ".position");
     g.radius = c.positive(c.require(goals[i], "radius", f + ".radius"), f + ".radius");
+    // A radius beyond any building makes every stop a success (1e308 overflows the metrics' squares).
+    if (g.radius > 1000) c.fail(f + ".radius", "must be <= 1000 m, got " + goals[i]["radius"].dump());
     g.extra = JsonChecker::unknown_fields(goals[i], {"position", "radius"});
     ep.goals.push_back(std::move(g));
   }

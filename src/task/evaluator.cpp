@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/path_guard.h"
 #include "core/progress.h"
 #include "core/threads.h"
 #include "scene/mpcat40.h"
@@ -38,7 +39,7 @@ SimConfig task_sim_config(TaskKind task, SimConfig base) {
   return base;
 }
 
-std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt) {
+std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt, const std::string& gt_source) {
   std::vector<EvalEpisode> out;
   out.reserve(set.episodes.size());
   for (const auto& ep : set.episodes) {
@@ -50,6 +51,8 @@ std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTru
     if (it != gt.end()) {
       e.reference = it->second.locations;
       e.expert_steps = static_cast<int>(it->second.actions.size());
+    } else if (!gt.empty()) {
+      fail(gt_source, "episode " + ep.episode_id, "", "missing (the episodes file has it; its nDTW would change silently)");
     } else {
       e.reference = ep.reference_path;  // sparse, as R2R's; nDTW against it is coarser
     }
@@ -92,11 +95,12 @@ std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKi
   std::string gt_path = dot == std::string::npos ? "" : path.substr(0, dot) + "_gt" + path.substr(dot);
   VlnEpisodeSet set = load_vln_episodes(path);
   GroundTruthSet gt = !gt_path.empty() && std::filesystem::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
-  return eval_episodes(set, gt);
+  return eval_episodes(set, gt, gt_path);
 }
 
 std::string SceneCache::path_of(const std::string& scene_id) const {
-  return (std::filesystem::path(dir_) / scene_id).string();
+  // Scene ids come from episode files: refused when they would leave the scenes folder.
+  return resolve_under(dir_, scene_id, dir_, "scene " + scene_id, "scene_id");
 }
 
 std::shared_ptr<const SceneModel> SceneCache::get(const std::string& scene_id) {

@@ -38,7 +38,10 @@ struct EvalResult {
 SimConfig task_sim_config(TaskKind task, SimConfig base = {});
 
 // Episodes of a VLN-CE file with their _gt expert paths (the dense reference for nDTW).
-std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt);
+// A non-empty `gt` must hold every episode of `set`: a missing one is an Error naming `gt_source` (its
+// nDTW would otherwise be measured against the sparse reference path without a word).
+std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt,
+                                       const std::string& gt_source = "ground truth");
 std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set);
 
 // The episodes of <dataset_dir>/<split>/<split>.json.gz (VLN: with the _gt file's dense paths when present).

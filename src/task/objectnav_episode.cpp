@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/path_guard.h"
 #include "scene/mpcat40.h"
 #include "task/detail/episode_json.h"
 
@@ -146,6 +147,9 @@ ObjectNavEpisodeSet objectnav_episodes_from_json(const Json& j, const std::strin
     if (!seen.insert(ep.episode_id).second) c.fail("episode_id", "duplicate episode id");
     ep.scene_id = c.string(c.require(e, "scene_id", "scene_id"), "scene_id");
     if (ep.scene_id.empty()) c.fail("scene_id", "must not be empty");
+    // Scenes are read (and their navmesh cached) at <scenes dir>/<scene_id>: an id that leaves that folder
+    // would make rvinav read or write elsewhere.
+    if (!stays_under(ep.scene_id)) c.fail("scene_id", "'" + ep.scene_id + "' leaves the scenes folder (absolute paths and '..' are refused)");
     ep.start_position = c.vec3(c.require(e, "start_position", "start_position"), "start_position");
     ep.start_rotation = c.quat(c.require(e, "start_rotation", "start_rotation"), "start_rotation");
     ep.object_category = c.string(c.require(e, "object_category", "object_category"), "object_category");

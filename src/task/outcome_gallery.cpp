@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/path_guard.h"
 #include "core/number_format.h"
 #include "scene/scene_io.h"
 
@@ -105,14 +106,15 @@ OutcomeGallery draw_outcome_gallery(const OutcomeGalleryConfig& cfg) {
       if (it == episodes.end())
         fail(stats, "episode " + m->episode_id, "", "not an episode of " + cfg.dataset_dir + "/" + cfg.split);
       const EvalEpisode& ep = it->second;
-      Scene scene = load_scene((fs::path(cfg.scenes_dir) / ep.scene_id).string());
+      Scene scene = load_scene(resolve_under(cfg.scenes_dir, ep.scene_id, stats, "episode " + ep.episode_id, "scene_id"));
       EpisodeFigure fig = episode_figure_of(ep, scene.id, cfg.task);
       add_agent_path(fig, preds, pred_file, ep.episode_id);
       fig.agent_label = agent_label;
       const std::string distance = fixed_decimals(miss(m), 2), spl = fixed_decimals(m->spl.value_or(0), 2);
       const std::string second = vln ? fixed_decimals(m->ndtw.value_or(0), 2) : fixed_decimals(m->steps_taken.value_or(0), 0);
       fig.title += " · " + label + " · " + (vln ? "NE " : "DTS ") + distance + " m · SPL " + spl;
-      const std::string png = label + "_" + ep.episode_id + ".png";
+      // Episode ids come from data files: one safe file name, never a path ("../x", "a/b").
+      const std::string png = label + "_" + safe_file_name(ep.episode_id) + ".png";
       draw_episode_figure(scene, fig, (out / png).string(), cfg.pixels_per_metre);
       g.pictures.push_back((out / png).string());
       md += "| ![](" + png + ") | " + ep.episode_id + " | " + label + " | " + distance + " | " + second + " | " + spl + " |\n";

@@ -1,5 +1,7 @@
 #include "train/collector.h"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <chrono>
 
@@ -35,6 +37,35 @@ void from_json(const Json& j, CollectConfig& c) {
   if (j.contains("ego_map")) c.ego_map = j["ego_map"].get<EgoMapSpec>();
 }
 
+namespace {
+
+const char* const kSplitKeyFormat = "<split>/<episode_id>";
+
+// Episode ids repeat across splits, so store keys carry the split ("val_unseen/42"). A store written
+// before split keys (its header has no "key_format") keeps its bare ids: collecting more of the same
+// split into it goes on with bare ids, another split is refused instead of being skipped as "there".
+// Producers without a split (DAgger's rollouts) keep their own key prefix.
+std::string split_key_prefix(const std::string& store_path, const Json& producer) {
+  if (!producer.is_object() || !producer.contains("split") || !producer["split"].is_string()) return "";
+  const std::string split = producer["split"].get<std::string>();
+  if (!std::filesystem::exists(std::filesystem::path(store_path) / "data.mdb")) return split + "/";
+  Json stored;
+  {
+    TrajectoryStore existing = TrajectoryStore::open_for_read(store_path);
+    stored = existing.producer();
+  }  // closed before the store is opened for writing (LMDB allows one handle per process)
+  if (stored.value("key_format", "") == kSplitKeyFormat) return split + "/";
+  const std::string had = stored.contains("split") && stored["split"].is_string() ? stored["split"].get<std::string>() : "";
+  if (!had.empty() && had != split) {
+    fail(store_path, "", "split",
+         "this store holds " + had + " episodes under bare episode ids (written before keys named the split); "
+         "collect " + split + " into another --store");
+  }
+  return "";
+}
+
+}  // namespace
+
 CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const Simulator& sim,
                                     const FrozenEncoders& encoders, const std::string& store_path,
                                     const CollectConfig& cfg, std::shared_ptr<model::Policy> policy,
@@ -61,14 +92,22 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
   }
   header["vocab_size"] = std::max(header.value("vocab_size", 0), max_token + 1);
   header["instruction_length"] = std::max(header.value("instruction_length", 0), max_length);
+  const std::string split_prefix = split_key_prefix(store_path, producer);
+  if (!split_prefix.empty()) header["key_format"] = kSplitKeyFormat;
   TrajectoryStore store = TrajectoryStore::open_for_write(store_path, schema, header, cfg.commit_every);
+  CollectConfig run_cfg = cfg;
+  run_cfg.key_prefix = cfg.key_prefix + split_prefix;
 
   CollectSummary sum;
   size_t n = all.size();
   if (cfg.max_episodes >= 0) n = std::min(n, static_cast<size_t>(cfg.max_episodes));
   std::vector<EvalEpisode> todo;
   for (size_t i = 0; i < n; ++i) {
-    if (store.contains(cfg.key_prefix + all[i].episode_id)) {
+    const std::string key = run_cfg.key_prefix + all[i].episode_id;
+    // A resumed collection skips what is there, after checking that it is readable: a store that
+    // cannot be read must not be reported as complete.
+    if (store.contains(key)) {
+      store.get(key);
       ++sum.skipped;
       continue;
     }
@@ -83,7 +122,7 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
     ro.sample = true;
     ro.record = true;
     ro.labels = cfg.labels;
-    ro.key_prefix = cfg.key_prefix;
+    ro.key_prefix = run_cfg.key_prefix;
     ro.batch = cfg.batch;
     ro.ego_map = cfg.ego_map;
     RolloutAgent agent(sim, encoders, cfg.expert_probability < 1 ? policy : nullptr, ro,

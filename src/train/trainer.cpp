@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <cstring>
@@ -110,6 +111,33 @@ std::vector<std::pair<int64_t, fs::path>> numbered_checkpoints(const std::string
 std::string latest_checkpoint(const std::string& run_dir) {
   auto all = numbered_checkpoints(run_dir);
   return all.empty() ? "" : all.back().second.string();
+}
+
+std::optional<model::LoadedCheckpoint> load_newest_intact_checkpoint(const std::string& run_dir, bool rename_damaged,
+                                                                    std::string* loaded_path) {
+  auto all = numbered_checkpoints(run_dir);
+  std::string newest_damaged;
+  for (auto it = all.rbegin(); it != all.rend(); ++it) {
+    const std::string path = it->second.string();
+    try {
+      auto ck = model::load_checkpoint(path);
+      if (!newest_damaged.empty())
+        spdlog::warn("resuming from {}, the newest intact checkpoint ({} is damaged)", path, newest_damaged);
+      if (loaded_path) *loaded_path = path;
+      return ck;
+    } catch (const std::exception& e) {
+      // A checkpoint torn by a crash or a flipped bit: say so, set it aside (so that the run's
+      // numbered checkpoints stay intact ones) and try the one before.
+      spdlog::warn("checkpoint {} is damaged, falling back to the previous one: {}", path, e.what());
+      if (newest_damaged.empty()) newest_damaged = path;
+      if (rename_damaged) {
+        std::error_code ec;
+        fs::rename(path, path + ".damaged", ec);
+      }
+    }
+  }
+  if (!newest_damaged.empty()) fail(run_dir, "", "", "--resume: every checkpoint is damaged (newest " + newest_damaged + ")");
+  return std::nullopt;
 }
 
 namespace {
@@ -219,9 +247,17 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
   std::shared_ptr<model::Policy> policy;
   std::unique_ptr<torch::optim::AdamW> optimizer;
   model::TrainCounters counters;
-  std::string resume_from = cfg.resume ? latest_checkpoint(cfg.run_dir) : "";
-  if (!resume_from.empty()) {
-    auto ck = model::load_checkpoint(resume_from);
+  if (root) {
+    const int stale = remove_stale_temps(cfg.run_dir);
+    if (stale > 0) spdlog::info("{}: removed {} temporary file(s) of writers that died", cfg.run_dir, stale);
+  }
+  std::optional<model::LoadedCheckpoint> resumed;
+  std::string resume_from;
+  if (cfg.resume) {
+    resumed = load_newest_intact_checkpoint(cfg.run_dir, root, &resume_from);
+  }
+  if (resumed) {
+    auto& ck = *resumed;
     policy = ck.policy;
     optimizer = std::move(ck.optimizer);
     counters = ck.counters;

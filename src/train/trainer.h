@@ -8,10 +8,12 @@
 // One JSON line per update goes to <run_dir>/train_log.jsonl (see `rvinav plot`).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/config.h"
+#include "model/checkpoint.h"
 #include "model/policy_options.h"
 
 namespace rvinav {
@@ -76,5 +78,11 @@ TrainResult train_bc(const TrainConfig& cfg, const model::PolicyOptions& options
 
 // The newest ckpt.<N>.pt in `run_dir` ("" when none).
 std::string latest_checkpoint(const std::string& run_dir);
+
+// --resume: the newest ckpt.<N>.pt that loads (zip CRCs, options, weights), walking back past damaged
+// ones, each logged and, with `rename_damaged`, renamed to `<name>.damaged`; nullopt when the run has no
+// checkpoint; Error when every one is damaged. `loaded_path` receives the file it loaded.
+std::optional<model::LoadedCheckpoint> load_newest_intact_checkpoint(const std::string& run_dir, bool rename_damaged,
+                                                                    std::string* loaded_path = nullptr);
 
 }  // namespace rvinav

@@ -3,7 +3,11 @@
 #include <lmdb.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <map>
 #include <utility>
 
@@ -87,20 +91,23 @@ MDB_val as_val(const std::string& s) {
   return v;
 }
 
-// Returns false when the key is absent.
-bool get_value(MDB_txn* txn, MDB_dbi dbi, const std::string& key, std::string& out, const std::string& path) {
+// Returns false when the key is absent; `check` (may be empty) vets the value before it is copied.
+bool get_value(MDB_txn* txn, MDB_dbi dbi, const std::string& key, std::string& out, const std::string& path,
+               const std::function<void(const MDB_val&)>& check = {}) {
   MDB_val k = as_val(key), v;
   int rc = mdb_get(txn, dbi, &k, &v);
   if (rc == MDB_NOTFOUND) return false;
   if (rc != 0) fail_mdb(path, "record " + key, "cannot read", rc);
+  if (check) check(v);
   out.assign(static_cast<const char*>(v.mv_data), v.mv_size);
   return true;
 }
 
 // The JSON header stored under `key` (null when absent); Error naming the file and key when unreadable.
-Json read_header(MDB_txn* txn, MDB_dbi dbi, const char* key, const std::string& path, const char* what) {
+Json read_header(MDB_txn* txn, MDB_dbi dbi, const char* key, const std::string& path, const char* what,
+                 const std::function<void(const MDB_val&)>& check = {}) {
   std::string text;
-  if (!get_value(txn, dbi, key, text, path)) return Json();
+  if (!get_value(txn, dbi, key, text, path, check)) return Json();
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::exception& e) {
@@ -142,6 +149,65 @@ struct TrajectoryStore::Impl {
   MDB_dbi dbi = 0;
   // Encoded records not yet committed, by key (a second put of a key replaces the first).
   std::map<std::string, std::string> pending;
+  // Where data.mdb is mapped and how long the file is: LMDB hands out pointers into the map and trusts
+  // the sizes stored in the file, so a value that reaches past the end of the file would be a SIGBUS
+  // on reading. 0 when the mapping could not be found (the checks are then skipped).
+  uintptr_t map_begin = 0;
+  mutable uint64_t file_bytes = 0;
+
+  std::string data_file() const { return (std::filesystem::path(path) / "data.mdb").string(); }
+
+  uint64_t current_file_bytes() const {
+    std::error_code ec;
+    auto n = std::filesystem::file_size(data_file(), ec);
+    return ec ? 0 : static_cast<uint64_t>(n);
+  }
+
+  // The file must hold every page the environment's newest meta page says is in use; a truncated
+  // data.mdb is an Error here instead of a SIGBUS inside LMDB later.
+  void check_file_covers_pages() {
+    MDB_envinfo info;
+    MDB_stat st;
+    int rc = mdb_env_info(env.get(), &info);
+    if (rc != 0) fail_mdb(path, "", "cannot read the environment info", rc);
+    rc = mdb_env_stat(env.get(), &st);
+    if (rc != 0) fail_mdb(path, "", "cannot read the environment statistics", rc);
+    file_bytes = current_file_bytes();
+    const uint64_t needed = (static_cast<uint64_t>(info.me_last_pgno) + 1) * st.ms_psize;
+    if (file_bytes < needed) {
+      fail(data_file(), "", "",
+           "truncated: " + std::to_string(file_bytes) + " bytes, the store's last page " +
+               std::to_string(info.me_last_pgno) + " needs " + std::to_string(needed) + " (a damaged store: collect it again)");
+    }
+  }
+
+  // Finds the mapping of data.mdb that holds `inside` (a pointer LMDB returned) in /proc/self/maps.
+  void locate_map(const void* inside) {
+    std::ifstream maps("/proc/self/maps");
+    std::string line;
+    const auto p = reinterpret_cast<uintptr_t>(inside);
+    while (std::getline(maps, line)) {
+      unsigned long long lo = 0, hi = 0, offset = 0;
+      if (std::sscanf(line.c_str(), "%llx-%llx %*s %llx", &lo, &hi, &offset) != 3) continue;
+      if (p >= lo && p < hi && offset <= lo) {
+        map_begin = static_cast<uintptr_t>(lo - offset);  // the file's byte 0 (the map may be split in pieces)
+        return;
+      }
+    }
+  }
+
+  // Error unless [v, v + size) lies inside data.mdb (re-reading the size once: a writer grows it).
+  void check_value_bounds(const MDB_val& v, const std::string& key) const {
+    if (map_begin == 0) return;
+    const auto p = reinterpret_cast<uintptr_t>(v.mv_data);
+    auto inside = [&] { return p >= map_begin && v.mv_size <= file_bytes && p - map_begin <= file_bytes - v.mv_size; };
+    if (inside()) return;
+    file_bytes = current_file_bytes();
+    if (inside()) return;
+    fail(path, "record " + key, "size",
+         "the value (" + std::to_string(v.mv_size) + " bytes) reaches past the end of data.mdb (" +
+             std::to_string(file_bytes) + " bytes): a damaged store");
+  }
 
   ~Impl() {
     try {
@@ -159,8 +225,22 @@ struct TrajectoryStore::Impl {
     if (rc != 0) fail_mdb(path, "", "cannot set the map size", rc);
     // NOTLS: read transactions are not tied to the thread that opened them (a store may be used from a
     // worker thread); the store itself is not thread-safe and keeps every read transaction short.
+    if (std::filesystem::exists(data_file()) && current_file_bytes() == 0 && (flags & MDB_RDONLY)) {
+      fail(data_file(), "", "", "empty file: not a trajectory store");
+    }
     rc = mdb_env_open(env.get(), path.c_str(), flags | MDB_NOTLS, 0664);
+    if (rc == EACCES && (flags & MDB_RDONLY)) {
+      // A read-only copy (a shared, write-protected data folder): the lock file cannot be opened for
+      // writing, so read without it. Readers need no lock as long as nobody writes the store meanwhile.
+      mdb_env_close(env.get());
+      *env.out() = nullptr;
+      rc = mdb_env_create(env.out());
+      if (rc != 0) fail_mdb(path, "", "cannot create an LMDB environment", rc);
+      mdb_env_set_mapsize(env.get(), map_size);
+      rc = mdb_env_open(env.get(), path.c_str(), flags | MDB_NOTLS | MDB_NOLOCK, 0664);
+    }
     if (rc != 0) fail_mdb(path, "", "cannot open the trajectory store", rc);
+    check_file_covers_pages();
     MDB_envinfo info;
     if (mdb_env_info(env.get(), &info) == 0) map_size = info.me_mapsize;
   }
@@ -169,6 +249,14 @@ struct TrajectoryStore::Impl {
   void open_dbi(Txn& txn) {
     int rc = mdb_dbi_open(txn.get(), nullptr, 0, &dbi);
     if (rc != 0) fail_mdb(path, "", "cannot open the main database", rc);
+  }
+
+  // The header read finds the mapping (its value points into it) and then checks that value too.
+  std::function<void(const MDB_val&)> locate_and_check() {
+    return [this](const MDB_val& v) {
+      locate_map(v.mv_data);
+      check_value_bounds(v, kSchemaKey);
+    };
   }
 
   void grow_map() {
@@ -232,7 +320,7 @@ TrajectoryStore TrajectoryStore::open_for_write(const std::string& path, const S
 
   Txn txn(impl->env.get(), 0, path);
   impl->open_dbi(txn);
-  Json stored = read_header(txn.get(), impl->dbi, kSchemaKey, path, "schema");
+  Json stored = read_header(txn.get(), impl->dbi, kSchemaKey, path, "schema", impl->locate_and_check());
   if (!stored.is_null()) {
     StoreSchema have;
     try {
@@ -286,7 +374,7 @@ TrajectoryStore TrajectoryStore::open_for_read(const std::string& path) {
 
   Txn txn(impl->env.get(), MDB_RDONLY, path);
   impl->open_dbi(txn);
-  Json stored = read_header(txn.get(), impl->dbi, kSchemaKey, path, "schema");
+  Json stored = read_header(txn.get(), impl->dbi, kSchemaKey, path, "schema", impl->locate_and_check());
   if (stored.is_null()) fail(path, "", kSchemaKey, "no schema header: not a trajectory store");
   try {
     impl->schema = stored.get<StoreSchema>();
@@ -349,6 +437,7 @@ bool TrajectoryStore::contains(const std::string& key) const {
   int rc = mdb_get(txn.get(), s.dbi, &k, &v);
   if (rc == MDB_NOTFOUND) return false;
   if (rc != 0) fail_mdb(s.path, "record " + key, "cannot read", rc);
+  s.check_value_bounds(v, key);
   return true;
 }
 
@@ -402,7 +491,8 @@ TrajectoryRecord TrajectoryStore::get(const std::string& key) const {
   std::string blob;
   {
     Txn txn(s.env.get(), MDB_RDONLY, s.path);
-    if (!get_value(txn.get(), s.dbi, key, blob, s.path)) fail(s.path, "record " + key, "", "no such record");
+    if (!get_value(txn.get(), s.dbi, key, blob, s.path, [&](const MDB_val& v) { s.check_value_bounds(v, key); }))
+      fail(s.path, "record " + key, "", "no such record");
   }  // the read transaction ends before decoding
   return decode_record(blob, s.path, key);
 }

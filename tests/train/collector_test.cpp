@@ -18,6 +18,7 @@
 #include "train/dagger.h"
 #include "train/rollout_agent.h"
 #include "train/trajectory_store.h"
+#include "render/vsp_labels.h"
 #include "train/validation.h"
 #include "two_ranks.h"
 
@@ -371,4 +372,46 @@ TEST(Collector, SearchExpertDemonstratesAndLabelsObjectNavEpisodes) {
 
   c.expert = "oracle";
   EXPECT_THROW(collect_trajectories({e}, sim, *f.encoders, (f.root / "on_bad.lmdb").string(), c, policy), Error);
+}
+
+// Issue 23 item 9: episode ids repeat across splits; a store holding train episodes said "3 of 3 already
+// there" for val_unseen and added nothing. Keys now carry the split.
+TEST(Collector, StoreKeysCarryTheSplit) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  const std::string path = (f.root / "splits.lmdb").string();
+  CollectSummary a = collect_trajectories(f.episodes, sim, *f.encoders, path, config(), nullptr, Json{{"split", "train"}});
+  EXPECT_EQ(a.collected, 3);
+  CollectSummary b = collect_trajectories(f.episodes, sim, *f.encoders, path, config(), nullptr, Json{{"split", "val_unseen"}});
+  EXPECT_EQ(b.skipped, 0);
+  EXPECT_EQ(b.collected, 3);
+  auto store = TrajectoryStore::open_for_read(path);
+  EXPECT_EQ(store.keys(), (std::vector<std::string>{"train/1", "train/2", "train/3", "val_unseen/1", "val_unseen/2",
+                                                     "val_unseen/3"}));
+}
+
+// Stores written before split keys (no "key_format" in the header) keep their bare ids for the split
+// they hold and refuse another.
+TEST(Collector, StoresWithBareIdsKeepTheirSplit) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  const std::string path = (f.root / "legacy.lmdb").string();
+  StoreSchema schema;
+  schema.task = 0;
+  schema.views = f.sim_cfg.num_views;
+  schema.rgb_dim = static_cast<int>(f.encoders->rgb_dim());
+  schema.depth_dim = static_cast<int>(f.encoders->depth_dim());
+  schema.map_size = config().ego_map.size;
+  schema.vsp_categories = kVspCategories;
+  { TrajectoryStore::open_for_write(path, schema, Json{{"split", "train"}}); }
+  CollectSummary a = collect_trajectories(f.episodes, sim, *f.encoders, path, config(), nullptr, Json{{"split", "train"}});
+  EXPECT_EQ(a.collected, 3);
+  EXPECT_EQ(TrajectoryStore::open_for_read(path).keys(), (std::vector<std::string>{"1", "2", "3"}));
+  try {
+    collect_trajectories(f.episodes, sim, *f.encoders, path, config(), nullptr, Json{{"split", "val_unseen"}});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("split: this store holds train episodes under bare episode ids"), std::string::npos)
+        << e.what();
+  }
 }

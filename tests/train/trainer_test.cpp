@@ -1,6 +1,8 @@
 #include "train/trainer.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -156,4 +158,54 @@ TEST(Trainer, BadInputIsAnError) {
   EXPECT_THROW(train_bc(cfg, test::tiny_options()), Error);
   cfg.stage = 3;
   EXPECT_THROW(cfg.validate(), Error);
+}
+
+// Issue 23 items 5 and 7: a truncated or bit-flipped newest checkpoint made --resume fail; temporaries of
+// killed writers stayed forever. Resume now falls back to the newest intact checkpoint (and reaches the
+// uninterrupted run's parameters all the same) and removes the dead writer's temporary.
+TEST(Trainer, ResumeFallsBackToTheNewestIntactCheckpoint) {
+  set_num_threads(1);
+  std::string store = make_store("fallback", 7);
+  auto full = config("fallback_full", store, 3);
+  full.checkpoint_every = 1;
+  TrainResult a = train_bc(full, test::tiny_options());
+
+  auto part = config("fallback_part", store, 3);
+  part.checkpoint_every = 1;
+  part.keep_checkpoints = 100;
+  train_bc(part, test::tiny_options());
+  for (const auto& e : fs::directory_iterator(part.run_dir)) {
+    std::string f = e.path().filename().string();
+    if (f.rfind("ckpt.", 0) == 0 && f != "ckpt.1.pt" && f != "ckpt.2.pt" && f != "ckpt.3.pt" && f != "ckpt.4.pt" &&
+        f != "ckpt.5.pt" && f != "ckpt.6.pt")
+      fs::remove(e.path());
+  }
+  // ckpt.6 torn by a crash, ckpt.5 with one flipped bit, a writer's temporary left by a killed process.
+  const fs::path c6 = fs::path(part.run_dir) / "ckpt.6.pt", c5 = fs::path(part.run_dir) / "ckpt.5.pt";
+  fs::resize_file(c6, fs::file_size(c6) / 2);
+  {
+    std::fstream f(c5, std::ios::in | std::ios::out | std::ios::binary);
+    const auto mid = static_cast<std::streamoff>(fs::file_size(c5) / 2);
+    f.seekg(mid);
+    char byte = 0;
+    f.read(&byte, 1);
+    byte ^= 0x10;
+    f.seekp(mid);
+    f.write(&byte, 1);
+  }
+  pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const fs::path stale = fs::path(part.run_dir) / ("ckpt.7.pt.tmp." + std::to_string(child));
+  std::ofstream(stale) << "half a checkpoint";
+
+  EXPECT_THROW(model::load_checkpoint(c5.string()), Error);  // the flipped bit is noticed, not loaded
+  part.resume = true;
+  TrainResult b = train_bc(part, test::tiny_options());
+  EXPECT_EQ(b.updates, a.updates);
+  EXPECT_TRUE(bit_equal(parameters(a.last_checkpoint), parameters(b.last_checkpoint)));
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(c6.string() + ".damaged"));
+  EXPECT_TRUE(fs::exists(c5.string() + ".damaged"));
+  set_num_threads(2);
 }

@@ -26,6 +26,12 @@ Dictionary shared_dictionary() {
   return dict;
 }
 
+// link-grammar corrupts its heap on words of ~35,000 characters and more (sentence_split), and a
+// word that long is no English word anyway: text with a word over this many bytes, or longer than
+// kMaxSentenceBytes in all, is never handed to it; the lexical rules label it instead.
+constexpr size_t kMaxWordBytes = 64;
+constexpr size_t kMaxSentenceBytes = 4096;
+
 // Dictionary lookups touch link-grammar's shared caches; serialise them across Decoupler instances.
 std::mutex& dict_mutex() {
   static std::mutex m;
@@ -86,6 +92,12 @@ ParseResult LinkParser::parse(const std::vector<std::string>& words) {
   ParseResult r;
   r.pos.assign(words.size(), Pos::kUnknown);
   if (words.empty() || static_cast<int>(words.size()) > impl_->opts.max_words) return r;
+  size_t total = 0;
+  for (const auto& w : words) {
+    if (w.size() > kMaxWordBytes) return r;
+    total += w.size() + 1;
+  }
+  if (total > kMaxSentenceBytes) return r;
   std::string text;
   std::vector<size_t> starts;
   for (const auto& w : words) {
@@ -127,6 +139,7 @@ ParseResult LinkParser::parse(const std::vector<std::string>& words) {
 
 std::vector<Pos> LinkParser::dictionary_pos(const std::string& word) const {
   std::vector<Pos> out;
+  if (word.empty() || word.size() > kMaxWordBytes) return out;
   std::lock_guard<std::mutex> lock(dict_mutex());
   Dict_node* list = dictionary_lookup_list(impl_->dict, word.c_str());
   for (Dict_node* d = list; d; d = d->right) {
@@ -142,6 +155,7 @@ std::vector<Pos> LinkParser::dictionary_pos(const std::string& word) const {
 bool LinkParser::known(const std::string& word) const {
   // An exact dictionary entry; dictionary_word_is_known also accepts words its regex guessers match
   // ("stiairs"), which would hide misspellings from the lexicon's correction.
+  if (word.empty() || word.size() > kMaxWordBytes) return false;
   std::lock_guard<std::mutex> lock(dict_mutex());
   Dict_node* list = dictionary_lookup_list(impl_->dict, word.c_str());
   const bool found = list != nullptr;

@@ -221,9 +221,12 @@ Json read_dataset_json(const std::string& path) {
     if (quoted.size() != text.size()) {
       try {
         return Json::parse(quoted);
-      } catch (const Json::parse_error&) {
+      } catch (const Json::exception&) {
       }
     }
+    rvinav::fail(path, "", "", std::string("invalid JSON: ") + e.what());
+  } catch (const Json::exception& e) {
+    // out_of_range.406 (a number such as 1e999 that overflows a double) is not a parse_error.
     rvinav::fail(path, "", "", std::string("invalid JSON: ") + e.what());
   }
 }

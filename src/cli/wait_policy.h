@@ -1,0 +1,16 @@
+#pragma once
+// OpenMP's wait policy for rvinav. libgomp's default lets idle worker threads spin for a while before
+// sleeping; with 2 threads on 2 cores and one other busy process, the spinning threads compete with the
+// thread that has work and training fell 4-6x (docs/BENCHMARKS.md). PASSIVE makes them sleep at once.
+// libgomp reads OMP_WAIT_POLICY when it is loaded, before main, so the only way to set it from inside
+// the program is to re-exec it with the variable set.
+
+namespace rvinav::cli {
+
+// When OMP_WAIT_POLICY is unset: sets it to PASSIVE and re-executes this binary with the same
+// arguments (once: RVINAV_WAIT_POLICY_SET guards against a loop). Returns when the variable was already
+// set by the user (their choice is kept), after the re-exec, or when exec fails (rvinav then runs with
+// libgomp's default).
+void ensure_passive_wait_policy(char** argv);
+
+}  // namespace rvinav::cli

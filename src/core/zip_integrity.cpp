@@ -1,0 +1,141 @@
+#include "core/zip_integrity.h"
+
+#include <zlib.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <vector>
+
+#include "core/checksum.h"
+#include "core/error.h"
+
+namespace rvinav {
+namespace {
+
+uint16_t u16(const unsigned char* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
+uint32_t u32(const unsigned char* p) {
+  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) | (static_cast<uint32_t>(p[2]) << 16) |
+         (static_cast<uint32_t>(p[3]) << 24);
+}
+uint64_t u64(const unsigned char* p) { return static_cast<uint64_t>(u32(p)) | (static_cast<uint64_t>(u32(p + 4)) << 32); }
+
+class File {
+ public:
+  explicit File(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    if (!in_) fail(path, "", "", "cannot open file");
+    in_.seekg(0, std::ios::end);
+    size_ = static_cast<uint64_t>(in_.tellg());
+  }
+  uint64_t size() const { return size_; }
+  std::vector<unsigned char> read(uint64_t offset, uint64_t n, const std::string& record) {
+    if (offset > size_ || n > size_ - offset) fail(path_, record, "", "lies past the end of the file (truncated?)");
+    std::vector<unsigned char> buf(static_cast<size_t>(n));
+    in_.seekg(static_cast<std::streamoff>(offset));
+    in_.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(n));
+    if (!in_) fail(path_, record, "", "read failed");
+    return buf;
+  }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  uint64_t size_ = 0;
+};
+
+uint32_t crc_of_inflated(const std::vector<unsigned char>& data, const std::string& path, const std::string& entry) {
+  z_stream zs{};
+  if (inflateInit2(&zs, -15) != Z_OK) fail(path, entry, "", "inflateInit2 failed");
+  zs.next_in = const_cast<Bytef*>(data.data());
+  zs.avail_in = static_cast<uInt>(data.size());
+  uint32_t crc = 0;
+  unsigned char buf[1 << 16];
+  int ret;
+  do {
+    zs.next_out = buf;
+    zs.avail_out = sizeof(buf);
+    ret = inflate(&zs, Z_NO_FLUSH);
+    if (ret != Z_OK && ret != Z_STREAM_END) {
+      inflateEnd(&zs);
+      fail(path, entry, "", "corrupt compressed data");
+    }
+    crc = crc32(buf, sizeof(buf) - zs.avail_out, crc);
+  } while (ret != Z_STREAM_END);
+  inflateEnd(&zs);
+  return crc;
+}
+
+}  // namespace
+
+void verify_zip_crcs(const std::string& path) {
+  File f(path);
+  const uint64_t size = f.size();
+  if (size < 22) fail(path, "zip", "", "too short to be a zip archive (truncated?)");
+  // The end-of-central-directory record sits within the last 22 + 65535 (comment) bytes.
+  const uint64_t tail_n = std::min<uint64_t>(size, 22 + 65535);
+  const auto tail = f.read(size - tail_n, tail_n, "zip");
+  int64_t eocd = -1;
+  for (int64_t i = static_cast<int64_t>(tail_n) - 22; i >= 0; --i) {
+    if (u32(&tail[static_cast<size_t>(i)]) == 0x06054b50) {
+      eocd = i;
+      break;
+    }
+  }
+  if (eocd < 0) fail(path, "zip", "", "no end of central directory (truncated or not an archive)");
+  const unsigned char* e = &tail[static_cast<size_t>(eocd)];
+  uint64_t entries = u16(e + 10), cd_size = u32(e + 12), cd_offset = u32(e + 16);
+  // Zip64: the locator is the 20 bytes before the EOCD and points at the zip64 EOCD record.
+  if (entries == 0xffff || cd_size == 0xffffffffu || cd_offset == 0xffffffffu) {
+    const uint64_t eocd_abs = size - tail_n + static_cast<uint64_t>(eocd);
+    if (eocd_abs < 20) fail(path, "zip", "", "zip64 locator missing");
+    const auto loc = f.read(eocd_abs - 20, 20, "zip");
+    if (u32(loc.data()) != 0x07064b50) fail(path, "zip", "", "zip64 locator missing");
+    const auto z = f.read(u64(loc.data() + 8), 56, "zip64");
+    if (u32(z.data()) != 0x06064b50) fail(path, "zip", "", "zip64 end of central directory missing");
+    entries = u64(z.data() + 32);
+    cd_size = u64(z.data() + 40);
+    cd_offset = u64(z.data() + 48);
+  }
+  const auto cd = f.read(cd_offset, cd_size, "zip central directory");
+  size_t at = 0;
+  for (uint64_t n = 0; n < entries; ++n) {
+    if (at + 46 > cd.size() || u32(&cd[at]) != 0x02014b50) fail(path, "zip", "", "corrupt central directory");
+    const unsigned char* c = &cd[at];
+    const uint16_t method = u16(c + 10);
+    const uint32_t crc = u32(c + 16);
+    uint64_t comp = u32(c + 20), uncomp = u32(c + 24), local = u32(c + 42);
+    const uint16_t name_n = u16(c + 28), extra_n = u16(c + 30), comment_n = u16(c + 32);
+    if (at + 46 + name_n + extra_n + comment_n > cd.size()) fail(path, "zip", "", "corrupt central directory");
+    const std::string name(reinterpret_cast<const char*>(c + 46), name_n);
+    // Zip64 extra field (id 1): the 64-bit sizes and offset, in this order, for the fields set to ~0.
+    for (size_t x = 46 + name_n; x + 4 <= 46u + name_n + extra_n;) {
+      const uint16_t id = u16(c + x), len = u16(c + x + 2);
+      if (id == 1) {
+        size_t q = x + 4;
+        if (uncomp == 0xffffffffu && q + 8 <= x + 4 + len) uncomp = u64(c + q), q += 8;
+        if (comp == 0xffffffffu && q + 8 <= x + 4 + len) comp = u64(c + q), q += 8;
+        if (local == 0xffffffffu && q + 8 <= x + 4 + len) local = u64(c + q), q += 8;
+      }
+      x += 4 + len;
+    }
+    at += 46 + name_n + extra_n + comment_n;
+    const auto lh = f.read(local, 30, name);
+    if (u32(lh.data()) != 0x04034b50) fail(path, name, "", "local header missing (corrupt archive)");
+    const uint64_t data_at = local + 30 + u16(lh.data() + 26) + u16(lh.data() + 28);
+    const auto data = f.read(data_at, comp, name);
+    uint32_t actual;
+    if (method == 0) {
+      if (comp != uncomp) fail(path, name, "size", "stored entry with differing sizes");
+      actual = crc32(data.data(), data.size());
+    } else if (method == 8) {
+      actual = crc_of_inflated(data, path, name);
+    } else {
+      continue;  // a method this reader does not know: the loader will say so
+    }
+    if (actual != crc) {
+      fail(path, name, "crc", "mismatch (stored " + crc32_hex(crc) + ", data " + crc32_hex(actual) + "): the file is corrupt");
+    }
+  }
+}
+
+}  // namespace rvinav
