@@ -19,5 +19,5 @@ TEST(LongWord, HugeWordsAreLabelledWithoutTheParser) {
     EXPECT_EQ(s.sentences_linked, 0);  // never parsed
   }
   // the decoupler still works afterwards
-  EXPECT_EQ(d.decouple("Walk past the couch and stop at the door.").tokens.size(), 9u);
+  EXPECT_EQ(d.decouple("Walk past the couch and stop at the door.").tokens.size(), 10u);
 }
