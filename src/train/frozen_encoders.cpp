@@ -1,6 +1,7 @@
 #include "train/frozen_encoders.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -139,7 +140,11 @@ void FrozenEncoders::save(const std::string& path) const {
     meta["depth_dim"] = depth_dim();
   }
   a.write("meta", c10::IValue(meta.dump()));
-  write_atomic_with(path, [&](const std::string& tmp) { a.save_to(tmp); });
+  // Serialised in memory and written by rvinav's own atomic writer: LibTorch's file writer throws from its
+  // destructor when a write fails (a full disk, `ulimit -f`), which terminates the process.
+  std::ostringstream bytes;
+  a.save_to(bytes);
+  write_file_atomic(path, bytes.str());
 }
 
 FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& device) {
