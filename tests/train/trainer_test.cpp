@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/json_io.h"
 #include "core/threads.h"
 #include "model/checkpoint.h"
 #include "model/policy.h"
@@ -184,14 +185,24 @@ TEST(Trainer, ResumeFallsBackToTheNewestIntactCheckpoint) {
   const fs::path c6 = fs::path(part.run_dir) / "ckpt.6.pt", c5 = fs::path(part.run_dir) / "ckpt.5.pt";
   fs::resize_file(c6, fs::file_size(c6) / 2);
   {
-    std::fstream f(c5, std::ios::in | std::ios::out | std::ios::binary);
-    const auto mid = static_cast<std::streamoff>(fs::file_size(c5) / 2);
-    f.seekg(mid);
-    char byte = 0;
-    f.read(&byte, 1);
-    byte ^= 0x10;
-    f.seekp(mid);
-    f.write(&byte, 1);
+    // The bit must land in a tensor's bytes: a zip entry's data, not the alignment padding of its local
+    // header (the file's middle moves with the run folder's name, and padding carries no checksum). The
+    // first local header after the middle whose name holds "/data/" is a tensor record.
+    std::string bytes = read_file(c5.string());
+    size_t at = bytes.size() / 2;
+    size_t data = std::string::npos;
+    for (at = bytes.find("PK\x03\x04", at); at != std::string::npos; at = bytes.find("PK\x03\x04", at + 4)) {
+      const auto u16 = [&](size_t o) { return static_cast<size_t>(static_cast<uint8_t>(bytes[o])) |
+                                              static_cast<size_t>(static_cast<uint8_t>(bytes[o + 1])) << 8; };
+      const size_t name_len = u16(at + 26), extra_len = u16(at + 28);
+      if (bytes.substr(at + 30, name_len).find("/data/") != std::string::npos) {
+        data = at + 30 + name_len + extra_len;
+        break;
+      }
+    }
+    ASSERT_NE(data, std::string::npos);
+    bytes[data + 1] = static_cast<char>(bytes[data + 1] ^ 0x10);
+    std::ofstream(c5, std::ios::binary | std::ios::trunc) << bytes;
   }
   pid_t child = ::fork();
   if (child == 0) ::_exit(0);
