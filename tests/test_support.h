@@ -3,6 +3,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,8 @@ pid_t spawn(const std::vector<std::string>& args, const std::vector<std::pair<st
 int wait_exit(pid_t pid);
 // Same, but kills the process and returns -SIGKILL - 1000 when it is still running after `seconds`.
 int wait_exit_within(pid_t pid, double seconds);
+// The message of the rvinav::Error that f() throws, "" when it throws none (other exceptions propagate).
+std::string error_of(const std::function<void()>& f);
 // The whole file ("" when missing).
 std::string read_text(const std::filesystem::path& path);
 

@@ -53,7 +53,7 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
     if (!out) fail(tmp, "", "", "cannot open for writing");
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.flush();
-    if (!out) fail(tmp, "", "", "write failed (disk full?)");
+    if (!out) fail(path, "", "", "write failed (disk full or file size limit?)");
   });
 }
 

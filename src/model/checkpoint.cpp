@@ -85,14 +85,7 @@ void save_checkpoint(const std::string& path, const Policy& policy, const torch:
   // (a full disk, `ulimit -f`), which terminates the process; our own stream reports the failure.
   std::ostringstream bytes;
   a.save_to(bytes);
-  const std::string blob = bytes.str();
-  write_atomic_with(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail(tmp, "", "", "cannot open for writing");
-    out.write(blob.data(), static_cast<std::streamsize>(blob.size()));
-    out.flush();
-    if (!out) fail(path, "", "", "write failed (disk full or file size limit?)");
-  });
+  write_file_atomic(path, bytes.str());
 }
 
 PolicyOptions read_checkpoint_options(const std::string& path) {

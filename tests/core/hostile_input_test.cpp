@@ -12,14 +12,7 @@
 using namespace rvinav;
 
 namespace {
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 }  // namespace
 
 TEST(HostileInput, NumberOverflowNamesTheFile) {

@@ -50,14 +50,7 @@ std::string write_text(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(TrainingLog, ParsesEveryLineType) {
   TrainLog log = read_train_log(write_text("parse", synthetic_log()));

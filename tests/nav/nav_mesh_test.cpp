@@ -35,14 +35,7 @@ const NavMesh& wall_mesh() {
   return m;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 Vec3 on_mesh(const NavMesh& m, double x, double z) {
   auto p = m.snap({x, 0, z}, 0.05);

@@ -37,14 +37,7 @@ std::string small_split(const fs::path& dir, const std::function<void(Json&)>& e
   return path;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 }  // namespace
 

@@ -26,14 +26,7 @@ std::vector<EpisodeMetrics> successes(const std::vector<double>& s, const std::s
   return out;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(PairedBootstrap, IdenticalRunsDifferByNothing) {
   auto a = successes({1, 0, 1, 1, 0, 0, 1, 0, 1, 1});
