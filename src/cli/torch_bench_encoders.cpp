@@ -8,6 +8,7 @@
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
 #include "core/atomic_file.h"
+#include "core/geometry.h"
 #include "core/rng.h"
 #include "core/threads.h"
 #include "model/torch_threads.h"
@@ -42,7 +43,7 @@ void run(const Args& a) {
   flags.semantic = flags.instance = false;
   auto t0 = Clock::now();
   for (auto& p : panos)
-    model->renderer().render_panorama(model->navmesh().random_point(rng), rng.uniform(-3.14159, 3.14159), sim.camera,
+    model->renderer().render_panorama(model->navmesh().random_point(rng), rng.uniform(-kPi, kPi), sim.camera,
                                       sim.num_views, flags, p);
   const double render_s = seconds(t0);
   std::vector<const Panorama*> ptrs;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/error.h"
 #include "core/json_io.h"
@@ -103,6 +104,21 @@ TEST(Trainer, TrainsLogsAndCheckpoints) {
   EXPECT_LT(loss.back(), loss.front());
 }
 
+namespace {
+
+// A run "killed" after update `last`: every checkpoint file but ckpt.1.pt ... ckpt.<last>.pt is removed
+// (the later numbered ones and ckpt.best.pt never happened).
+void keep_checkpoints_through(const std::string& dir, int last) {
+  std::set<std::string> keep;
+  for (int n = 1; n <= last; ++n) keep.insert("ckpt." + std::to_string(n) + ".pt");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("ckpt.", 0) == 0 && !keep.count(f)) fs::remove(e.path());
+  }
+}
+
+}  // namespace
+
 TEST(Trainer, ResumeReachesTheUninterruptedParameters) {
   set_num_threads(1);
   std::string store = make_store("resume", 7);
@@ -115,12 +131,7 @@ TEST(Trainer, ResumeReachesTheUninterruptedParameters) {
   part.checkpoint_every = 1;
   part.keep_checkpoints = 100;
   train_bc(part, test::tiny_options());
-  for (const auto& e : fs::directory_iterator(part.run_dir)) {
-    std::string f = e.path().filename().string();
-    if (f.rfind("ckpt.", 0) == 0 && f != "ckpt.1.pt" && f != "ckpt.2.pt" && f != "ckpt.3.pt" && f != "ckpt.4.pt" &&
-        f != "ckpt.5.pt")
-      fs::remove(e.path());
-  }
+  keep_checkpoints_through(part.run_dir, 5);
   ASSERT_EQ(latest_checkpoint(part.run_dir), (fs::path(part.run_dir) / "ckpt.5.pt").string());
   part.resume = true;
   TrainResult b = train_bc(part, test::tiny_options());
@@ -175,12 +186,7 @@ TEST(Trainer, ResumeFallsBackToTheNewestIntactCheckpoint) {
   part.checkpoint_every = 1;
   part.keep_checkpoints = 100;
   train_bc(part, test::tiny_options());
-  for (const auto& e : fs::directory_iterator(part.run_dir)) {
-    std::string f = e.path().filename().string();
-    if (f.rfind("ckpt.", 0) == 0 && f != "ckpt.1.pt" && f != "ckpt.2.pt" && f != "ckpt.3.pt" && f != "ckpt.4.pt" &&
-        f != "ckpt.5.pt" && f != "ckpt.6.pt")
-      fs::remove(e.path());
-  }
+  keep_checkpoints_through(part.run_dir, 6);
   // ckpt.6 torn by a crash, ckpt.5 with one flipped bit, a writer's temporary left by a killed process.
   const fs::path c6 = fs::path(part.run_dir) / "ckpt.6.pt", c5 = fs::path(part.run_dir) / "ckpt.5.pt";
   fs::resize_file(c6, fs::file_size(c6) / 2);
