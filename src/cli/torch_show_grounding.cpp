@@ -9,6 +9,7 @@
 #include "cli/command_registry.h"
 #include "cli/torch_support.h"
 #include "core/error.h"
+#include "core/number_format.h"
 #include "core/json_io.h"
 #include "eval/grounding_figure.h"
 #include "lang/vocab.h"
@@ -37,6 +38,23 @@ void print_report(const std::string& what, const GroundingReport& r) {
   if (r.map_accuracy >= 0)
     std::printf("; ego map cells right %.1f%% (all free: %.1f%%)", 100 * r.map_accuracy, 100 * r.map_free_share);
   std::printf("\n");
+  if (r.map_miou >= 0)
+    std::printf("  map head mean per-class IoU %.3f vs the prior-only map %.3f (difference 95%% interval over records "
+                "[%.3f, %.3f])\n", r.map_miou, r.prior_miou, r.miou_diff_lo, r.miou_diff_hi);
+  if (r.grid_cosine_mean > -2)
+    std::printf("  grids: mean pairwise cosine %.3f at t = 0, %.3f over all steps, %.3f at the last step\n",
+                r.grid_cosine_first, r.grid_cosine_mean, r.grid_cosine_last);
+  if (r.affinity_entropy >= 0)
+    std::printf("  affinity rows: entropy %.3f of at most ln(#grids) = %.3f; %.1f distinct grids selected per step\n",
+                r.affinity_entropy, r.affinity_entropy_max, r.distinct_grids);
+  if (r.repeat_cosine > -2)
+    std::printf("  word order: cosine of two copies of one word in the text encoder %.3f (%d pairs)\n", r.repeat_cosine,
+                r.repeat_pairs);
+  if (r.action_agreement >= 0)
+    std::printf("  teacher-forced expert-action agreement %.1f%% with the own instruction%s\n", 100 * r.action_agreement,
+                r.swapped_action_agreement >= 0
+                    ? (", " + fixed_decimals(100 * r.swapped_action_agreement, 1) + "% with another record's").c_str()
+                    : "");
 }
 
 void run(const GroundingArgs& a) {
@@ -60,11 +78,14 @@ void run(const GroundingArgs& a) {
   auto policy = model::load_checkpoint(a.checkpoint).policy;
   std::string out = a.out.empty() ? (fs::path(a.data) / "figures" / "grounding" / recs.front().episode_id).string() : a.out;
   std::vector<GroundingReport> reports;
-  for (const auto& rec : recs) {
+  for (size_t i = 0; i < recs.size(); ++i) {
+    const auto& rec = recs[i];
     std::vector<std::string> words;
     for (int id : rec.instruction) words.push_back(vocab.word(id));
-    // Figures for the first record only; the rest are measured for the mean.
-    reports.push_back(draw_grounding_figures(*policy, rec, words, reports.empty() ? out : std::string()));
+    // Figures for the first record only; the rest are measured for the mean. The swap control takes the
+    // next record's instruction (records come in key order: usually another house).
+    const TrajectoryRecord* swap = recs.size() > 1 ? &recs[(i + 1) % recs.size()] : nullptr;
+    reports.push_back(draw_grounding_figures(*policy, rec, words, reports.empty() ? out : std::string(), swap));
   }
   print_report(recs.front().key, reports.front());
   std::printf("wrote %s/{word_weights.png, top_words.md, ego_map_t*.png, grounding.json}\n", out.c_str());

@@ -84,6 +84,8 @@ void add_train_options(CLI::App* cmd, TrainArgs& a) {
   cmd->add_option("--grad-clip", a.cfg.grad_clip, "max gradient norm")->capture_default_str();
   cmd->add_option("--max-steps", a.cfg.max_steps, "cut trajectories to their first N steps (0: whole)");
   cmd->add_option("--checkpoint-every", a.cfg.checkpoint_every, "updates between checkpoints (0: per epoch)");
+  cmd->add_option("--grad-norms-every", a.cfg.grad_norms_every,
+                  "updates between per-loss gradient norms in train_log.jsonl (0: never)")->capture_default_str();
   cmd->add_option("--validate-every", a.cfg.validate_every, "epochs between validations (0: never)")->capture_default_str();
   cmd->add_option("--val-episodes", a.val_episodes, "validation episodes (first N of --val-split; 0: none)")->capture_default_str();
   cmd->add_option("--val-split", a.val_split, "validation split")->capture_default_str();

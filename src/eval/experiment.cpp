@@ -21,7 +21,9 @@
 #include "model/checkpoint.h"
 #include "model/policy.h"
 #include "task/agent.h"
+#include "task/episode.h"
 #include "task/evaluator.h"
+#include "task/instruction_swap.h"
 #include "task/paired_bootstrap.h"
 #include "train/collector.h"
 #include "train/dagger.h"
@@ -60,7 +62,7 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   check_keys(j,
              {"task", "preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
               "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "encoders", "eval_split",
-              "eval_episodes", "eval_batch", "eval_seed"},
+              "eval_episodes", "eval_batch", "eval_seed", "swap_control"},
              file, "protocol");
   get(j, "task", p.task, file, "protocol");
   get(j, "preset", p.preset, file, "protocol");
@@ -79,6 +81,8 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   get(j, "eval_episodes", p.eval_episodes, file, "protocol");
   get(j, "eval_batch", p.eval_batch, file, "protocol");
   get(j, "eval_seed", p.eval_seed, file, "protocol");
+  get(j, "swap_control", p.swap_control, file, "protocol");
+  if (p.swap_control && p.task != "vln") fail(file, "protocol", "swap_control", "is a VLN control (ObjectNav has no instruction)");
   if (p.task != "vln" && p.task != "objectnav") fail(file, "protocol", "task", "must be vln or objectnav");
   if (p.expert != "shortest" && p.expert != "search") fail(file, "protocol", "expert", "must be shortest or search");
   if (p.encoders.find('/') != std::string::npos || p.encoders.find("..") != std::string::npos)
@@ -163,6 +167,7 @@ struct Context {
   Simulator sim;
   std::unique_ptr<FrozenEncoders> encoders;
   std::vector<EvalEpisode> train_episodes, eval_episodes;
+  std::vector<EvalEpisode> swapped_episodes;  // protocol swap_control: the eval episodes, instructions swapped
   fs::path root;     // <work>/<name>/v<version>: checkpoints, stores, predictions (not kept)
   fs::path records;  // <out>/<name>/v<version>: one record per finished (run, seed), kept with the report
   Json fingerprint;  // what the records were measured on (data_fingerprint)
@@ -224,6 +229,7 @@ Json protocol_json(const ExperimentProtocol& p) {
   // their keys.
   if (p.expert != ExperimentProtocol{}.expert) j["expert"] = p.expert;
   if (!p.encoders.empty()) j["encoders"] = p.encoders;
+  if (p.swap_control) j["swap_control"] = true;
   return j;
 }
 
@@ -232,6 +238,7 @@ Json protocol_json(const ExperimentProtocol& p) {
 // "all", Table 4's "scene" and Table 5's "gold" are the full model of Table 1, measured once.
 std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t seed) {
   Json what{{"protocol", protocol_json(spec.protocol)}, {"labels", r.labels}, {"seed", seed}};
+  what["protocol"].erase("swap_control");  // an added evaluation, not another training
   if (!r.agent.empty()) {
     what["agent"] = r.agent;
     what.erase("labels");
@@ -299,6 +306,49 @@ EvalConfig eval_config(const Context& c) {
   return ec;
 }
 
+// A row's evaluation on `episodes`: the reference agent, or the policy of `checkpoint`.
+EvalResult evaluate_row(Context& c, const ExperimentRun& r, const std::string& checkpoint,
+                        const std::vector<EvalEpisode>& episodes) {
+  const ExperimentProtocol& p = c.spec.protocol;
+  if (!r.agent.empty()) {
+    auto agent = make_reference_agent(r.agent);
+    return evaluate(*agent, episodes, c.sim, eval_config(c));
+  }
+  auto policy = model::load_checkpoint(checkpoint).policy;
+  PolicyEvalConfig pc;
+  pc.scenes_dir = c.opt.scenes_dir;
+  pc.batch = p.eval_batch;
+  pc.max_episodes = p.eval_episodes;
+  pc.seed = p.eval_seed;
+  EvalResult result = evaluate_policy(policy, *c.encoders, episodes, c.sim, pc);
+  result.agent = r.name;
+  return result;
+}
+
+// protocol swap_control: the record's row evaluated on the swapped-instruction episodes, added to the
+// record (its metrics and per-episode metrics). False when the record's checkpoint is not on this machine.
+bool add_swap_control(Context& c, const ExperimentRun& r, Json& record, const fs::path& file) {
+  if (record.contains("swapped_episodes")) return true;
+  std::string checkpoint;
+  if (r.agent.empty()) {
+    checkpoint = record.value("phases", Json::object()).value("checkpoint", std::string());
+    if (checkpoint.empty() || !fs::exists(checkpoint)) {
+      spdlog::warn("experiment {}: run {} seed {}: checkpoint {} is not here; its swap control stays pending",
+                   c.spec.name, r.name, record.value("seed", 0), checkpoint.empty() ? "(none)" : checkpoint);
+      return false;
+    }
+  }
+  auto t0 = Clock::now();
+  EvalResult result = evaluate_row(c, r, checkpoint, c.swapped_episodes);
+  record["swapped_metrics"] = stats_json(result.aggregate);
+  record["swapped_episodes"] = episode_stats_json(result.episodes);
+  record["phases"]["swap_eval_s"] = since(t0);
+  Json kept = record;
+  kept.erase("record");
+  write_json(file.string(), kept);
+  return true;
+}
+
 // One (run, seed): train (stage 1, stage 2, DAgger) and evaluate, or evaluate a reference agent.
 Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
   const ExperimentProtocol& p = c.spec.protocol;
@@ -308,9 +358,8 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
   EvalResult result;
   auto t_all = Clock::now();
   if (!r.agent.empty()) {
-    auto agent = make_reference_agent(r.agent);
     auto t0 = Clock::now();
-    result = evaluate(*agent, c.eval_episodes, c.sim, eval_config(c));
+    result = evaluate_row(c, r, "", c.eval_episodes);
     phases["eval_s"] = since(t0);
   } else {
     ensure_store(c, r);
@@ -356,15 +405,8 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
       last = run_dagger(dc, base, last, c.train_episodes, c.sim, *c.encoders, cc).final_checkpoint;
       phases["dagger_s"] = since(t0);
     }
-    auto policy = model::load_checkpoint(last).policy;
-    PolicyEvalConfig pc;
-    pc.scenes_dir = c.opt.scenes_dir;
-    pc.batch = p.eval_batch;
-    pc.max_episodes = p.eval_episodes;
-    pc.seed = p.eval_seed;
     auto t0 = Clock::now();
-    result = evaluate_policy(policy, *c.encoders, c.eval_episodes, c.sim, pc);
-    result.agent = r.name;
+    result = evaluate_row(c, r, last, c.eval_episodes);
     phases["eval_s"] = since(t0);
     phases["checkpoint"] = last;
   }
@@ -383,11 +425,12 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
   return done;
 }
 
-// Per-episode metrics of a run, averaged over its seeds (the unit of the paired bootstrap).
-std::vector<EpisodeMetrics> seed_mean_episodes(const std::vector<Json>& dones) {
+// Per-episode metrics of a run, averaged over its seeds (the unit of the paired bootstrap); `key` names the
+// records' per-episode field (episodes, or swapped_episodes for the swap control).
+std::vector<EpisodeMetrics> seed_mean_episodes(const std::vector<Json>& dones, const std::string& key = "episodes") {
   std::map<std::string, std::vector<EpisodeMetrics>> by_id;
   for (const auto& d : dones)
-    for (auto& e : episode_stats_from_json(d.at("episodes"), d.value("record", std::string()))) by_id[e.episode_id].push_back(e);
+    for (auto& e : episode_stats_from_json(d.at(key), d.value("record", std::string()))) by_id[e.episode_id].push_back(e);
   std::vector<EpisodeMetrics> out;
   for (auto& [id, v] : by_id) {
     EpisodeMetrics m = v.front();
@@ -469,6 +512,22 @@ Json build_report(const Context& c, const std::map<std::string, std::vector<Json
       if (d.contains("shared_from")) one["shared_from"] = d["shared_from"];
       per_seed.push_back(one);
     }
+    if (spec.protocol.swap_control) {
+      // Swap cost: own − swapped-instruction SR over the seeds that have both, paired over episodes.
+      std::vector<Json> both;
+      for (const auto& d : finished)
+        if (d.contains("swapped_episodes")) both.push_back(d);
+      Json swap{{"seeds", static_cast<int>(both.size())}};
+      if (!both.empty()) {
+        PairedBootstrapConfig bc;
+        bc.metric = "success";
+        PairedComparison pc = paired_bootstrap(seed_mean_episodes(both), seed_mean_episodes(both, "swapped_episodes"),
+                                               bc, r.name, r.name + " (swapped)");
+        swap.update(Json{{"own", pc.mean_a}, {"swapped", pc.mean_b}, {"cost", pc.diff}, {"lo", pc.lo},
+                         {"hi", pc.hi}, {"real", pc.real}, {"episodes", pc.num_episodes}});
+      }
+      row["swap"] = swap;
+    }
     row["seconds_per_seed"] = finished.empty() ? 0.0 : secs / static_cast<double>(finished.size());
     row["seconds_total"] = secs;
     row["per_seed"] = per_seed;
@@ -549,7 +608,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     sim_cfg = merged.get<SimConfig>();
   }
   const std::string version = "v" + std::to_string(spec.version);
-  Context c{spec,    opt, task, Simulator(sim_cfg), nullptr, {}, {}, fs::path(opt.work_dir) / spec.name / version,
+  Context c{spec,    opt, task, Simulator(sim_cfg), nullptr, {}, {}, {}, fs::path(opt.work_dir) / spec.name / version,
             fs::path(opt.out_dir) / spec.name / version, Json::object()};
   c.eval_episodes = load_eval_episodes(opt.dataset_dir, spec.protocol.eval_split, task);
   if (spec.protocol.eval_episodes >= 0 && static_cast<size_t>(spec.protocol.eval_episodes) < c.eval_episodes.size())
@@ -563,6 +622,20 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
   c.fingerprint = data_fingerprint(opt, spec.protocol, trains);
   if (c.encoders) c.fingerprint["encoders"] = c.encoders->weights_fingerprint();
   fs::create_directories(c.root);
+  if (spec.protocol.swap_control) {
+    const std::string& split = spec.protocol.eval_split;
+    const fs::path in = fs::path(opt.dataset_dir) / split, out = c.root / "swapped" / split;
+    VlnEpisodeSet set = load_vln_episodes((in / (split + ".json.gz")).string());
+    swap_instructions(set, spec.protocol.eval_seed);
+    fs::create_directories(out);
+    save_vln_episodes((out / (split + ".json.gz")).string(), set);
+    const fs::path gt = in / (split + "_gt.json.gz");
+    if (fs::exists(gt))
+      write_atomic_with((out / gt.filename()).string(),
+                        [&](const std::string& tmp) { fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing); });
+    c.swapped_episodes = load_eval_episodes((c.root / "swapped").string(), split, task);
+    if (c.swapped_episodes.size() > c.eval_episodes.size()) c.swapped_episodes.resize(c.eval_episodes.size());
+  }
   write_json((c.root / "experiment.json").string(), read_json(spec.file), 2);  // the spec these runs followed
 
   std::map<std::string, std::vector<Json>> done;
@@ -585,6 +658,18 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     write_report(c, report);
   };
   refresh();
+  // The swap control of records finished before it was asked for (or whose evaluation was cut short).
+  auto swap_control = [&](const ExperimentRun& r, uint64_t seed) {
+    if (!spec.protocol.swap_control) return;
+    const fs::path f = record_path(c, r.name, seed);
+    Json d = read_json(f.string());
+    if (d.contains("swapped_episodes")) return;
+    spdlog::info("experiment {}: run {} seed {}: swap control", spec.name, r.name, seed);
+    if (add_swap_control(c, r, d, f)) refresh();
+  };
+  for (const auto& r : spec.runs)
+    for (uint64_t s : r.seeds)
+      if ((opt.only.empty() || r.name == opt.only) && fs::exists(record_path(c, r.name, s))) swap_control(r, s);
   // Records of other experiments (and versions) under the same report folder, by run key.
   std::map<std::string, std::string> measured_elsewhere;
   auto folders = [](const fs::path& p) {
@@ -624,6 +709,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
         spdlog::info("experiment {}: run {} seed {} is {} (same protocol, options and seed)", spec.name, r.name,
                      seed, shared->second);
         refresh();
+        swap_control(r, seed);
         continue;
       }
       if (opt.max_runs >= 0 && ran >= opt.max_runs) return report;
@@ -633,6 +719,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
                    d.value("seconds", 0.0), 100 * d["metrics"].value("success", 0.0));
       ++ran;
       refresh();
+      swap_control(r, seed);
     }
   }
   return report;
@@ -739,6 +826,24 @@ std::string experiment_markdown(const Json& report) {
   s += "\nMean ± sample standard deviation over the finished seeds. Total wall time" +
        std::string(complete ? " (every run finished): " : " so far: ") +
        fmt(report["seconds_total"].get<double>() / 60, 1) + " min.\n";
+  if (p.value("swap_control", false)) {
+    s += "\nSwap control: each row evaluated again on the same episodes, each carrying another episode's instruction "
+         "from the same house (`rvinav episodes swap-instructions`, seed " + std::to_string(p["eval_seed"].get<uint64_t>()) +
+         "). Swap cost = own − swapped SR, paired bootstrap over episodes (seed-averaged); a policy that follows its "
+         "instruction loses success.\n\n| run | seeds | own SR | swapped SR | swap cost | 95% interval | real |\n"
+         "|---|---|---|---|---|---|---|\n";
+    for (const auto& r : report["rows"]) {
+      const Json& w = r.value("swap", Json::object());
+      if (!w.contains("cost")) {
+        s += "| " + r["run"].get<std::string>() + " | 0 | pending | | | | |\n";
+        continue;
+      }
+      auto pct = [&](const char* k) { return fmt(100 * w[k].get<double>(), 1); };
+      s += "| " + r["run"].get<std::string>() + " | " + w["seeds"].dump() + " | " + pct("own") + " | " + pct("swapped") +
+           " | " + (w["cost"].get<double>() >= 0 ? "+" : "") + pct("cost") + " | [" + pct("lo") + ", " + pct("hi") +
+           "] | " + (w["real"].get<bool>() ? "yes" : "no") + " |\n";
+    }
+  }
   s += loss_trend_markdown(report);
   std::string shared;
   for (const auto& r : report["rows"])

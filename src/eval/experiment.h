@@ -40,6 +40,11 @@ struct ExperimentProtocol {
   int eval_episodes = -1;          // -1: the whole split
   int eval_batch = 32;
   uint64_t eval_seed = 0;
+  // VLN: every row is also evaluated on a copy of the eval split whose episodes carry another episode's
+  // instruction from the same house (swap_instructions, seed eval_seed); the report gives each row's swap
+  // cost (own − swapped SR, paired bootstrap). Not part of a run's key: it adds an evaluation, it does not
+  // change the training, so rows measured without it are shared and get their swap evaluation added.
+  bool swap_control = false;
 };
 
 struct ExperimentRun {

@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/rng.h"
 #include "eval/figure_canvas.h"
 #include "model/policy.h"
 #include "scene/mpcat40.h"
@@ -37,6 +38,20 @@ Json to_json(const GroundingReport& r) {
               {"map_steps", r.map_steps},
               {"map_accuracy", r.map_accuracy},
               {"map_free_share", r.map_free_share},
+              {"grid_cosine_first", r.grid_cosine_first},
+              {"grid_cosine_mean", r.grid_cosine_mean},
+              {"grid_cosine_last", r.grid_cosine_last},
+              {"affinity_entropy", r.affinity_entropy},
+              {"affinity_entropy_max", r.affinity_entropy_max},
+              {"distinct_grids", r.distinct_grids},
+              {"repeat_cosine", r.repeat_cosine},
+              {"repeat_pairs", r.repeat_pairs},
+              {"action_agreement", r.action_agreement},
+              {"swapped_action_agreement", r.swapped_action_agreement},
+              {"map_miou", r.map_miou},
+              {"prior_miou", r.prior_miou},
+              {"miou_diff_lo", r.miou_diff_lo},
+              {"miou_diff_hi", r.miou_diff_hi},
               {"top_words", top}};
 }
 
@@ -117,10 +132,66 @@ void draw_maps(const std::vector<int>& pred, const std::vector<int8_t>& truth, i
   f.save(path);
 }
 
+// Share of the record's steps whose argmax action is the expert's.
+double action_agreement(const model::BatchOutput& out, const TrajectoryRecord& rec) {
+  auto pred = out.action_logits[0].argmax(-1).to(torch::kCPU, torch::kInt64);
+  int right = 0;
+  for (int t = 0; t < rec.steps; ++t) right += pred[t].item<int64_t>() == rec.expert_action[static_cast<size_t>(t)];
+  return rec.steps > 0 ? static_cast<double>(right) / rec.steps : 0;
+}
+
+// Mean pairwise cosine between the rows of x [n, d].
+double mean_pairwise_cosine(const torch::Tensor& x) {
+  const int64_t n = x.size(0);
+  if (n < 2) return 1;
+  auto u = torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1));
+  auto c = torch::mm(u, u.t());
+  return ((c.sum() - c.diagonal().sum()) / static_cast<double>(n * (n - 1))).item<double>();
+}
+
+// The grid, affinity and word-order diagnostics of one teacher-forced record.
+void measure_isr_state(const model::BatchOutput& out, const TrajectoryRecord& rec, GroundingReport& r) {
+  const int T = rec.steps, L = static_cast<int>(rec.instruction.size());
+  if (out.grids.defined()) {
+    auto g = out.grids[0].to(torch::kCPU, torch::kFloat64);  // [T, hw, d]
+    double sum = 0;
+    for (int t = 0; t < T; ++t) {
+      double c = mean_pairwise_cosine(g[t]);
+      if (t == 0) r.grid_cosine_first = c;
+      if (t == T - 1) r.grid_cosine_last = c;
+      sum += c;
+    }
+    r.grid_cosine_mean = sum / T;
+  }
+  if (out.affinity.defined() && L > 0) {
+    auto a = out.affinity[0].narrow(1, 0, L).to(torch::kCPU, torch::kFloat64);  // [T, L, hw]
+    r.affinity_entropy = (-(a * torch::log(a.clamp_min(1e-12))).sum(-1)).mean().item<double>();
+    r.affinity_entropy_max = std::log(static_cast<double>(a.size(2)));
+    auto best = a.argmax(-1);  // [T, L]
+    double distinct = 0;
+    for (int t = 0; t < T; ++t) distinct += static_cast<double>(std::get<0>(at::_unique(best[t])).numel());
+    r.distinct_grids = distinct / T;
+  }
+  if (out.text_words.defined()) {
+    auto w = out.text_words[0].to(torch::kCPU, torch::kFloat64);  // [L_padded, d]
+    double sum = 0;
+    int pairs = 0;
+    for (int i = 0; i < L; ++i)
+      for (int j = i + 1; j < L; ++j)
+        if (rec.instruction[static_cast<size_t>(i)] == rec.instruction[static_cast<size_t>(j)]) {
+          sum += torch::cosine_similarity(w[i], w[j], 0).item<double>();
+          pairs += 1;
+        }
+    r.repeat_pairs = pairs;
+    if (pairs > 0) r.repeat_cosine = sum / pairs;
+  }
+}
+
 }  // namespace
 
 GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRecord& rec,
-                                       const std::vector<std::string>& words, const std::string& out_dir) {
+                                       const std::vector<std::string>& words, const std::string& out_dir,
+                                       const TrajectoryRecord* swap_from) {
   if (rec.sub_instructions.empty())
     fail("grounding", rec.key, "sub_instructions", "the record has no sub-instruction alignment (a DAgger rollout?)");
   if (words.size() != rec.instruction.size())
@@ -132,6 +203,15 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
   policy.eval();
   model::TrajectoryBatch batch = make_trajectory_batch({&rec});
   model::BatchOutput out = policy.forward_batch(batch.to(policy.device()));
+  double swapped_agreement = -1;
+  if (swap_from) {
+    TrajectoryRecord other = rec;  // the same steps and targets, another episode's words
+    other.instruction = swap_from->instruction;
+    other.components = swap_from->components;
+    other.sub_instructions.clear();
+    model::TrajectoryBatch sb = make_trajectory_batch({&other});
+    swapped_agreement = action_agreement(policy.forward_batch(sb.to(policy.device())), rec);
+  }
   policy.train(was_training);
   if (!out.word_weights.defined())
     fail("grounding", rec.key, "word_weights", "the policy has no progress tracker (L_Pro is off)");
@@ -144,6 +224,9 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
 
   GroundingReport r;
   r.steps = T;
+  r.action_agreement = action_agreement(out, rec);
+  r.swapped_action_agreement = swapped_agreement;
+  measure_isr_state(out, rec, r);
   std::string md = "# Top-6 weighted words per step (" + rec.key + ")\n\n| step | sub-instruction | words (weight) |\n|---|---|---|\n";
   double mass = 0, uniform = 0, top1 = 0, executed = 0, uniform_executed = 0;
   std::vector<double> centroid(static_cast<size_t>(T), 0.0);
@@ -214,6 +297,23 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
         right += pred[t].view(-1)[c].item<int64_t>() == truth;
       }
     r.map_accuracy = seen > 0 ? static_cast<double>(right) / static_cast<double>(seen) : 0;
+    const int C = static_cast<int>(out.map_logits.size(2));
+    r.map_inter.assign(static_cast<size_t>(C), 0.0);
+    r.map_union.assign(static_cast<size_t>(C), 0.0);
+    r.map_hist.assign(static_cast<size_t>(H * H * C), 0.0);
+    auto pa = pred.accessor<int64_t, 3>();
+    for (int t = 0; t < T; ++t)
+      for (int c = 0; c < H * H; ++c) {
+        int truth = rec.ego_map[static_cast<size_t>(t * H * H + c)];
+        if (truth < 0 || truth >= C) continue;
+        int p = static_cast<int>(pa[t][c / H][c % H]);
+        r.map_hist[static_cast<size_t>(c * C + truth)] += 1;
+        if (p == truth) {
+          r.map_inter[static_cast<size_t>(truth)] += 1, r.map_union[static_cast<size_t>(truth)] += 1;
+        } else {
+          r.map_union[static_cast<size_t>(truth)] += 1, r.map_union[static_cast<size_t>(p)] += 1;
+        }
+      }
     r.map_free_share = seen > 0 ? static_cast<double>(free_cells) / static_cast<double>(seen) : 0;
     for (int t : {T / 4, T / 2, (3 * T) / 4}) {
       if (!write) break;
@@ -230,6 +330,85 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
   return r;
 }
 
+namespace {
+
+// Mean over the classes the truth contains of intersection / union.
+double mean_iou(const std::vector<double>& inter, const std::vector<double>& uni, const std::vector<double>& truth) {
+  double sum = 0;
+  int n = 0;
+  for (size_t c = 0; c < inter.size(); ++c)
+    if (truth[c] > 0) sum += uni[c] > 0 ? inter[c] / uni[c] : 0, ++n;
+  return n > 0 ? sum / n : 0;
+}
+
+// The head's mean per-class IoU against the prior-only map's: each egocentric cell predicts its majority
+// class over all the records (a map that knows where classes usually are around the agent and has seen
+// nothing; computed on the measured records themselves, so it is a strong prior). A bootstrap over records
+// (2,000 resamples, fixed seed) gives the interval of the difference.
+void map_iou_against_prior(const std::vector<GroundingReport>& reports, GroundingReport& m) {
+  std::vector<const GroundingReport*> with;
+  for (const auto& r : reports)
+    if (!r.map_hist.empty()) with.push_back(&r);
+  if (with.empty()) return;
+  const size_t C = with.front()->map_inter.size(), cells = with.front()->map_hist.size() / C;
+  std::vector<double> hist(cells * C, 0.0);
+  for (const auto* r : with)
+    for (size_t i = 0; i < hist.size(); ++i) hist[i] += r->map_hist[i];
+  std::vector<size_t> prior(cells, 0);
+  for (size_t p = 0; p < cells; ++p)
+    prior[p] = static_cast<size_t>(std::max_element(hist.begin() + static_cast<std::ptrdiff_t>(p * C),
+                                                    hist.begin() + static_cast<std::ptrdiff_t>((p + 1) * C)) -
+                                   (hist.begin() + static_cast<std::ptrdiff_t>(p * C)));
+  // Per record: the head's and the prior's intersections and unions, and the truth's class totals.
+  struct Counts {
+    std::vector<double> hi, hu, pi, pu, truth;
+  };
+  std::vector<Counts> per;
+  for (const auto* r : with) {
+    Counts k{r->map_inter, r->map_union, std::vector<double>(C, 0.0), std::vector<double>(C, 0.0),
+             std::vector<double>(C, 0.0)};
+    for (size_t p = 0; p < cells; ++p) {
+      double total = 0;
+      for (size_t c = 0; c < C; ++c) {
+        double n = r->map_hist[p * C + c];
+        total += n;
+        k.truth[c] += n;
+        k.pu[c] += n;  // every true cell of class c is in c's union
+      }
+      const size_t q = prior[p];
+      k.pi[q] += r->map_hist[p * C + q];
+      k.pu[q] += total - r->map_hist[p * C + q];  // the prior's other cells at p join q's union
+    }
+    per.push_back(std::move(k));
+  }
+  auto score = [&](const std::vector<size_t>& pick, double* head, double* pri) {
+    std::vector<double> hi(C, 0.0), hu(C, 0.0), pi(C, 0.0), pu(C, 0.0), truth(C, 0.0);
+    for (size_t i : pick)
+      for (size_t c = 0; c < C; ++c)
+        hi[c] += per[i].hi[c], hu[c] += per[i].hu[c], pi[c] += per[i].pi[c], pu[c] += per[i].pu[c],
+            truth[c] += per[i].truth[c];
+    *head = mean_iou(hi, hu, truth);
+    *pri = mean_iou(pi, pu, truth);
+  };
+  std::vector<size_t> all(per.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  score(all, &m.map_miou, &m.prior_miou);
+  Rng rng(20);
+  std::vector<double> diffs;
+  for (int b = 0; b < 2000; ++b) {
+    std::vector<size_t> pick(per.size());
+    for (auto& i : pick) i = static_cast<size_t>(rng.uniform_int(0, static_cast<int64_t>(per.size()) - 1));
+    double h = 0, p = 0;
+    score(pick, &h, &p);
+    diffs.push_back(h - p);
+  }
+  std::sort(diffs.begin(), diffs.end());
+  m.miou_diff_lo = diffs[static_cast<size_t>(0.025 * diffs.size())];
+  m.miou_diff_hi = diffs[static_cast<size_t>(0.975 * diffs.size()) - 1];
+}
+
+}  // namespace
+
 GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
   GroundingReport m;
   int with_map = 0;
@@ -245,6 +424,23 @@ GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
     if (r.map_accuracy >= 0) with_map += 1, map_accuracy += r.map_accuracy, map_free_share += r.map_free_share;
   }
   if (with_map > 0) m.map_accuracy = map_accuracy / with_map, m.map_free_share = map_free_share / with_map;
+  // The diagnostics each record may lack (its sentinel), averaged over the records that have them.
+  auto mean_of = [&](double GroundingReport::*field, double missing) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& r : reports)
+      if (r.*field != missing) sum += r.*field, ++n;
+    m.*field = n > 0 ? sum / n : missing;
+  };
+  for (auto f : {&GroundingReport::grid_cosine_first, &GroundingReport::grid_cosine_mean,
+                 &GroundingReport::grid_cosine_last, &GroundingReport::repeat_cosine})
+    mean_of(f, -2);
+  for (auto f : {&GroundingReport::affinity_entropy, &GroundingReport::affinity_entropy_max,
+                 &GroundingReport::distinct_grids, &GroundingReport::action_agreement,
+                 &GroundingReport::swapped_action_agreement})
+    mean_of(f, -1);
+  for (const auto& r : reports) m.repeat_pairs += r.repeat_pairs;
+  map_iou_against_prior(reports, m);
   return m;
 }
 

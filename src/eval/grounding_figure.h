@@ -34,14 +34,37 @@ struct GroundingReport {
   std::vector<int> map_steps;  // steps whose maps were drawn
   double map_accuracy = -1;    // share of observed cells whose predicted category is right (-1: no map head)
   double map_free_share = -1;  // share of observed cells that are free floor: what predicting "free" everywhere scores
+
+  // Issue 20's diagnostics (−2 / −1: not measured).
+  // Grid diversity: mean pairwise cosine of the ISR grids M^t at t = 0, over every step, and at the last step
+  // (near 1: the grids became copies of one another, and the affinity's argmax is arbitrary).
+  double grid_cosine_first = -2, grid_cosine_mean = -2, grid_cosine_last = -2;
+  // Mean entropy of the affinity rows A[i, ·] over the real words and steps, and ln(#grids) (uniform rows).
+  double affinity_entropy = -1, affinity_entropy_max = -1;
+  double distinct_grids = -1;  // mean number of distinct grids the words select per step (ALG's m̃)
+  // Word order: mean cosine of the instruction encoder's outputs for two copies of one word (-2: no word
+  // repeats in the instruction), over repeat_pairs pairs.
+  double repeat_cosine = -2;
+  int repeat_pairs = 0;
+  // Teacher-forced expert-action agreement (argmax = the expert's action) with the record's own instruction
+  // and with another record's (draw_grounding_figures' swap_from): what the instruction changes.
+  double action_agreement = -1, swapped_action_agreement = -1;
+  // Map head per class over the observed cells: intersection and union of the predicted map with the truth
+  // [C], the truth's class histogram per map cell [H·H·C] (the prior-only map of mean_grounding).
+  std::vector<double> map_inter, map_union, map_hist;
+  // mean_grounding: mean IoU over the classes present in the truth, of the head and of the prior-only map (the
+  // majority class of each egocentric cell over the records), and a bootstrap over records of the difference.
+  double map_miou = -1, prior_miou = -1, miou_diff_lo = 0, miou_diff_hi = 0;
 };
 Json to_json(const GroundingReport& r);
 
 // Writes word_weights.png, top_words.md, ego_map_t<N>.png and grounding.json into out_dir (an empty out_dir:
 // measure only, write nothing). `words` are the record's instruction tokens as text. Error naming the record
 // when the policy has no progress tracker (L_Pro off) or the record no sub-instruction alignment.
+// `swap_from` (optional): a record whose instruction replaces this one's for the swapped action agreement.
 GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRecord& record,
-                                       const std::vector<std::string>& words, const std::string& out_dir);
+                                       const std::vector<std::string>& words, const std::string& out_dir,
+                                       const TrajectoryRecord* swap_from = nullptr);
 
 // The numbers of many records' reports averaged with each record counting once (one trajectory's weights
 // are too few to say whether a policy grounds its instruction); steps and aligned_steps are summed, the

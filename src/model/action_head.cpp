@@ -10,7 +10,8 @@ ActionHeadImpl::ActionHeadImpl(const ActionHeadOptions& o) : options(o) {
 }
 
 torch::Tensor ActionHeadImpl::forward(const torch::Tensor& fused, const torch::Tensor& pad,
-                                      const torch::Tensor& grids, const torch::Tensor& obs) {
+                                      const torch::Tensor& grids, const torch::Tensor& obs,
+                                      const torch::Tensor& query) {
   const int64_t n = fused.size(0);
   torch::Tensor context = fused, block = pad.unsqueeze(1);  // [N, L, d], [N, 1, L]
   if (!options.words_only) {
@@ -18,7 +19,8 @@ torch::Tensor ActionHeadImpl::forward(const torch::Tensor& fused, const torch::T
     auto open = torch::zeros({n, grids.size(1) + obs.size(1)}, pad.options());
     block = torch::cat({pad, open}, 1).unsqueeze(1);  // [N, 1, S]
   }
-  auto x = attend_->forward(token_.view({1, 1, -1}).expand({n, 1, -1}), context, block);
+  auto q = query.defined() ? query.unsqueeze(1) : token_.view({1, 1, -1}).expand({n, 1, -1});
+  auto x = attend_->forward(q, context, block);
   return logits_->forward(norm_->forward(x.squeeze(1)));
 }
 

@@ -3,6 +3,8 @@
 // tokens and gives logits over the ActionSpace's actions. `words_only` is a diagnostic outside the paper's
 // model (issue 7): the token sees the fused words alone, so what it knows of the grids and o^t reaches it
 // through the words' cross-attention — the instruction bottleneck CMA has.
+// With a `query` (fusion both_ways, DESIGN §6.7), the language-aware state token of o^t takes the learned
+// token's place, so what the decision reads from the words depends on where the agent is.
 #include <torch/torch.h>
 
 #include "core/config.h"
@@ -23,8 +25,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ActionHeadOptions, d, heads, ffn
 struct ActionHeadImpl : torch::nn::Module {
   explicit ActionHeadImpl(const ActionHeadOptions& o);
   // fused [N, L, d], pad [N, L] bool, grids [N, hw, d], obs [N, n_o, d] → logits [N, A]
+  // query [N, d] (undefined: the learned token)
   torch::Tensor forward(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
-                        const torch::Tensor& obs);
+                        const torch::Tensor& obs, const torch::Tensor& query = {});
   ActionHeadOptions options;
   torch::Tensor token_;  // [d]
   CrossLayer attend_{nullptr};

@@ -12,14 +12,18 @@ torch::Tensor PositionAlignHeadImpl::forward(const torch::Tensor& m_bar, int64_t
   return mlp_->forward(m_bar).narrow(-1, 0, length);
 }
 
-torch::Tensor selected_grid_mean(const torch::Tensor& affinity, const torch::Tensor& grids, const torch::Tensor& pad) {
+torch::Tensor selected_grid_mean(const torch::Tensor& affinity, const torch::Tensor& grids, const torch::Tensor& pad,
+                                 bool straight_through) {
   const int64_t hw = grids.size(1);
+  auto valid = (~pad).unsqueeze(-1).to(grids.scalar_type());                  // [N, L, 1]
   auto best = affinity.argmax(-1);                                            // [N, L]
-  auto hit = torch::one_hot(best, hw).to(grids.scalar_type());               // [N, L, hw]
-  hit = hit * (~pad).unsqueeze(-1).to(grids.scalar_type());
+  auto hit = torch::one_hot(best, hw).to(grids.scalar_type()) * valid;       // [N, L, hw]
   auto selected = std::get<0>(hit.max(1));                                    // [N, hw] distinct grids
   auto count = selected.sum(1, true).clamp_min(1.0);
-  return (selected.unsqueeze(-1) * grids).sum(1) / count;
+  if (!straight_through) return (selected.unsqueeze(-1) * grids).sum(1) / count;  // v2's arithmetic, kept exact
+  auto soft = (affinity * valid).sum(1) / valid.sum(1).clamp_min(1.0);       // [N, hw], rows of A sum to 1
+  auto weights = selected / count + (soft - soft.detach());
+  return (weights.unsqueeze(-1) * grids).sum(1);
 }
 
 std::pair<torch::Tensor, int64_t> position_alignment_loss(const torch::Tensor& logits, const torch::Tensor& pad,

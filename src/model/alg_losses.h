@@ -24,7 +24,11 @@ TORCH_MODULE(PositionAlignHead);
 
 // m̄: for each valid word its most attended grid g*(i) = argmax_g A[i, g]; the mean of the DISTINCT selected
 // grids' features. affinity [N, L, hw], grids [N, hw, d], pad [N, L] → [N, d] (zero rows without words).
-torch::Tensor selected_grid_mean(const torch::Tensor& affinity, const torch::Tensor& grids, const torch::Tensor& pad);
+// straight_through (DESIGN §6.9): the forward value is the same; the backward pass sees the grid weights
+// as the words' mean attention row (Σ_i A[i, ·] / L_valid) instead of the argmax's constant weights, so
+// the ALG losses train which grid each word picks, not only what the selected grids hold.
+torch::Tensor selected_grid_mean(const torch::Tensor& affinity, const torch::Tensor& grids, const torch::Tensor& pad,
+                                 bool straight_through = false);
 
 // L_PA: L̂ = softmax(logits) over the non-pad positions; target = positive ⊙ stopgrad(word_weights)
 // normalised to sum 1; BCE(L̂, target) averaged over the valid positions, then over rows. Rows with

@@ -77,6 +77,9 @@ struct BatchOutput {
   torch::Tensor m_bar;           // [B, T, d] mean of the selected grids
   torch::Tensor fused_words;     // [B, T, L, d] x̂
   torch::Tensor word_pad;        // [B, L] bool, true = pad (after the modality switch)
+  // Diagnostics (ISR policy, eval mode only: show grounding's grid diversity and word-order checks).
+  torch::Tensor grids;           // [B, T, hw, d] M^t
+  torch::Tensor text_words;      // [B, L, d] instruction encoder outputs
 };
 
 }  // namespace rvinav::model

@@ -13,6 +13,10 @@ InstructionEncoderImpl::InstructionEncoderImpl(const InstructionEncoderOptions& 
 torch::Tensor InstructionEncoderImpl::forward(const torch::Tensor& tokens, const torch::Tensor& pad) {
   const int64_t L = tokens.size(1);
   auto x = embed_->forward(tokens) + pos_.narrow(0, 0, L).unsqueeze(0);
+  if (options.sinusoidal) {
+    auto positions = torch::arange(L, tokens.options().dtype(torch::kLong));
+    x = x + sinusoidal_embedding(positions, options.d).to(x.scalar_type()).unsqueeze(0);
+  }
   auto block = key_block(pad);
   for (auto& layer : *layers_) x = layer->as<TransformerLayerImpl>()->forward(x, block);
   return norm_->forward(x);

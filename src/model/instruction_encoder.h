@@ -1,6 +1,8 @@
 #pragma once
-// Instruction encoder (DESIGN §6.7): token embedding + learned position embedding + a text transformer,
-// run once per episode.
+// Instruction encoder (DESIGN §6.7): token embedding + position + a text transformer, run once per episode.
+// The learned position table starts at std 0.02 against embeddings of std 1 (v2: little survives of word
+// order, two copies of a word come out nearly alike); `sinusoidal` adds the fixed sinusoidal code of the
+// position on top, at the embeddings' scale, so word order is there from the first update.
 #include <torch/torch.h>
 
 #include "core/config.h"
@@ -16,9 +18,10 @@ struct InstructionEncoderOptions {
   int64_t heads = 4;
   int64_t ffn = 256;
   double dropout = 0.1;
+  bool sinusoidal = false;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(InstructionEncoderOptions, d, vocab_size, max_len, layers, heads,
-                                                ffn, dropout)
+                                                ffn, dropout, sinusoidal)
 
 struct InstructionEncoderImpl : torch::nn::Module {
   explicit InstructionEncoderImpl(const InstructionEncoderOptions& o);

@@ -4,7 +4,7 @@ namespace rvinav::model {
 
 IsrImpl::IsrImpl(const IsrOptions& o) : options(o) {
   w0_ = register_parameter("w0", torch::randn({o.d}) * 0.02);
-  grid_pos_ = register_parameter("grid_pos", torch::randn({o.grid_h * o.grid_w, o.d}) * 0.02);
+  grid_pos_ = register_parameter("grid_pos", torch::randn({o.grid_h * o.grid_w, o.d}) * o.grid_pos_scale);
   init_mlp_ = register_module("init_mlp", Mlp(2, o.d, o.d));
   layers_ = register_module("layers", torch::nn::ModuleList());
   for (int64_t i = 0; i < o.layers; ++i) layers_->push_back(TransformerLayer(o.d, o.heads, o.ffn, o.dropout));

@@ -19,8 +19,11 @@ struct IsrOptions {
   int64_t heads = 4;
   int64_t ffn = 256;
   double dropout = 0.1;
+  // Init std of the grid positional embedding re-added every step: 0.02 (v2) is lost against grids of unit
+  // scale, so the grids can drift to near-copies of one another; 1 keeps each grid's identity (DESIGN §6.3).
+  double grid_pos_scale = 0.02;
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(IsrOptions, d, grid_h, grid_w, layers, heads, ffn, dropout)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(IsrOptions, d, grid_h, grid_w, layers, heads, ffn, dropout, grid_pos_scale)
 
 struct IsrImpl : torch::nn::Module {
   explicit IsrImpl(const IsrOptions& o);

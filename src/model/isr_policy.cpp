@@ -9,17 +9,21 @@ IsrPolicy::IsrPolicy(const PolicyOptions& o) : Policy(o) {
   const int64_t ffn = static_cast<int64_t>(o.ffn_mult) * o.d;
   obs_enc_ = register_module("obs_enc", ObservationEncoder(ObservationEncoderOptions{o.d, o.rgb_dim, o.depth_dim,
                                                                                      action_space_->num_actions()}));
-  isr_ = register_module("isr", Isr(IsrOptions{o.d, o.grid_h, o.grid_w, o.layers, o.heads, ffn, o.dropout}));
+  isr_ = register_module("isr", Isr(IsrOptions{o.d, o.grid_h, o.grid_w, o.layers, o.heads, ffn, o.dropout,
+                                               o.grid_pos_scale}));
   vi_ = register_module("vi", ViHeads(ViHeadsOptions{o.d, o.rgb_dim, o.z_dim}));
-  sli_ = register_module("sli", SliDecoder(SliDecoderOptions{o.d, o.grid_h, o.grid_w, o.map_size, o.map_classes}));
+  sli_ = register_module("sli", SliDecoder(SliDecoderOptions{o.d, o.grid_h, o.grid_w, o.map_size, o.map_classes,
+                                                             o.map_decoder == "conv"}));
   vsp_ = register_module("vsp", VspHeads(VspHeadsOptions{o.d, o.vsp_categories}));
   text_ = register_module("text", InstructionEncoder(InstructionEncoderOptions{
-                                      o.d, o.vocab_size, o.max_instruction_len, o.layers, o.heads, ffn, o.dropout}));
-  fusion_ = register_module("fusion", Fusion(FusionOptions{o.d, o.layers, o.heads, ffn, o.dropout}));
+                                      o.d, o.vocab_size, o.max_instruction_len, o.layers, o.heads, ffn, o.dropout,
+                                      o.word_position == "sinusoidal"}));
+  fusion_ = register_module("fusion", Fusion(FusionOptions{o.d, o.layers, o.heads, ffn, o.dropout,
+                                                           o.fusion == "both_ways"}));
   action_ = register_module("action", ActionHead(ActionHeadOptions{o.d, o.heads, ffn, o.dropout,
                                                                    action_space_->num_actions(),
                                                                    o.decision_context == "words"}));
-  progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d}));
+  progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d, o.progress_position}));
   pa_ = register_module("pa", PositionAlignHead(PositionAlignHeadOptions{o.d, o.max_instruction_len}));
 }
 
@@ -41,8 +45,10 @@ StepOutput IsrPolicy::act(const StepObservation& obs_in) {
   auto tokens = obs_enc_->forward(obs.rgb, obs.depth, obs.view_heading, obs.pose, obs.prev_action, step);
   m_ = isr_->forward(m_, tokens, torch::Tensor()).first;
   StepOutput out;
-  auto fused = fusion_->forward(prepared_, pad_, m_, &out.affinity);
-  out.logits = action_->forward(fused, pad_, m_, tokens);
+  torch::Tensor scene;
+  auto fused = fusion_->forward(prepared_, pad_, m_, &out.affinity, both_ways() ? tokens : torch::Tensor(),
+                                both_ways() ? &scene : nullptr);
+  out.logits = decide(fused, pad_, m_, tokens, scene);
   out.progress = progress_->forward(fused, pad_).second;
   ++steps_;
   return out;
@@ -53,9 +59,18 @@ std::vector<int64_t> IsrPolicy::state_sizes() const {
           pad_.defined() ? pad_.numel() : 0};
 }
 
+torch::Tensor IsrPolicy::decide(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
+                                const torch::Tensor& obs, const torch::Tensor& scene) {
+  if (!both_ways()) return action_->forward(fused, pad, grids, obs);
+  const int64_t hw = grids.size(1), n_o = obs.size(1);
+  auto scene_obs = scene.narrow(1, hw, n_o);
+  // The state token (pose + previous action) is o^t's last token.
+  return action_->forward(fused, pad, scene.narrow(1, 0, hw), scene_obs, scene_obs.select(1, n_o - 1));
+}
+
 torch::Tensor IsrPolicy::fuse_by_trajectory(const torch::Tensor& prepared, const torch::Tensor& pad,
                                             const torch::Tensor& grids, const StepPacking& pk,
-                                            torch::Tensor* affinity) {
+                                            torch::Tensor* affinity, const torch::Tensor& obs, torch::Tensor* scene) {
   // The words are the queries of every fusion layer, and a batch is padded to its longest instruction
   // (20–52 tokens as generated): fused per trajectory, each step attends with its own words only. Needs
   // the real words to be a prefix (they are: tokens, then <pad>; vision_only keeps position 0).
@@ -63,20 +78,27 @@ torch::Tensor IsrPolicy::fuse_by_trajectory(const torch::Tensor& prepared, const
   auto words = (~pad).sum(1).to(torch::kCPU);
   auto prefix = torch::arange(L, words.options()).view({1, L}) < words.view({B, 1});
   if (!torch::equal(prefix, (~pad).to(torch::kCPU))) {  // not a prefix: fuse with the padded words
-    return fusion_->forward(prepared.index_select(0, pk.row), pad.index_select(0, pk.row), grids, affinity);
+    return fusion_->forward(prepared.index_select(0, pk.row), pad.index_select(0, pk.row), grids, affinity, obs,
+                            scene);
   }
   const auto steps = grids.index_select(0, pk.by_trajectory).split_with_sizes(pk.lengths, 0);
-  std::vector<torch::Tensor> fused, aff;
+  const auto obs_steps = obs.defined() ? obs.index_select(0, pk.by_trajectory).split_with_sizes(pk.lengths, 0)
+                                       : std::vector<torch::Tensor>{};
+  std::vector<torch::Tensor> fused, aff, scenes;
   for (int64_t b = 0; b < B; ++b) {
     const int64_t n = pk.lengths[static_cast<size_t>(b)], w = words[b].item<int64_t>();
     if (n == 0) continue;
     auto x = prepared[b].narrow(0, 0, w).unsqueeze(0).expand({n, w, d});
-    torch::Tensor a;
-    auto f = fusion_->forward(x, torch::zeros({n, w}, pad.options()), steps[static_cast<size_t>(b)], &a);
+    torch::Tensor a, sc;
+    auto f = fusion_->forward(x, torch::zeros({n, w}, pad.options()), steps[static_cast<size_t>(b)], &a,
+                              obs.defined() ? obs_steps[static_cast<size_t>(b)] : torch::Tensor(),
+                              scene ? &sc : nullptr);
+    if (scene) scenes.push_back(sc);
     fused.push_back(torch::constant_pad_nd(f, {0, 0, 0, L - w}));        // [n, L, d]
     aff.push_back(torch::constant_pad_nd(a, {0, 0, 0, L - w}));          // [n, L, hw]
   }
   if (affinity) *affinity = torch::cat(aff, 0).index_select(0, pk.from_trajectory);
+  if (scene) *scene = torch::cat(scenes, 0).index_select(0, pk.from_trajectory);
   return torch::cat(fused, 0).index_select(0, pk.from_trajectory);
 }
 
@@ -134,10 +156,15 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   auto words = text_->forward(tokens, pad);
   auto prepared = fusion_->prepare(words, pad);  // [B, L, d]
   auto pad_real = pad.index_select(0, pk.row);
-  torch::Tensor affinity;
-  auto fused = fuse_by_trajectory(prepared, pad, grids, pk, &affinity);
-  out.action_logits = unpack_steps(action_->forward(fused, pad_real, grids, obs), pk);
+  torch::Tensor affinity, scene;
+  auto fused = fuse_by_trajectory(prepared, pad, grids, pk, &affinity, both_ways() ? obs : torch::Tensor(),
+                                  both_ways() ? &scene : nullptr);
+  out.action_logits = unpack_steps(decide(fused, pad_real, grids, obs, scene), pk);
   out.affinity = unpack_steps(affinity, pk);
+  if (!is_training()) {
+    out.grids = unpack_steps(grids, pk);
+    out.text_words = words;
+  }
   auto [w, p] = progress_->forward(fused, pad_real);
   out.word_weights = unpack_steps(w, pk);
   out.progress = unpack_steps(p, pk);
@@ -171,7 +198,8 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   }
   const bool pa_on = loss_enabled(lo, "pa"), sa_on = loss_enabled(lo, "sa");
   if (pa_on || sa_on) {
-    auto m_bar = selected_grid_mean(affinity, grids, pad_real);  // [N, d]
+    // m̃ from the raw grids M^t (vision only, DESIGN §6.9), not the language-aware ones.
+    auto m_bar = selected_grid_mean(affinity, grids, pad_real, options_.alg_select == "straight_through");  // [N, d]
     out.m_bar = unpack_steps(m_bar, pk);
     if (pa_on) out.pa_logits = unpack_steps(pa_->forward(m_bar, L), pk);
     if (sa_on) out.fused_words = unpack_steps(fused, pk);

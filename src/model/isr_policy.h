@@ -43,8 +43,14 @@ class IsrPolicy : public Policy {
  private:
   // Fusion of the packed steps, each trajectory with its own words only: [N, L, d], zero at padded words;
   // affinity ← [N, L, hw].
+  // fusion both_ways: `obs` [N, n_o, d] joins the grids and scene ← the language-aware [grids, obs] tokens.
   torch::Tensor fuse_by_trajectory(const torch::Tensor& prepared, const torch::Tensor& pad,
-                                   const torch::Tensor& grids, const StepPacking& pk, torch::Tensor* affinity);
+                                   const torch::Tensor& grids, const StepPacking& pk, torch::Tensor* affinity,
+                                   const torch::Tensor& obs, torch::Tensor* scene);
+  // Action logits [N, A]: the learned decision token (fusion words) or the language-aware state token.
+  torch::Tensor decide(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
+                       const torch::Tensor& obs, const torch::Tensor& scene);
+  bool both_ways() const { return options_.fusion == "both_ways"; }
   // Episode state between act() calls.
   torch::Tensor m_;         // [B, hw, d]
   torch::Tensor prepared_;  // [B, L, d] instruction after the first fusion self-attention

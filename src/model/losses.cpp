@@ -91,14 +91,22 @@ torch::Tensor gaussian_kl(const torch::Tensor& mu_q, const torch::Tensor& logvar
   return 0.5 * kl.sum(-1);
 }
 
-torch::Tensor map_loss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& step_mask) {
+torch::Tensor map_loss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& step_mask,
+                       const torch::Tensor& class_weights) {
   const int64_t C = logits.size(2);
   auto valid = ((target >= 0) & step_mask.unsqueeze(-1).unsqueeze(-1)).to(logits.scalar_type());  // [B, T, H, W]
+  auto index = target.clamp(0, C - 1).unsqueeze(2);
   // BCE-with-logits against a one-hot target summed over channels is Σ_c softplus(x_c) − x_target: the
   // same value without materialising the [B, T, C, H, W] one-hot tensor.
-  auto per_cell = torch::nn::functional::softplus(logits).sum(2) -
-                  logits.gather(2, target.clamp(0, C - 1).unsqueeze(2)).squeeze(2);
-  return (per_cell * valid).sum() / (valid.sum() * static_cast<double>(C)).clamp_min(1.0);
+  if (!class_weights.defined()) {
+    auto per_cell = torch::nn::functional::softplus(logits).sum(2) - logits.gather(2, index).squeeze(2);
+    return (per_cell * valid).sum() / (valid.sum() * static_cast<double>(C)).clamp_min(1.0);
+  }
+  // Weighted: Σ_c w_c (softplus(x_c) − y_c x_c), summed over classes and averaged over the observed cells.
+  auto w = class_weights.to(logits.scalar_type()).view({1, 1, C, 1, 1});
+  auto per_cell = (torch::nn::functional::softplus(logits) * w).sum(2) -
+                  (logits.gather(2, index) * w.expand_as(logits).gather(2, index)).squeeze(2);
+  return (per_cell * valid).sum() / valid.sum().clamp_min(1.0);
 }
 
 torch::Tensor vsp_loss(const torch::Tensor& presence_logits, const torch::Tensor& area_logits,
@@ -115,7 +123,7 @@ LossResult compute_losses(const LossOptions& o, int64_t k, const TrajectoryBatch
   LossResult r;
   auto zero = out.action_logits.sum() * 0.0;
   torch::Tensor total = zero, beta_sum = zero, lambda_sum = zero;
-  auto add = [&](const std::string& name, const torch::Tensor& v) { r.terms.push_back({name, v.item<double>()}); };
+  auto add = [&](const std::string& name, const torch::Tensor& v) { r.terms.push_back({name, v.item<double>(), v}); };
   auto need = [&](const char* name, const torch::Tensor& t) {
     if (!t.defined()) fail("batch", "", name, "missing target for an enabled loss");
   };
@@ -157,10 +165,17 @@ LossResult compute_losses(const LossOptions& o, int64_t k, const TrajectoryBatch
   if (loss_enabled(o, "map") && out.map_logits.defined()) {
     need("ego_map", b.ego_map);
     // A masked mean over the real cells: the same value over the packed real steps.
+    torch::Tensor weights;
+    if (o.map_weighting == "class") {
+      if (static_cast<int64_t>(o.map_class_weights.size()) != out.map_logits.size(2))
+        fail("loss", "map", "map_class_weights", "the class-weighted map loss has no weights per class (the trainer "
+                                                 "fills them from the train store)");
+      weights = torch::tensor(o.map_class_weights, torch::kFloat64).to(out.map_logits.device());
+    }
     auto l = out.real_steps.defined()
                  ? map_loss(out.map_logits, b.ego_map.flatten(0, 1).index_select(0, out.real_steps).unsqueeze(0),
-                            torch::ones({1, out.real_steps.size(0)}, mask.options()))
-                 : map_loss(out.map_logits, b.ego_map, mask);
+                            torch::ones({1, out.real_steps.size(0)}, mask.options()), weights)
+                 : map_loss(out.map_logits, b.ego_map, mask, weights);
     add("map", l);
     beta_sum = beta_sum + l;
   }

@@ -17,6 +17,7 @@ namespace rvinav::model {
 struct LossTerm {
   std::string name;  // action, vf, con, fut, kl, map, sem, pro, pa, sa, total
   double value = 0;
+  torch::Tensor tensor;  // the differentiable term (the trainer's per-loss gradient norms)
 };
 using LossTerms = std::vector<LossTerm>;
 
@@ -57,7 +58,10 @@ torch::Tensor gaussian_kl(const torch::Tensor& mu_q, const torch::Tensor& logvar
                           const torch::Tensor& logvar_p);
 
 // Masked one-hot BCE of the SLI map: logits [B, T, C, H, W], target [B, T, H, W] (−1 masked).
-torch::Tensor map_loss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& step_mask);
+// class_weights [C] (undefined: v2's unweighted mean over the C channels; defined: the weighted BCE summed
+// over classes, DESIGN §6.5).
+torch::Tensor map_loss(const torch::Tensor& logits, const torch::Tensor& target, const torch::Tensor& step_mask,
+                       const torch::Tensor& class_weights = {});
 
 // VSP: BCE(presence) + BCE(area, soft target), each averaged over real steps × views × categories.
 torch::Tensor vsp_loss(const torch::Tensor& presence_logits, const torch::Tensor& area_logits,

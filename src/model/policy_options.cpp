@@ -1,5 +1,6 @@
 #include "model/policy_options.h"
 
+#include <cmath>
 #include <set>
 
 #include "core/error.h"
@@ -30,6 +31,9 @@ void to_json(Json& j, const LossOptions& o) {
            {"tau", o.tau},             {"kl_weight", o.kl_weight}, {"neg_radius", o.neg_radius},
            {"alg_tau", o.alg_tau},     {"alpha_pos", o.alpha_pos}, {"alpha_neg", o.alpha_neg},
            {"alg_priority", o.alg_priority}};
+  // Written only when not the default (run keys of the records made before the switch stay the same).
+  if (o.map_weighting != "mean") j["map_weighting"] = o.map_weighting;
+  if (!o.map_class_weights.empty()) j["map_class_weights"] = o.map_class_weights;
 }
 
 void from_json(const Json& j, LossOptions& o) {
@@ -53,6 +57,8 @@ void from_json(const Json& j, LossOptions& o) {
   read_field(j, "alpha_pos", o.alpha_pos, s);
   read_field(j, "alpha_neg", o.alpha_neg, s);
   read_field(j, "alg_priority", o.alg_priority, s);
+  read_field(j, "map_weighting", o.map_weighting, s);
+  read_field(j, "map_class_weights", o.map_class_weights, s);
   reject_unknown(j, s, "model.loss");
 }
 
@@ -86,6 +92,23 @@ void to_json(Json& j, const PolicyOptions& o) {
   // Written only when not the default, so every options hash (experiment run keys) made before the
   // switch existed is unchanged.
   if (o.decision_context != "all") j["decision_context"] = o.decision_context;
+  const PolicyOptions v2;
+  if (o.fusion != v2.fusion) j["fusion"] = o.fusion;
+  if (o.word_position != v2.word_position) j["word_position"] = o.word_position;
+  if (o.alg_select != v2.alg_select) j["alg_select"] = o.alg_select;
+  if (o.progress_position != v2.progress_position) j["progress_position"] = o.progress_position;
+  if (o.map_decoder != v2.map_decoder) j["map_decoder"] = o.map_decoder;
+  if (o.grid_pos_scale != v2.grid_pos_scale) j["grid_pos_scale"] = o.grid_pos_scale;
+}
+
+void apply_grounding_v3(PolicyOptions& o) {
+  o.fusion = "both_ways";
+  o.word_position = "sinusoidal";
+  o.alg_select = "straight_through";
+  o.progress_position = true;
+  o.map_decoder = "conv";
+  o.grid_pos_scale = 1.0;
+  o.loss.map_weighting = "class";
 }
 
 void from_json(const Json& j, PolicyOptions& o) {
@@ -96,6 +119,12 @@ void from_json(const Json& j, PolicyOptions& o) {
   read_field(j, "decision_context", o.decision_context, s);
   read_field(j, "device", o.device, s);
   read_field(j, "action_space", o.action_space, s);
+  read_field(j, "fusion", o.fusion, s);
+  read_field(j, "word_position", o.word_position, s);
+  read_field(j, "alg_select", o.alg_select, s);
+  read_field(j, "progress_position", o.progress_position, s);
+  read_field(j, "map_decoder", o.map_decoder, s);
+  read_field(j, "grid_pos_scale", o.grid_pos_scale, s);
   read_field(j, "d", o.d, s);
   read_field(j, "grid_h", o.grid_h, s);
   read_field(j, "grid_w", o.grid_w, s);
@@ -169,9 +198,17 @@ PolicyOptions resolve_policy_options(const Json& section, const std::string& sou
     preset = section["preset"].get<std::string>();
   }
   PolicyOptions o = preset_options(preset);
+  // "grounding": "v3" turns every issue-20 switch on before the section's other keys apply (so one of
+  // them can still be turned back off: the ablation rows).
+  if (section.is_object() && section.contains("grounding")) {
+    const Json& g = section["grounding"];
+    if (!g.is_string() || (g != "v2" && g != "v3")) fail(source, "model", "grounding", "must be \"v2\" or \"v3\"");
+    if (g == "v3") apply_grounding_v3(o);
+  }
   if (section.is_object()) {
     Json merged = o;
     for (auto it = section.begin(); it != section.end(); ++it) {
+      if (it.key() == "grounding") continue;
       if (it.key() == "loss" && it->is_object()) {
         for (auto l = it->begin(); l != it->end(); ++l) merged["loss"][l.key()] = *l;
       } else {
@@ -211,6 +248,18 @@ void validate(const PolicyOptions& o, const std::string& source) {
   if (o.decision_context == "words" && o.modality == "vision_only")
     fail(source, "model", "decision_context", "'words' needs the instruction (modality is vision_only)");
   one_of("action_space", o.action_space, {"low_level"});
+  one_of("fusion", o.fusion, {"words", "both_ways"});
+  one_of("word_position", o.word_position, {"learned", "sinusoidal"});
+  one_of("alg_select", o.alg_select, {"argmax", "straight_through"});
+  one_of("map_decoder", o.map_decoder, {"linear", "conv"});
+  one_of("loss.map_weighting", o.loss.map_weighting, {"mean", "class"});
+  check_range(source, "model.grid_pos_scale", o.grid_pos_scale, 0.0, 10.0);
+  if (o.fusion == "both_ways" && o.decision_context == "words")
+    fail(source, "model", "decision_context", "'words' is the v2 decision token's diagnostic (fusion is both_ways)");
+  if (!o.loss.map_class_weights.empty() && static_cast<int>(o.loss.map_class_weights.size()) != o.map_classes)
+    fail(source, "model", "loss.map_class_weights", "needs one weight per map class (" + std::to_string(o.map_classes) + ")");
+  for (double w : o.loss.map_class_weights)
+    if (!std::isfinite(w) || w < 0) fail(source, "model", "loss.map_class_weights", "weights must be finite and >= 0");
   one_of("loss.alg_priority", o.loss.alg_priority, {"scene", "action"});
   if (o.device != "cpu" && o.device.rfind("cuda", 0) != 0)
     fail(source, "model", "device", "'" + o.device + "' is not cpu|cuda|cuda:N");
@@ -247,7 +296,8 @@ std::vector<std::string> architecture_fields() {
   return {"type",       "action_space", "d",           "grid_h",          "grid_w",
           "layers",     "heads",        "ffn_mult",    "rgb_dim",         "depth_dim",
           "vocab_size", "max_instruction_len",         "map_size",        "map_classes",
-          "vsp_categories",             "z_dim"};
+          "vsp_categories",             "z_dim",           "fusion",          "progress_position",
+          "map_decoder"};
 }
 
 }  // namespace rvinav::model

@@ -29,6 +29,11 @@ struct LossOptions {
   double alpha_pos = 1.0;
   double alpha_neg = 2.0;
   std::string alg_priority = "scene";  // scene: X+ = landmark + scene words; action: action + orientation
+  // L_Map (DESIGN §6.5): mean = the unweighted mean over the C channels (v2, teaches the all-free prior);
+  // class = summed over classes with per-class weights from the train store's frequencies, which the
+  // trainer fills into map_class_weights at the start of a run (and the checkpoint keeps).
+  std::string map_weighting = "mean";
+  std::vector<double> map_class_weights;
 };
 
 struct PolicyOptions {
@@ -39,6 +44,15 @@ struct PolicyOptions {
   std::string modality = "both";        // both | vision_only (instruction → padding) | language_only (obs zeroed)
   std::string device = "cpu";           // cpu | cuda | cuda:N
   std::string action_space = "low_level";
+  // Grounding switches (issue 20; DESIGN §6.3, 6.5, 6.7–6.9). The defaults are the v2 model every
+  // protocol v1/v2 record was measured with; `grounding_v3()` below turns them all on.
+  std::string fusion = "words";          // words: words → grids, one learned decision token (v2);
+                                         // both_ways: words ↔ [grids, o^t], the action from the state token
+  std::string word_position = "learned"; // learned (std 0.02, v2) | sinusoidal (at the embeddings' scale)
+  std::string alg_select = "argmax";     // argmax (no gradient to A, v2) | straight_through
+  bool progress_position = false;        // the progress head also reads μ_t, W_t's mean word position
+  std::string map_decoder = "linear";    // linear (per-grid linear + pixel shuffle, v2) | conv (+ 3×3 convs)
+  double grid_pos_scale = 0.02;          // init std of the grid positional embedding (1: the tokens' scale)
   int d = 128;                          // model width
   int grid_h = 6;                       // ISR grid rows (h)
   int grid_w = 6;                       // ISR grid columns (w)
@@ -61,6 +75,10 @@ struct PolicyOptions {
   int batch = 8;
   LossOptions loss;
 };
+
+// The issue-20 grounding switches all on (fusion both_ways, sinusoidal word positions, straight-through
+// ALG, μ_t in the progress head, conv map decoder with the class-weighted loss, grid positions at full scale).
+void apply_grounding_v3(PolicyOptions& o);
 
 void to_json(Json& j, const LossOptions& o);
 void from_json(const Json& j, LossOptions& o);  // strict: unknown keys throw

@@ -1,6 +1,9 @@
 #pragma once
 // Progress tracking (DESIGN §6.8): W_t = sigmoid(MLP(x̂_i)) per word (pads 0) and
-// p̂_t = sigmoid(MLP(Σ W_t,i x̂_i / Σ W_t,i)), the predicted normalised distance to go in [0, 1].
+// p̂_t = sigmoid(MLP(Σ W_t,i x̂_i / Σ W_t,i)), the predicted normalised distance to go in [0, 1]. With
+// `position`, the MLP also reads μ_t = Σ W_t,i (i / L_valid) / Σ W_t,i, the weighted word position (as in
+// the self-monitoring agent): the pooled vector alone lets L_Pro be solved from the step embedding, with
+// nothing pushing W_t to move along the instruction.
 #include <torch/torch.h>
 
 #include <utility>
@@ -12,8 +15,9 @@ namespace rvinav::model {
 
 struct ProgressTrackerOptions {
   int64_t d = 128;
+  bool position = false;
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProgressTrackerOptions, d)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProgressTrackerOptions, d, position)
 
 struct ProgressTrackerImpl : torch::nn::Module {
   explicit ProgressTrackerImpl(const ProgressTrackerOptions& o);

@@ -1,5 +1,7 @@
 #include "model/rvi_heads.h"
 
+#include <cmath>
+
 namespace rvinav::model {
 
 ViHeadsImpl::ViHeadsImpl(const ViHeadsOptions& o) : options(o) {
@@ -35,13 +37,26 @@ SliDecoderImpl::SliDecoderImpl(const SliDecoderOptions& o) : options(o) {
   const int64_t side = std::min(o.grid_h, o.grid_w);
   r_ = std::max<int64_t>(1, (2 * o.map_size + side) / (2 * side));
   proj_ = register_module("proj", torch::nn::Linear(o.d, o.classes * r_ * r_));
+  if (o.conv) {
+    spatial_ = register_module("spatial", torch::nn::Conv2d(torch::nn::Conv2dOptions(o.d, o.d, 3).padding(1)));
+    // Logits start at the uniform prior p = 1/C (not 1/2): the class-weighted loss sums over C channels,
+    // and at p = 1/2 its first updates (≈ 48 against L_Action's 1.4, measured) would be the 40 absent
+    // classes' BCE, which the global gradient clip then trades against every other loss.
+    torch::NoGradGuard g;
+    proj_->bias.fill_(-std::log(static_cast<double>(o.classes - 1)));
+  }
 }
 
 torch::Tensor SliDecoderImpl::forward(const torch::Tensor& grids) {
   const int64_t n = grids.size(0), h = options.grid_h, w = options.grid_w, c = options.classes;
   // pixel_shuffle(proj as [N, C r², h, w]) written as one permuted copy: out[n, c, y r + i, x r + j] =
   // proj[n, y, x, c r² + i r + j]; pixel_shuffle on the permuted view copied twice.
-  auto x = proj_->forward(grids)
+  torch::Tensor g = grids;
+  if (options.conv) {
+    auto img = grids.view({n, h, w, -1}).permute({0, 3, 1, 2});  // [N, d, h, w]
+    g = grids + torch::gelu(spatial_->forward(img)).permute({0, 2, 3, 1}).reshape(grids.sizes());
+  }
+  auto x = proj_->forward(g)
                .view({n, h, w, c, r_, r_})
                .permute({0, 3, 1, 4, 2, 5})
                .reshape({n, c, h * r_, w * r_});  // [N, C, rh, rw]

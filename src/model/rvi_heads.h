@@ -41,16 +41,21 @@ struct SliDecoderOptions {
   int64_t grid_w = 6;
   int64_t map_size = 32;  // H = W
   int64_t classes = 41;   // C
+  bool conv = false;      // a residual 3×3 convolution over the h×w grid map before the per-grid linear
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SliDecoderOptions, d, grid_h, grid_w, map_size, classes)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SliDecoderOptions, d, grid_h, grid_w, map_size, classes, conv)
 
 // Per-grid linear d → C·r², pixel shuffle (r = round(H / h)) to C × rh × rw, bilinear resize to C × H × W.
+// With `conv`, the grids first pass a residual 3×3 convolution over their h×w layout: each map patch then
+// sees its neighbours (walls and rooms span grids), where the linear decoder reads one grid alone. At grid
+// resolution it costs about one more per-grid linear; at map resolution it would cost ~25× that.
 struct SliDecoderImpl : torch::nn::Module {
   explicit SliDecoderImpl(const SliDecoderOptions& o);
   torch::Tensor forward(const torch::Tensor& grids);  // [N, hw, d] → logits [N, C, H, W]
   SliDecoderOptions options;
   int64_t r_ = 1;
   torch::nn::Linear proj_{nullptr};
+  torch::nn::Conv2d spatial_{nullptr};
 };
 TORCH_MODULE(SliDecoder);
 

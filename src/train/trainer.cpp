@@ -26,6 +26,7 @@
 #include "train/batch_builder.h"
 #include "train/communicator.h"
 #include "train/gradient_averager.h"
+#include "train/map_class_weights.h"
 #include "train/trajectory_store.h"
 
 namespace rvinav {
@@ -65,7 +66,8 @@ void to_json(Json& j, const TrainConfig& c) {
            {"dagger_iteration", c.dagger_iteration},
            {"resume", c.resume},
            {"init_checkpoint", c.init_checkpoint},
-           {"log_name", c.log_name}};
+           {"log_name", c.log_name},
+           {"grad_norms_every", c.grad_norms_every}};
 }
 
 void from_json(const Json& j, TrainConfig& c) {
@@ -88,6 +90,7 @@ void from_json(const Json& j, TrainConfig& c) {
   c.resume = j.value("resume", d.resume);
   c.init_checkpoint = j.value("init_checkpoint", d.init_checkpoint);
   c.log_name = j.value("log_name", d.log_name);
+  c.grad_norms_every = j.value("grad_norms_every", d.grad_norms_every);
 }
 
 namespace {
@@ -212,6 +215,39 @@ std::string parameters_checksum(model::Policy& policy) {
   return hash_hex(h);
 }
 
+// The gradient of each loss term alone, as a norm per parameter group (issue 20's diagnostic: which losses
+// reach the words, the fusion and the grids at all). The graph is kept for the update's own backward.
+Json loss_gradient_norms(model::Policy& policy, const model::LossResult& loss) {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> groups{
+      {"text", {"text."}}, {"fusion", {"fusion."}}, {"isr", {"isr.", "obs_enc."}}, {"decision", {"action."}}};
+  std::vector<std::vector<torch::Tensor>> params(groups.size());
+  for (const auto& p : policy.named_parameters()) {
+    if (!p.value().requires_grad()) continue;
+    for (size_t g = 0; g < groups.size(); ++g)
+      for (const auto& prefix : groups[g].second)
+        if (p.key().rfind(prefix, 0) == 0) params[g].push_back(p.value());
+  }
+  std::vector<torch::Tensor> all;
+  std::vector<size_t> group_of;
+  for (size_t g = 0; g < groups.size(); ++g)
+    for (const auto& t : params[g]) all.push_back(t), group_of.push_back(g);
+  Json out = Json::object();
+  if (all.empty()) return out;
+  for (const auto& term : loss.terms) {
+    if (term.name == "total" || term.name == "vf" || !term.tensor.defined() || !term.tensor.requires_grad()) continue;
+    auto grads = torch::autograd::grad({term.tensor}, all, {}, /*retain_graph=*/true, /*create_graph=*/false,
+                                       /*allow_unused=*/true);
+    std::vector<double> sq(groups.size(), 0.0);
+    for (size_t i = 0; i < grads.size(); ++i)
+      if (grads[i].defined()) sq[group_of[i]] += grads[i].pow(2).sum().item<double>();
+    Json row = Json::object();
+    for (size_t g = 0; g < groups.size(); ++g)
+      if (!params[g].empty()) row[groups[g].first] = std::sqrt(sq[g]);
+    out[term.name] = row;
+  }
+  return out;
+}
+
 }  // namespace
 
 TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& options_in, const Validator& validator,
@@ -298,6 +334,12 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       options.vsp_categories = sc.vsp_categories;
     }
     options.loss.stage = cfg.stage;
+    if (options.loss.map_weighting == "class" && options.loss.map_class_weights.empty()) {
+      options.loss.map_class_weights = map_class_weights(stores.front(), options.map_classes);
+      spdlog::info("map loss class weights from {}: free {:.2f}, max {:.2f}", store_paths.front(),
+                   options.loss.map_class_weights.front(),
+                   *std::max_element(options.loss.map_class_weights.begin(), options.loss.map_class_weights.end()));
+    }
     if (cfg.lr > 0) options.lr = cfg.lr;
     if (cfg.batch > 0) options.batch = cfg.batch;
     torch::manual_seed(cfg.seed);
@@ -459,6 +501,10 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
         if (global.front() > 0) total = std::nan("");
       }
       double grad_norm = std::nan("");
+      Json grad_norms;
+      if (std::isfinite(total) && !comm.distributed() && cfg.grad_norms_every > 0 &&
+          counters.step % cfg.grad_norms_every == 0)
+        grad_norms = loss_gradient_norms(*policy, loss);
       if (std::isfinite(total)) {
         if (averager) averager->begin();
         loss.total.backward();
@@ -499,10 +545,12 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       train_seconds += dt;
       run_train_seconds += dt;
-      log_line(Json{{"type", "train"}, {"step", counters.step}, {"epoch", counters.epoch}, {"stage", counters.stage},
-                    {"dagger_iteration", counters.dagger_iteration}, {"lr", policy->options().lr},
-                    {"samples", counters.samples}, {"time_s", train_seconds}, {"grad_norm", grad_norm},
-                    {"loss", terms}});
+      Json line{{"type", "train"}, {"step", counters.step}, {"epoch", counters.epoch}, {"stage", counters.stage},
+                {"dagger_iteration", counters.dagger_iteration}, {"lr", policy->options().lr},
+                {"samples", counters.samples}, {"time_s", train_seconds}, {"grad_norm", grad_norm},
+                {"loss", terms}};
+      if (!grad_norms.is_null()) line["grad_norms"] = grad_norms;
+      log_line(line);
       tick();
       bool last_of_epoch = bi + 1 == batches_per_epoch;
       if (!last_of_epoch && cfg.checkpoint_every > 0 && counters.step % cfg.checkpoint_every == 0) save(false);

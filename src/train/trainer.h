@@ -41,6 +41,10 @@ struct TrainConfig {
   bool resume = false;              // continue from the newest checkpoint in run_dir
   std::string init_checkpoint;      // start from these weights (stage 2 from stage 1, DAgger), fresh optimiser
   std::string log_name = "train_log.jsonl";
+  // Every N updates, the gradient norm of each loss term alone on the text, fusion, ISR and decision
+  // parameters goes into the log line ("grad_norms"; one extra backward pass per term). 0: never; only
+  // without distribution (the extra passes must not reach the gradient averager's hooks).
+  int grad_norms_every = 100;
 
   void validate(const std::string& source = "train") const;
 };

@@ -81,6 +81,28 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   EXPECT_EQ(shared.at("key"), r.at("key"));
   EXPECT_NE(test::read_text(root / "results" / "floor2.md").find("Measured once for another experiment"), std::string::npos);
 
+  // The swap control shares the record (it adds an evaluation, it is not another training) and adds the
+  // swapped-instruction evaluation to it: agents that ignore the instruction lose nothing, exactly.
+  Json spec3 = spec2;
+  spec3["name"] = "floor3";
+  spec3["protocol"]["swap_control"] = true;
+  write_json((root / "specs" / "floor3.json").string(), spec3, 2);
+  std::string cmd3 = cmd;
+  cmd3.replace(cmd3.find("experiment floor"), 16, "experiment floor3");
+  ASSERT_EQ(run_rvinav(cmd3, log), 0) << test::read_text(log);
+  Json swapped = read_json((root / "results" / "floor3" / "v1" / "fwd.seed0.json").string());
+  EXPECT_NE(swapped.value("shared_from", std::string()).find("forward.seed0.json"), std::string::npos);
+  ASSERT_TRUE(swapped.contains("swapped_episodes")) << swapped.dump();
+  EXPECT_EQ(swapped.at("swapped_episodes").size(), 3u);
+  Json report3 = read_json((root / "results" / "floor3.json").string());
+  const Json& swap = report3.at("rows").at(0).at("swap");
+  EXPECT_EQ(swap.at("seeds").get<int>(), 1);
+  EXPECT_EQ(swap.at("cost").get<double>(), 0.0) << swap.dump();
+  EXPECT_NE(test::read_text(root / "results" / "floor3.md").find("Swap control"), std::string::npos);
+  // The swapped split: the same episodes, another episode's instruction.
+  auto swapped_file = root / "experiments" / "floor3" / "v1" / "swapped" / "train" / "train.json.gz";
+  EXPECT_TRUE(fs::exists(swapped_file));
+
   // A record measured on other episodes is an error naming the record and the field, not a silent mix.
   r["fingerprint"]["episodes_train"] = "0000000000000000";
   write_json(record.string(), r);

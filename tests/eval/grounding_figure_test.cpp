@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
@@ -44,6 +45,22 @@ TEST(GroundingFigure, WeightsAgainstTheAlignmentTopWordsAndMaps) {
   EXPECT_GE(r.map_free_share, 0);
   EXPECT_LE(r.map_free_share, 1);
   EXPECT_EQ(r.map_steps, (std::vector<int>{2, 5, 7}));
+  // Issue 20's diagnostics are measured and in range.
+  EXPECT_GE(r.grid_cosine_first, -1);
+  EXPECT_LE(r.grid_cosine_first, 1 + 1e-9);
+  EXPECT_GE(r.grid_cosine_mean, -1);
+  EXPECT_LE(r.grid_cosine_last, 1 + 1e-9);
+  EXPECT_GT(r.affinity_entropy_max, 0);
+  EXPECT_NEAR(r.affinity_entropy_max, std::log(16.0), 1e-9);  // tiny preset: 4×4 grids
+  EXPECT_GE(r.affinity_entropy, 0);
+  EXPECT_LE(r.affinity_entropy, r.affinity_entropy_max + 1e-9);
+  EXPECT_GE(r.distinct_grids, 1);
+  EXPECT_LE(r.distinct_grids, 9);  // at most one per word
+  EXPECT_GE(r.action_agreement, 0);
+  EXPECT_LE(r.action_agreement, 1);
+  EXPECT_EQ(r.swapped_action_agreement, -1);  // no record to swap with
+  EXPECT_EQ(r.map_inter.size(), 41u);
+  for (size_t c = 0; c < r.map_inter.size(); ++c) EXPECT_LE(r.map_inter[c], r.map_union[c]);
   for (const char* f : {"word_weights.png", "top_words.md", "grounding.json", "ego_map_t5.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
 
@@ -74,4 +91,21 @@ TEST(GroundingFigure, AnEmptyFolderMeasuresOnlyAndReportsAverageWithEachRecordOn
   EXPECT_NEAR(m.aligned_mass, (ra.aligned_mass + rb.aligned_mass) / 2, 1e-9);
   EXPECT_NEAR(m.map_accuracy, (ra.map_accuracy + rb.map_accuracy) / 2, 1e-9);
   EXPECT_TRUE(m.top_words.empty());
+}
+
+TEST(GroundingFigure, MapHeadIoUAgainstThePriorOnlyMapByHand) {
+  // Two classes, two egocentric cells. Truth counts per (cell, class): A = {3, 1 | 0, 2}, B = {1, 0 | 1, 1};
+  // over both, cell 0's majority is class 0 (4 of 5) and cell 1's is class 1 (3 of 4).
+  GroundingReport a, b;
+  a.map_hist = {3, 1, 0, 2};
+  b.map_hist = {1, 0, 1, 1};
+  a.map_inter = {3, 2}, a.map_union = {4, 3};
+  b.map_inter = {1, 0}, b.map_union = {2, 1};
+  GroundingReport m = mean_grounding({a, b});
+  // The head: class 0 4/6, class 1 2/4.
+  EXPECT_NEAR(m.map_miou, (4.0 / 6 + 2.0 / 4) / 2, 1e-12);
+  // The prior: class 0 is predicted on cell 0 (I = 4, U = 5 true + 1 cell-0 class-1 cell); class 1 on
+  // cell 1 (I = 3, U = 4 true + 1 cell-1 class-0 cell).
+  EXPECT_NEAR(m.prior_miou, (4.0 / 6 + 3.0 / 5) / 2, 1e-12);
+  EXPECT_LE(m.miou_diff_lo, m.miou_diff_hi);
 }

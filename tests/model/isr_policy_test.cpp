@@ -69,10 +69,11 @@ TEST(IsrPolicy, HistoryBaselineStateGrowsWithT) {
 }
 
 TEST(IsrPolicy, BatchedForwardMatchesSteppingAct) {
-  for (std::string type : {"isr", "isr words", "seq2seq", "cma", "history"}) {
+  for (std::string type : {"isr", "isr words", "isr v3", "seq2seq", "cma", "history"}) {
     torch::manual_seed(2);
     auto o = tiny(type.substr(0, type.find(' ')));
     if (type == "isr words") o.decision_context = "words";  // issue 7's diagnostic decision token
+    if (type == "isr v3") apply_grounding_v3(o);            // issue 20: the state token decides
     o.dropout = 0.1;  // eval() must switch it off in both paths
     auto policy = make_policy(o);
     policy->eval();
@@ -144,8 +145,12 @@ TEST(IsrPolicy, EveryLossTermIsAbsentWhenSwitchedOff) {
 
 TEST(IsrPolicy, UnimodalControls) {
   torch::manual_seed(4);
-  for (const char* type : {"isr", "cma"}) {
-    auto o = tiny(type);
+  for (std::string type : {"isr", "isr v3", "cma"}) {
+    auto o = tiny(type.substr(0, type.find(' ')));
+    if (type == "isr v3") {
+      apply_grounding_v3(o);
+      o.loss.map_class_weights.assign(static_cast<size_t>(o.map_classes), 1.0);
+    }
     auto batch = synthetic_batch(o, {2, 6, 6, 4, 6, 10, 6});
     auto other = batch;
     other.instruction = (batch.instruction * 7 + 3) % o.vocab_size * (batch.instruction != 0).to(torch::kLong);
