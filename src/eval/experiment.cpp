@@ -700,9 +700,21 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
       if (si >= r.seeds.size() || (!opt.only.empty() && r.name != opt.only)) continue;
       uint64_t seed = r.seeds[si];
       if (fs::exists(record_path(c, r.name, seed))) continue;
-      if (auto shared = measured_elsewhere.find(run_key(spec, r, seed)); shared != measured_elsewhere.end()) {
-        Json d = read_json(shared->second);
-        check_fingerprint(d, c.fingerprint, shared->second);
+      auto shared = measured_elsewhere.find(run_key(spec, r, seed));
+      Json d;
+      if (shared != measured_elsewhere.end()) {
+        d = read_json(shared->second);
+        // Another experiment's record measured on other data is not this experiment's: measure again
+        // (only a record in this experiment's own folder is an error, in load_done).
+        try {
+          check_fingerprint(d, c.fingerprint, shared->second);
+        } catch (const Error& e) {
+          spdlog::warn("experiment {}: run {} seed {}: not reusing {}: {}", spec.name, r.name, seed, shared->second,
+                       e.what());
+          shared = measured_elsewhere.end();
+        }
+      }
+      if (shared != measured_elsewhere.end()) {
         d["run"] = r.name;
         d["shared_from"] = shared->second;
         write_json(record_path(c, r.name, seed).string(), d);
@@ -714,7 +726,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
       }
       if (opt.max_runs >= 0 && ran >= opt.max_runs) return report;
       spdlog::info("experiment {}: run {} seed {}", spec.name, r.name, seed);
-      Json d = run_one(c, r, seed);
+      d = run_one(c, r, seed);
       spdlog::info("experiment {}: run {} seed {} done in {:.0f} s: SR {:.1f}%", spec.name, r.name, seed,
                    d.value("seconds", 0.0), 100 * d["metrics"].value("success", 0.0));
       ++ran;

@@ -111,4 +111,16 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   EXPECT_NE(err.find("forward.seed0.json"), std::string::npos) << err;
   EXPECT_NE(err.find("fingerprint"), std::string::npos) << err;
   EXPECT_NE(err.find("episodes_train"), std::string::npos) << err;
+
+  // Another experiment does not reuse that record (it was measured on other data): it measures again.
+  Json spec4 = spec2;
+  spec4["name"] = "floor4";
+  write_json((root / "specs" / "floor4.json").string(), spec4, 2);
+  std::string cmd4 = cmd;
+  cmd4.replace(cmd4.find("experiment floor"), 16, "experiment floor4");
+  ASSERT_EQ(run_rvinav(cmd4, log), 0) << test::read_text(log);
+  Json fresh = read_json((root / "results" / "floor4" / "v1" / "fwd.seed0.json").string());
+  EXPECT_FALSE(fresh.contains("shared_from")) << fresh.dump();
+  EXPECT_EQ(fresh.at("episodes"), shared.at("episodes"));  // the same agent on the same episodes
+  EXPECT_NE(test::read_text(log).find("not reusing"), std::string::npos) << test::read_text(log);
 }
