@@ -7,7 +7,6 @@
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
-#include "core/atomic_file.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "core/threads.h"
@@ -84,22 +83,10 @@ struct SwapOptions {
 void run_swap(const SwapOptions& o) {
   using namespace rvinav;
   namespace fs = std::filesystem;
-  const fs::path in_dir = fs::path(o.dataset) / o.split, out_dir = fs::path(o.out) / o.split;
-  if (fs::weakly_canonical(in_dir) == fs::weakly_canonical(out_dir))
-    fail(out_dir.string(), "", "--out", "is the input dataset: the swapped split must not replace the original");
-  const std::string in = (in_dir / (o.split + ".json.gz")).string();
-  VlnEpisodeSet set = load_vln_episodes(in);
-  InstructionSwapSummary s = swap_instructions(set, o.seed);
-  fs::create_directories(out_dir);
-  save_vln_episodes((out_dir / (o.split + ".json.gz")).string(), set);
-  // The expert paths are the episodes' own: the _gt file is copied unchanged.
-  const fs::path gt = in_dir / (o.split + "_gt.json.gz");
-  if (fs::exists(gt))
-    write_atomic_with((out_dir / gt.filename()).string(), [&](const std::string& tmp) {
-      fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing);
-    });
+  InstructionSwapSummary s = write_swapped_split(o.dataset, o.split, o.out, o.seed);
   std::printf("%s: %d of %d episodes carry another episode's instruction from the same house\nwrote %s\n",
-              in.c_str(), s.swapped, s.episodes, out_dir.string().c_str());
+              (fs::path(o.dataset) / o.split / (o.split + ".json.gz")).string().c_str(), s.swapped, s.episodes,
+              (fs::path(o.out) / o.split).string().c_str());
 }
 
 const rvinav::cli::CommandRegistrar reg(40, [](CLI::App& app) {

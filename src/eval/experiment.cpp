@@ -21,7 +21,6 @@
 #include "model/checkpoint.h"
 #include "model/policy.h"
 #include "task/agent.h"
-#include "task/episode.h"
 #include "task/evaluator.h"
 #include "task/instruction_swap.h"
 #include "task/paired_bootstrap.h"
@@ -327,8 +326,8 @@ EvalResult evaluate_row(Context& c, const ExperimentRun& r, const std::string& c
 
 // protocol swap_control: the record's row evaluated on the swapped-instruction episodes, added to the
 // record (its metrics and per-episode metrics). False when the record's checkpoint is not on this machine.
+// The caller skips records that have it already.
 bool add_swap_control(Context& c, const ExperimentRun& r, Json& record, const fs::path& file) {
-  if (record.contains("swapped_episodes")) return true;
   std::string checkpoint;
   if (r.agent.empty()) {
     checkpoint = record.value("phases", Json::object()).value("checkpoint", std::string());
@@ -624,15 +623,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
   fs::create_directories(c.root);
   if (spec.protocol.swap_control) {
     const std::string& split = spec.protocol.eval_split;
-    const fs::path in = fs::path(opt.dataset_dir) / split, out = c.root / "swapped" / split;
-    VlnEpisodeSet set = load_vln_episodes((in / (split + ".json.gz")).string());
-    swap_instructions(set, spec.protocol.eval_seed);
-    fs::create_directories(out);
-    save_vln_episodes((out / (split + ".json.gz")).string(), set);
-    const fs::path gt = in / (split + "_gt.json.gz");
-    if (fs::exists(gt))
-      write_atomic_with((out / gt.filename()).string(),
-                        [&](const std::string& tmp) { fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing); });
+    write_swapped_split(opt.dataset_dir, split, (c.root / "swapped").string(), spec.protocol.eval_seed);
     c.swapped_episodes = load_eval_episodes((c.root / "swapped").string(), split, task);
     if (c.swapped_episodes.size() > c.eval_episodes.size()) c.swapped_episodes.resize(c.eval_episodes.size());
   }

@@ -287,33 +287,29 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
   if (out.map_logits.defined()) {
     const int H = rec.map_size;
     auto pred = out.map_logits[0].argmax(1).to(torch::kCPU, torch::kInt64).contiguous();  // [T, H, W]
-    int64_t right = 0, seen = 0, free_cells = 0;
-    for (int t = 0; t < T; ++t)
-      for (int c = 0; c < H * H; ++c) {
-        int truth = rec.ego_map[static_cast<size_t>(t * H * H + c)];
-        if (truth < 0) continue;
-        seen += 1;
-        free_cells += truth == 0;
-        right += pred[t].view(-1)[c].item<int64_t>() == truth;
-      }
-    r.map_accuracy = seen > 0 ? static_cast<double>(right) / static_cast<double>(seen) : 0;
     const int C = static_cast<int>(out.map_logits.size(2));
     r.map_inter.assign(static_cast<size_t>(C), 0.0);
     r.map_union.assign(static_cast<size_t>(C), 0.0);
     r.map_hist.assign(static_cast<size_t>(H * H * C), 0.0);
     auto pa = pred.accessor<int64_t, 3>();
+    int64_t right = 0, seen = 0, free_cells = 0;
     for (int t = 0; t < T; ++t)
       for (int c = 0; c < H * H; ++c) {
         int truth = rec.ego_map[static_cast<size_t>(t * H * H + c)];
-        if (truth < 0 || truth >= C) continue;
-        int p = static_cast<int>(pa[t][c / H][c % H]);
-        r.map_hist[static_cast<size_t>(c * C + truth)] += 1;
-        if (p == truth) {
-          r.map_inter[static_cast<size_t>(truth)] += 1, r.map_union[static_cast<size_t>(truth)] += 1;
-        } else {
-          r.map_union[static_cast<size_t>(truth)] += 1, r.map_union[static_cast<size_t>(p)] += 1;
-        }
+        if (truth < 0) continue;
+        const int p = static_cast<int>(pa[t][c / H][c % H]);
+        seen += 1;
+        free_cells += truth == 0;
+        right += p == truth;
+        if (truth >= C) continue;
+        r.map_hist[static_cast<size_t>(c * C + truth)] += 1;  // per cell and class: the prior-only map's input
+        r.map_union[static_cast<size_t>(truth)] += 1;
+        if (p == truth)
+          r.map_inter[static_cast<size_t>(truth)] += 1;
+        else
+          r.map_union[static_cast<size_t>(p)] += 1;
       }
+    r.map_accuracy = seen > 0 ? static_cast<double>(right) / static_cast<double>(seen) : 0;
     r.map_free_share = seen > 0 ? static_cast<double>(free_cells) / static_cast<double>(seen) : 0;
     for (int t : {T / 4, T / 2, (3 * T) / 4}) {
       if (!write) break;

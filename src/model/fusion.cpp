@@ -12,13 +12,7 @@ CrossModalLayerImpl::CrossModalLayerImpl(int64_t d, int64_t heads, int64_t ffn, 
   cross_ = register_module("cross", Attention(d, heads, dropout));
   ffn_ = register_module("ffn", Mlp(d, ffn, d));
   drop_ = register_module("drop", Dropout(dropout));
-  if (both_ways) {
-    ln_b_ = register_module("ln_b", ln());
-    ln_w_ = register_module("ln_w", ln());
-    ln_bf_ = register_module("ln_bf", ln());
-    back_ = register_module("back", Attention(d, heads, dropout));
-    ffn_b_ = register_module("ffn_b", Mlp(d, ffn, d));
-  }
+  if (both_ways) back_ = register_module("back", CrossLayer(d, heads, ffn, dropout));
 }
 
 torch::Tensor CrossModalLayerImpl::self_attend(const torch::Tensor& x, const torch::Tensor& pad) {
@@ -30,12 +24,6 @@ torch::Tensor CrossModalLayerImpl::cross_attend(const torch::Tensor& x, const to
                                                 torch::Tensor* weights) {
   auto y = x + drop_->forward(cross_->forward(ln_c_->forward(x), ln_g_->forward(grids), torch::Tensor(), weights));
   return y + drop_->forward(ffn_->forward(ln_f_->forward(y)));
-}
-
-torch::Tensor CrossModalLayerImpl::attend_back(const torch::Tensor& scene, const torch::Tensor& x,
-                                               const torch::Tensor& pad) {
-  auto y = scene + drop_->forward(back_->forward(ln_b_->forward(scene), ln_w_->forward(x), key_block(pad)));
-  return y + drop_->forward(ffn_b_->forward(ln_bf_->forward(y)));
 }
 
 FusionImpl::FusionImpl(const FusionOptions& o) : options(o) {
@@ -76,7 +64,7 @@ torch::Tensor FusionImpl::forward(const torch::Tensor& prepared, const torch::Te
       auto g = w.narrow(2, 0, hw);
       *affinity = g / g.sum(2, true).clamp_min(1e-12);  // words × grids, each row summing to 1
     }
-    ctx = layer->attend_back(ctx, x, pad);
+    ctx = layer->back_->forward(ctx, x, key_block(pad));
   }
   if (scene) *scene = scene_norm_->forward(ctx);
   return norm_->forward(x);

@@ -31,15 +31,11 @@ struct CrossModalLayerImpl : torch::nn::Module {
   torch::Tensor self_attend(const torch::Tensor& x, const torch::Tensor& pad);  // [N, L, d], pad [N, L]
   // x [N, L, d], grids [N, hw, d] → [N, L, d]; weights ← [N, L, hw]
   torch::Tensor cross_attend(const torch::Tensor& x, const torch::Tensor& grids, torch::Tensor* weights);
-  // both_ways: scene tokens [N, S, d] attend to the words x [N, L, d] (pad [N, L]) → [N, S, d]
-  torch::Tensor attend_back(const torch::Tensor& scene, const torch::Tensor& x, const torch::Tensor& pad);
   torch::nn::LayerNorm ln_s_{nullptr}, ln_c_{nullptr}, ln_g_{nullptr}, ln_f_{nullptr};
   Attention self_{nullptr}, cross_{nullptr};
   Mlp ffn_{nullptr};
-  // both_ways only
-  torch::nn::LayerNorm ln_b_{nullptr}, ln_w_{nullptr}, ln_bf_{nullptr};
-  Attention back_{nullptr};
-  Mlp ffn_b_{nullptr};
+  // both_ways only: the scene tokens [grids, o^t] attend back to the layer's updated words.
+  CrossLayer back_{nullptr};
   Dropout drop_{nullptr};
 };
 TORCH_MODULE(CrossModalLayer);

@@ -45,13 +45,13 @@ struct PolicyOptions {
   std::string device = "cpu";           // cpu | cuda | cuda:N
   std::string action_space = "low_level";
   // Grounding switches (issue 20; DESIGN §6.3, 6.5, 6.7–6.9). The defaults are the v2 model every
-  // protocol v1/v2 record was measured with; `grounding_v3()` below turns them all on.
+  // protocol v1/v2 record was measured with; `apply_grounding_v3` below turns them all on.
   std::string fusion = "words";          // words: words → grids, one learned decision token (v2);
                                          // both_ways: words ↔ [grids, o^t], the action from the state token
   std::string word_position = "learned"; // learned (std 0.02, v2) | sinusoidal (at the embeddings' scale)
   std::string alg_select = "argmax";     // argmax (no gradient to A, v2) | straight_through
   bool progress_position = false;        // the progress head also reads μ_t, W_t's mean word position
-  std::string map_decoder = "linear";    // linear (per-grid linear + pixel shuffle, v2) | conv (+ 3×3 convs)
+  std::string map_decoder = "linear";    // linear (per-grid linear + pixel shuffle, v2) | conv (+ a residual 3×3 conv)
   double grid_pos_scale = 0.02;          // init std of the grid positional embedding (1: the tokens' scale)
   int d = 128;                          // model width
   int grid_h = 6;                       // ISR grid rows (h)

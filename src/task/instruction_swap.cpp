@@ -1,9 +1,12 @@
 #include "task/instruction_swap.h"
 
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "core/rng.h"
 
 namespace rvinav {
@@ -27,6 +30,25 @@ InstructionSwapSummary swap_instructions(VlnEpisodeSet& set, uint64_t seed) {
       s.swapped += 1;
     }
   }
+  return s;
+}
+
+InstructionSwapSummary write_swapped_split(const std::string& in_dataset, const std::string& split,
+                                           const std::string& out_dataset, uint64_t seed) {
+  namespace fs = std::filesystem;
+  const fs::path in_dir = fs::path(in_dataset) / split, out_dir = fs::path(out_dataset) / split;
+  if (fs::weakly_canonical(in_dir) == fs::weakly_canonical(out_dir))
+    fail(out_dir.string(), "", "--out", "is the input dataset: the swapped split must not replace the original");
+  VlnEpisodeSet set = load_vln_episodes((in_dir / (split + ".json.gz")).string());
+  InstructionSwapSummary s = swap_instructions(set, seed);
+  fs::create_directories(out_dir);
+  save_vln_episodes((out_dir / (split + ".json.gz")).string(), set);
+  // The expert paths are the episodes' own: the _gt file is copied unchanged.
+  const fs::path gt = in_dir / (split + "_gt.json.gz");
+  if (fs::exists(gt))
+    write_atomic_with((out_dir / gt.filename()).string(), [&](const std::string& tmp) {
+      fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing);
+    });
   return s;
 }
 
