@@ -5,6 +5,7 @@
 
 #include "cli/command_registry.h"
 #include "core/error.h"
+#include "task/waypoint_agent.h"
 #include "task/evaluator.h"
 
 namespace rvinav::cli {
@@ -80,6 +81,10 @@ AgentFactory& checkpoint_agent_factory() {
 std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task, const Simulator& sim,
                                   const std::string& encoders) {
   const std::string prefix = "ckpt:";
+  // The teacher of the waypoint space on the navigation graph's true waypoints (DESIGN §4a): the ceiling of
+  // any candidate predictor.
+  if (name == "oracle-graph")
+    return std::make_unique<WaypointTeacherAgent>(std::make_shared<GraphCandidates>(), sim.config());
   if (name.rfind(prefix, 0) != 0) return make_reference_agent(name);
   if (!checkpoint_agent_factory()) fail("--agent", "", "", "this rvinav was built without LibTorch: no checkpoints");
   return checkpoint_agent_factory()(name.substr(prefix.size()), task, sim, encoders);

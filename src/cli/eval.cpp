@@ -6,6 +6,7 @@
 #include "cli/cli_support.h"
 #include "core/json_io.h"
 #include "task/evaluator.h"
+#include "task/waypoint_agent.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -47,13 +48,23 @@ void run_eval(const EvalArgs& a) {
                    {"batch", a.batch}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
   std::printf("%s", metrics_markdown_table({{agent->name(), r.aggregate}}, task).c_str());
+  if (const auto* w = dynamic_cast<const WaypointAgent*>(agent.get())) {
+    const WaypointRunStats& st = w->stats();
+    std::printf("waypoint space: %.2f decisions per episode, %ld decisions with no candidate (only STOP), %ld episodes "
+                "stopped by the decision limit\n",
+                st.mean_decisions(), st.blocked, st.decision_limit);
+    resolved["waypoint_stats"] = {{"mean_decisions", st.mean_decisions()}, {"blocked_decisions", st.blocked},
+                                  {"decision_limit_episodes", st.decision_limit}};
+    write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
+    write_json((fs::path(dir) / ("decisions_" + a.split + ".json")).string(), decisions_to_json(w->episode_decisions()));
+  }
   std::printf("%zu episodes in %.1f s; results in %s\n", r.episodes.size(), r.seconds, dir.c_str());
 }
 
 const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "evaluate an agent on a split (VLN-CE metrics and result files)");
   auto a = std::make_shared<EvalArgs>();
-  cmd->add_option("--agent", a->agent, "random | forward | expert | ckpt:PATH");
+  cmd->add_option("--agent", a->agent, "random | forward | expert | oracle-graph | ckpt:PATH");
   cmd->add_option("--task", a->task, "vln | objectnav");
   cmd->add_option("--split", a->split, "train | val_seen | val_unseen | test");
   cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, results/)");

@@ -3,21 +3,25 @@
 // failures.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
 #include "core/error.h"
+#include "nav/nav_graph.h"
 #include "scene/scene_io.h"
 #include "task/episode_figure.h"
 #include "task/evaluator.h"
 #include "task/outcome_gallery.h"
+#include "task/waypoint_agent.h"
+#include "core/json_io.h"
 
 namespace {
 namespace fs = std::filesystem;
 using namespace rvinav;
 
 struct ShowArgs {
-  std::string episodes, id, out = "episode.png", predictions, data = "data", task = "vln", plan;
+  std::string episodes, id, out = "episode.png", predictions, data = "data", task = "vln", plan, decisions;
   double ppm = 40;
 };
 
@@ -33,7 +37,16 @@ Scene scene_of(const EvalEpisode& ep, const std::string& data) {
 
 void run_show(const ShowArgs& a) {
   if (!a.plan.empty()) {
-    draw_floor_plan(load_scene(a.plan), a.out, a.ppm);
+    // The navigation graph beside the scene is drawn when it is there (DESIGN §4a); its own errors (other
+    // settings, corrupt) are errors here too, a missing one is said and the plan drawn alone.
+    const std::string graph_path = navgraph_path_for(a.plan);
+    std::optional<NavGraph> graph;
+    if (fs::exists(graph_path))
+      graph = NavGraph::load(graph_path, NavGraphSettings{});
+    else
+      std::printf("no navigation graph at %s (rvinav scenes graph builds it); drawing the plan alone\n",
+                  graph_path.c_str());
+    draw_floor_plan(load_scene(a.plan), a.out, a.ppm, graph ? &*graph : nullptr);
     std::printf("wrote %s\n", a.out.c_str());
     return;
   }
@@ -44,6 +57,13 @@ void run_show(const ShowArgs& a) {
   Scene scene = scene_of(ep, a.data);
   EpisodeFigure fig = episode_figure_of(ep, scene.id, task);
   if (!a.predictions.empty()) add_agent_path(fig, read_predictions(a.predictions), a.predictions, ep.episode_id);
+  if (!a.decisions.empty()) {
+    for (const WaypointDecision& d : decisions_of_episode(read_json(a.decisions), a.decisions, ep.episode_id)) {
+      FigureDecision f{d.position, {}, d.choice};
+      for (const Waypoint& w : d.candidates) f.candidates.push_back(waypoint_position(d.position, d.heading, w));
+      fig.decisions.push_back(std::move(f));
+    }
+  }
   draw_episode_figure(scene, fig, a.out, a.ppm);
   std::printf("wrote %s\n", a.out.c_str());
 }
@@ -69,10 +89,12 @@ const cli::CommandRegistrar reg(70, [](CLI::App& app) {
   cmd->add_option("--episodes", a->episodes, "episode file (<split>.json.gz; its _gt file is read when present)");
   cmd->add_option("--id", a->id, "episode id");
   cmd->add_option("--out", a->out, "output PNG");
+  cmd->add_option("--decisions", a->decisions,
+                  "a waypoint agent's decisions_<split>.json (from eval): draws each decision's candidates and choice");
   cmd->add_option("--predictions", a->predictions, "predictions_<split>.json of `rvinav eval` to draw the agent's path");
   cmd->add_option("--data", a->data, "data root holding scene_datasets/");
   cmd->add_option("--task", a->task, "vln | objectnav");
-  cmd->add_option("--plan", a->plan, "draw only the floor plan of this .glb");
+  cmd->add_option("--plan", a->plan, "draw only the floor plan of this .glb (with its navigation graph when built)");
   cmd->add_option("--scale", a->ppm, "pixels per metre")->check(CLI::Range(5.0, 400.0));
   auto* oc = cmd->add_subcommand("outcomes", "draw successes and failures of one evaluation run with the agent's paths");
   auto o = std::make_shared<OutcomeArgs>();

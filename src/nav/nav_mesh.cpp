@@ -392,6 +392,41 @@ MoveResult NavMesh::try_move(const Vec3& from, const Vec3& to) const {
   return {r, collided};
 }
 
+double NavMesh::walkable_distance(const Vec3& from, const Vec3& to) const {
+  const Impl& m = *impl_;
+  QueryLease q(m);
+  Nearest start = snap_point(m, *q, from, kSnapRadius);
+  if (!start.ref) return 0;
+  const double length = horizontal_distance(to_v(start.pt), to);
+  if (length < 1e-9) return 0;
+  float end[3];
+  to_f(to, end);
+  end[1] = start.pt[1];  // Detour's raycast is planar: keep the segment level with its start
+  float t = 0, normal[3];
+  int npath = 0;
+  dtStatus st = q->query->raycast(start.ref, start.pt, end, &m.filter, &t, normal, q->path.data(), &npath,
+                                  nav_detail::kMaxPath);
+  if (dtStatusFailed(st)) return 0;
+  // t = FLT_MAX: the segment never left the mesh.
+  return t >= 1.0f ? length : length * static_cast<double>(t);
+}
+
+bool NavMesh::segment_walkable(const Vec3& a, const Vec3& b) const {
+  return walkable_distance(a, b) >= horizontal_distance(a, b) - 1e-3;
+}
+
+double NavMesh::distance_to_boundary(const Vec3& p, double max_radius) const {
+  const Impl& m = *impl_;
+  QueryLease q(m);
+  Nearest start = snap_point(m, *q, p, kSnapRadius);
+  if (!start.ref) return 0;
+  float hit_dist = 0, hit_pos[3], hit_normal[3];
+  dtStatus st = q->query->findDistanceToWall(start.ref, start.pt, static_cast<float>(max_radius), &m.filter,
+                                             &hit_dist, hit_pos, hit_normal);
+  if (dtStatusFailed(st)) return 0;
+  return std::min(static_cast<double>(hit_dist), max_radius);
+}
+
 bool NavMesh::same_island(const Vec3& a, const Vec3& b) const {
   const Impl& m = *impl_;
   QueryLease q(m);
@@ -481,7 +516,8 @@ NavMesh NavMesh::load(const std::string& path, const std::optional<NavMeshSettin
   return NavMesh(std::move(impl));
 }
 
-NavMesh NavMesh::load_or_build(const std::string& path, const Scene& scene, const NavMeshSettings& s) {
+NavMesh NavMesh::load_or_build(const std::string& path, const Scene& scene, const NavMeshSettings& s, bool* built) {
+  if (built) *built = false;
   if (std::filesystem::exists(path)) {
     try {
       NavMesh m = load(path, s, scene.id);
@@ -493,6 +529,7 @@ NavMesh NavMesh::load_or_build(const std::string& path, const Scene& scene, cons
   }
   NavMesh m = build(scene, s);
   m.save(path);
+  if (built) *built = true;
   return m;
 }
 

@@ -61,7 +61,9 @@ class NavMesh {
                       const std::string& expected_scene_id = "");
   // Loads `path` when it exists and matches (settings, scene id, scene geometry hash); otherwise builds
   // from the scene and saves it there. A corrupt or stale file is rebuilt, never trusted.
-  static NavMesh load_or_build(const std::string& path, const Scene& scene, const NavMeshSettings& s = {});
+  // `built` (when given) says whether it was built here.
+  static NavMesh load_or_build(const std::string& path, const Scene& scene, const NavMeshSettings& s = {},
+                               bool* built = nullptr);
   // Atomic write: settings, format version, scene id and geometry hash, then the Detour tile.
   void save(const std::string& path) const;
 
@@ -98,6 +100,15 @@ class NavMesh {
   // 2 |to - from| from `from`, around a corner). collided: it did not reach `to` (horizontally, 0.1 mm).
   // `from` off the mesh is snapped first (within 0.5 m; farther, `from` is returned, collided).
   MoveResult try_move(const Vec3& from, const Vec3& to) const;
+  // How far (metres, horizontal) the straight segment from snap(from) towards `to` stays on the mesh
+  // before it first meets the boundary: |to - from| when the whole segment is walkable, 0 when `from` is
+  // off the mesh. A walk along the segment without sliding (Hong et al.'s obstacle test) stops there.
+  double walkable_distance(const Vec3& from, const Vec3& to) const;
+  // The whole straight segment is walkable (within 1 mm): DESIGN §4a's edge and "open" test.
+  bool segment_walkable(const Vec3& a, const Vec3& b) const;
+  // Horizontal distance from snap(p) to the nearest navmesh boundary, searched up to max_radius (returned
+  // when nothing is nearer); 0 when p is off the mesh.
+  double distance_to_boundary(const Vec3& p, double max_radius = 1.0) const;
   double navigable_area() const;  // m^2
   // Both points snap to the mesh and lie in the same connected component.
   bool same_island(const Vec3& a, const Vec3& b) const;

@@ -22,10 +22,28 @@ void SceneModel::init(std::unique_ptr<Scene> scene, NavMesh mesh, const SimConfi
 std::shared_ptr<const SceneModel> SceneModel::load(const std::string& glb_path, const SimConfig& cfg) {
   cfg.validate();
   auto scene = std::make_unique<Scene>(load_scene(glb_path));
-  NavMesh mesh = NavMesh::load_or_build(navmesh_path_for(glb_path), *scene, cfg.navmesh);
+  bool built = false;
+  NavMesh mesh = NavMesh::load_or_build(navmesh_path_for(glb_path), *scene, cfg.navmesh, &built);
   std::shared_ptr<SceneModel> model(new SceneModel());
+  if (built) {
+    // A fresh navmesh gets its graph at once, so the two files on disk always belong together.
+    auto graph = std::make_unique<NavGraph>(NavGraph::build(*scene, mesh));
+    graph->save(navgraph_path_for(glb_path));
+    model->graph_ = std::move(graph);
+  }
   model->init(std::move(scene), std::move(mesh), cfg, glb_path);
   return model;
+}
+
+const NavGraph& SceneModel::nav_graph() const {
+  std::call_once(graph_once_, [this] {
+    if (graph_) return;
+    if (source_ == "<memory>")
+      graph_ = std::make_unique<NavGraph>(NavGraph::build(*scene_, *navmesh_));
+    else
+      graph_ = std::make_unique<NavGraph>(NavGraph::load(navgraph_path_for(source_), NavGraphSettings{}, navmesh_.get()));
+  });
+  return *graph_;
 }
 
 std::shared_ptr<const SceneModel> SceneModel::from_scene(Scene scene, const SimConfig& cfg) {

@@ -3,9 +3,11 @@
 // the scene, its navmesh, its renderer and the expert over it. Loaded once and shared read-only by every
 // agent in that scene; all methods are thread-safe.
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "nav/geodesic_follower.h"
+#include "nav/nav_graph.h"
 #include "nav/nav_mesh.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
@@ -16,7 +18,8 @@ namespace rvinav {
 class SceneModel {
  public:
   // Loads <dir>/<id>.glb + .scene.json and the navmesh beside it (<id>.navmesh), building and saving the
-  // navmesh when it is missing or stale. Errors name the file.
+  // navmesh when it is missing or stale — and then its navigation graph (<id>.navgraph.json) with it.
+  // Errors name the file.
   static std::shared_ptr<const SceneModel> load(const std::string& glb_path, const SimConfig& cfg);
   // From a scene built in memory (tests, generators); the navmesh is built, not saved.
   static std::shared_ptr<const SceneModel> from_scene(Scene scene, const SimConfig& cfg);
@@ -28,6 +31,10 @@ class SceneModel {
   const NavMesh& navmesh() const { return *navmesh_; }
   const Renderer& renderer() const { return *renderer_; }
   const GeodesicFollower& expert() const { return *expert_; }
+  // The navigation graph (labels only, DESIGN §4a), read on first use from beside the navmesh; a navmesh
+  // saved without its graph, or a graph built with other settings or on another navmesh, is an Error
+  // naming the file. In-memory scenes build theirs on first use.
+  const NavGraph& nav_graph() const;
   const std::string& id() const { return scene_->id; }
   const std::string& source() const { return source_; }  // the .glb path, or "<memory>"
 
@@ -40,6 +47,8 @@ class SceneModel {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<GeodesicFollower> expert_;
   std::string source_;
+  mutable std::once_flag graph_once_;
+  mutable std::unique_ptr<NavGraph> graph_;
 };
 
 // "data/scene_datasets/synth/synth_000001/synth_000001.glb" -> same path with ".navmesh".

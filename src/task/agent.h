@@ -49,6 +49,9 @@ class Agent {
   virtual std::string name() const = 0;
   // False for agents that never look (random, forward-only, expert): the evaluator then skips rendering.
   virtual bool needs_observations() const { return true; }
+  // Whether the episode in `slot` looks at this step (only those are rendered; the others get a null
+  // observation). A waypoint agent looks once per decision, not during the actions that execute it.
+  virtual bool needs_observation(size_t slot) const { return needs_observations(); }
   virtual size_t max_batch() const { return 16; }
   // A new episode starts in `slot` (slots are reused once their episode ends).
   virtual void reset(size_t slot, const EvalEpisode& episode) = 0;

@@ -224,17 +224,68 @@ void draw_legend_and_scale(Canvas& c, const std::string& title, bool has_agent, 
   key({0.95, 0.60, 0.05}, "goal");
 }
 
+void draw_graph(Canvas& c, const NavGraph& g) {
+  cairo_t* cr = c.cr();
+  c.colour({0.20, 0.35, 0.75}, 0.55);
+  cairo_set_line_width(cr, 1.2);
+  for (auto [i, j] : g.edges) {
+    c.move(habitat_to_planar(g.nodes[i]));
+    c.line(habitat_to_planar(g.nodes[j]));
+    cairo_stroke(cr);
+  }
+  for (size_t i = 0; i < g.nodes.size(); ++i) {
+    const Vec2 p = habitat_to_planar(g.nodes[i]);
+    c.colour(g.doorway[i] ? Rgb{0.95, 0.55, 0.05} : Rgb{0.15, 0.30, 0.70});
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, c.u(p.x), c.v(p.y), 3.5, 0, 2 * kPi);
+    cairo_fill(cr);
+  }
+}
+
+void draw_decisions(Canvas& c, const std::vector<FigureDecision>& decisions) {
+  cairo_t* cr = c.cr();
+  for (const FigureDecision& d : decisions) {
+    const Vec2 at = habitat_to_planar(d.position);
+    for (size_t i = 0; i < d.candidates.size(); ++i) {
+      const bool chosen = static_cast<int>(i) == d.choice;
+      const Vec2 p = habitat_to_planar(d.candidates[i]);
+      c.colour(chosen ? Rgb{0.85, 0.15, 0.15} : Rgb{0.45, 0.45, 0.45}, chosen ? 0.9 : 0.5);
+      cairo_set_line_width(cr, chosen ? 1.6 : 0.8);
+      c.move(at);
+      c.line(p);
+      cairo_stroke(cr);
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, c.u(p.x), c.v(p.y), chosen ? 3.5 : 2.5, 0, 2 * kPi);
+      cairo_fill(cr);
+    }
+    // A decision point: a small black ring (filled when the agent chose STOP there).
+    c.colour({0, 0, 0});
+    cairo_set_line_width(cr, 1.2);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, c.u(at.x), c.v(at.y), 3, 0, 2 * kPi);
+    if (d.choice < 0) cairo_fill(cr); else cairo_stroke(cr);
+  }
+}
+
 }  // namespace
 
-void draw_floor_plan(const Scene& scene, const std::string& png_path, double ppm) {
+void draw_floor_plan(const Scene& scene, const std::string& png_path, double ppm, const NavGraph* graph) {
   Canvas c(planar_bounds(scene), ppm, 0);
   draw_plan(c, scene);
+  std::string caption = scene.id + " · " + std::to_string(scene.rooms.size()) + " rooms · " +
+                        std::to_string(scene.objects.size()) + " objects";
+  if (graph) {
+    draw_graph(c, *graph);
+    const NavGraphStats st = nav_graph_stats(*graph);
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), " · graph: %d nodes (%d doorway), %d edges, spacing %.2f m", st.nodes,
+                  st.doorway_nodes, st.edges, st.mean_spacing);
+    caption += buf;
+  }
   c.colour({0, 0, 0});
   cairo_set_font_size(c.cr(), 13);
   cairo_move_to(c.cr(), 10, 18);
-  cairo_show_text(c.cr(), (scene.id + " · " + std::to_string(scene.rooms.size()) + " rooms · " +
-                           std::to_string(scene.objects.size()) + " objects")
-                              .c_str());
+  cairo_show_text(c.cr(), caption.c_str());
   c.save(png_path);
 }
 
@@ -281,6 +332,7 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
   }
   draw_path(c, fig.reference, {0.15, 0.35, 0.85}, 3.0, false);
   draw_path(c, fig.agent_path, {0.85, 0.15, 0.15}, 2.0, true);
+  draw_decisions(c, fig.decisions);
   // Start: a disc with an arrow along the start heading.
   Vec2 s = habitat_to_planar(fig.start);
   c.colour({0.10, 0.65, 0.20});

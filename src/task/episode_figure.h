@@ -6,9 +6,18 @@
 #include <vector>
 
 #include "core/geometry.h"
+#include "nav/nav_graph.h"
 #include "scene/scene.h"
 
 namespace rvinav {
+
+// One decision of a waypoint-space agent as drawn: where it stood, its candidates (world points) and the
+// one it chose (-1: STOP).
+struct FigureDecision {
+  Vec3 position;
+  std::vector<Vec3> candidates;
+  int choice = -1;
+};
 
 struct EpisodeFigure {
   std::string title;                 // e.g. "episode 12 · synth_000003 · success"
@@ -21,6 +30,7 @@ struct EpisodeFigure {
   std::vector<Vec3> reference;       // the expert / reference path
   std::vector<Vec3> agent_path;      // empty: no agent drawn
   std::string agent_label = "agent";
+  std::vector<FigureDecision> decisions;  // waypoint space: candidates (grey) and choices (red) per decision
 };
 
 // Writes a PNG at `pixels_per_metre` (atomic). Throws Error when the file cannot be written.
@@ -28,6 +38,8 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
                          double pixels_per_metre = 40);
 
 // Just the floor plan (rooms, walls, objects, labels), for galleries.
-void draw_floor_plan(const Scene& scene, const std::string& png_path, double pixels_per_metre = 40);
+// With a navigation graph (DESIGN §4a) its edges and nodes are drawn over it (doorway nodes in orange).
+void draw_floor_plan(const Scene& scene, const std::string& png_path, double pixels_per_metre = 40,
+                     const NavGraph* graph = nullptr);
 
 }  // namespace rvinav

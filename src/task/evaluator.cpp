@@ -192,15 +192,16 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
       if (slots[i].active) active.push_back(i);
     if (active.empty()) break;
 
-    if (agent.needs_observations()) {
-      parallel_for(active.size(), [&](size_t k) { sim.observe(slots[active[k]].state, slots[active[k]].obs, 1); },
-                   threads);
-    }
+    // Only the slots that look this step are rendered (a waypoint agent looks once per decision).
+    std::vector<char> looks(active.size(), 0);
+    for (size_t k = 0; k < active.size(); ++k) looks[k] = agent.needs_observation(active[k]) ? 1 : 0;
+    parallel_for(active.size(), [&](size_t k) {
+      if (looks[k]) sim.observe(slots[active[k]].state, slots[active[k]].obs, 1);
+    }, threads);
     std::vector<AgentStep> steps(active.size());
     for (size_t k = 0; k < active.size(); ++k) {
       Slot& s = slots[active[k]];
-      steps[k] = AgentStep{active[k], &s.state, agent.needs_observations() ? &s.obs : nullptr, &input[s.episode],
-                           &s.rng};
+      steps[k] = AgentStep{active[k], &s.state, looks[k] ? &s.obs : nullptr, &input[s.episode], &s.rng};
     }
     std::vector<int> actions;
     agent.act(steps, actions);
