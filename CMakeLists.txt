@@ -68,8 +68,9 @@ rvinav_layer(render DEPS rvinav_scene PkgConfig::CAIRO PRIVATE_DEPS embree)
 rvinav_layer(sim DEPS rvinav_nav rvinav_render)
 rvinav_layer(lang DEPS rvinav_core PRIVATE_DEPS PkgConfig::LINKGRAMMAR)
 rvinav_layer(task DEPS rvinav_sim rvinav_lang PkgConfig::CAIRO)
+rvinav_layer(synth DEPS rvinav_task)
 
-set(RVINAV_CLI_LIBS rvinav_task)
+set(RVINAV_CLI_LIBS rvinav_synth)
 if(RVINAV_WITH_TORCH)
   # Torch headers are precompiled per layer: LibTorch translation units are slow to compile on 2 cores.
   rvinav_layer(model DEPS rvinav_lang ${TORCH_LIBRARIES} PRIVATE_DEPS ${RVINAV_BLAS_LIBRARY} PCH <torch/torch.h>)

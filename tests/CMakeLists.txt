@@ -40,6 +40,7 @@ rvinav_tests(render DEPS rvinav_render)
 rvinav_tests(sim DEPS rvinav_sim EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
 rvinav_tests(lang DEPS rvinav_lang)
 rvinav_tests(task DEPS rvinav_task EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
+rvinav_tests(synth DEPS rvinav_synth)
 if(RVINAV_WITH_TORCH)
   rvinav_tests(model DEPS rvinav_model)
   # The distributed test finds free ports and drives `rvinav launch` through the CLI's launcher.

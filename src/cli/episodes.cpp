@@ -10,7 +10,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/threads.h"
-#include "task/episode_generator.h"
+#include "synth/episode_generator.h"
 #include "task/instruction_swap.h"
 
 namespace {

@@ -15,7 +15,7 @@
 #include "scene/house_set.h"
 #include "scene/scene_io.h"
 #include "task/episode_figure.h"
-#include "task/episode_generator.h"
+#include "synth/episode_generator.h"
 #include "task/evaluator.h"
 #include "eval/training_plot.h"
 #include "model/checkpoint.h"

@@ -68,4 +68,10 @@ double polygon_area(const std::vector<Vec2>& poly) {
   return std::abs(s) / 2;
 }
 
+Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
+  Vec2 c;
+  for (const Vec2& p : poly) c = c + p;
+  return poly.empty() ? c : c * (1.0 / static_cast<double>(poly.size()));
+}
+
 }  // namespace rvinav

@@ -78,5 +78,7 @@ double distance(const Vec3& a, const Vec3& b);
 // Point-in-polygon (even-odd rule) for simple planar polygons.
 bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& poly);
 double polygon_area(const std::vector<Vec2>& poly);  // unsigned, m^2
+// Vertex mean of an outline: the rooms of our houses are rectangles and L shapes, for which it lies inside.
+Vec2 polygon_centroid(const std::vector<Vec2>& poly);
 
 }  // namespace rvinav

@@ -5,7 +5,6 @@
 
 #include "core/error.h"
 #include "sim/scene_model.h"
-#include "task/scene_descriptions.h"
 
 namespace rvinav {
 

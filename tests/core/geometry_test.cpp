@@ -35,3 +35,10 @@ TEST(Geometry, PolygonArea) {
   EXPECT_TRUE(point_in_polygon({1, 3}, l));
   EXPECT_FALSE(point_in_polygon({3, 3}, l));
 }
+
+TEST(Geometry, PolygonCentroid) {
+  Vec2 c = polygon_centroid({{0, 0}, {4, 0}, {4, 2}, {0, 2}});
+  EXPECT_NEAR(c.x, 2.0, 1e-12);
+  EXPECT_NEAR(c.y, 1.0, 1e-12);
+  EXPECT_TRUE(polygon_centroid({}) == Vec2{});
+}

@@ -1,4 +1,4 @@
-#include "task/landmark_selector.h"
+#include "synth/landmark_selector.h"
 
 #include <algorithm>
 #include <cmath>

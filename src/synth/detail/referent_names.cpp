@@ -1,4 +1,4 @@
-#include "task/detail/referent_names.h"
+#include "synth/detail/referent_names.h"
 
 namespace rvinav::task_detail {
 

@@ -29,8 +29,6 @@ double corner_distance(const Room& room, const Vec2& p);
 // meets no edge.
 double distance_to_outline(const Room& room, const Vec2& p, double heading);
 
-// Vertex mean of an outline: the rooms of our houses are rectangles and L shapes, for which it lies inside.
-Vec2 polygon_centroid(const std::vector<Vec2>& poly);
 // Planar gap between two objects' bounding-box footprints, metres (0 when they overlap).
 double footprint_gap(const Object& a, const Object& b);
 

@@ -1,4 +1,4 @@
-#include "task/detail/instruction_composer.h"
+#include "synth/detail/instruction_composer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include "lang/tokenizer.h"
 #include "scene/mpcat40.h"
-#include "task/detail/referent_names.h"
-#include "task/fixture_landmarks.h"
-#include "task/scene_descriptions.h"
+#include "synth/detail/referent_names.h"
+#include "synth/fixture_landmarks.h"
+#include "synth/scene_descriptions.h"
 
 namespace rvinav::task_detail {
 

@@ -1,11 +1,11 @@
-#include "task/instruction_generator.h"
+#include "synth/instruction_generator.h"
 
 #include <string>
 
 #include "core/error.h"
 #include "lang/tokenizer.h"
 #include "scene/mpcat40.h"
-#include "task/detail/instruction_composer.h"
+#include "synth/detail/instruction_composer.h"
 
 namespace rvinav {
 

@@ -1,4 +1,4 @@
-#include "task/episode_generator.h"
+#include "synth/episode_generator.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "task/fixture_landmarks.h"
+#include "synth/fixture_landmarks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <string>
 
 #include "scene/mpcat40.h"
-#include "task/scene_descriptions.h"
+#include "synth/scene_descriptions.h"
 
 namespace rvinav {
 

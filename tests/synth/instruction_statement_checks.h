@@ -12,9 +12,9 @@
 #include "instruction_scene_facts.h"
 #include "render/renderer.h"
 #include "scene/mpcat40.h"
-#include "task/instruction_generator.h"
-#include "task/landmark_selector.h"
-#include "task/path_segmenter.h"
+#include "synth/instruction_generator.h"
+#include "synth/landmark_selector.h"
+#include "synth/path_segmenter.h"
 
 namespace rvinav::test {
 

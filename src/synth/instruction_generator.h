@@ -16,8 +16,8 @@
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "task/episode.h"
-#include "task/landmark_selector.h"
-#include "task/path_segmenter.h"
+#include "synth/landmark_selector.h"
+#include "synth/path_segmenter.h"
 
 namespace rvinav {
 

@@ -1,4 +1,4 @@
-#include "task/tagged_text.h"
+#include "synth/tagged_text.h"
 
 #include <cctype>
 

@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "lang/tokenizer.h"
-#include "task/instruction_generator.h"
+#include "synth/instruction_generator.h"
 
 namespace rvinav {
 

@@ -7,7 +7,7 @@
 #include "scene/house_generator.h"
 #include "scene/house_set.h"
 #include "scene/scene_io.h"
-#include "task/episode_generator.h"
+#include "synth/episode_generator.h"
 #include "test_support.h"
 
 using namespace rvinav;

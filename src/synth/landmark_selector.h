@@ -9,8 +9,8 @@
 #include "core/config.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
-#include "task/fixture_landmarks.h"
-#include "task/path_segmenter.h"
+#include "synth/fixture_landmarks.h"
+#include "synth/path_segmenter.h"
 
 namespace rvinav {
 

@@ -1,4 +1,4 @@
-#include "task/instruction_generator.h"
+#include "synth/instruction_generator.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "instruction_test_scene.h"
 #include "lang/tokenizer.h"
 #include "sim/scene_model.h"
-#include "task/tagged_text.h"
+#include "synth/tagged_text.h"
 
 using namespace rvinav;
 

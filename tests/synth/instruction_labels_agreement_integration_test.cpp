@@ -17,7 +17,7 @@
 #include "lang/decoupler.h"
 #include "scene/house_generator.h"
 #include "sim/scene_model.h"
-#include "task/episode_generator.h"
+#include "synth/episode_generator.h"
 
 using namespace rvinav;
 

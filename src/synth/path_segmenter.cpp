@@ -1,4 +1,4 @@
-#include "task/path_segmenter.h"
+#include "synth/path_segmenter.h"
 
 #include <cmath>
 #include <string>

@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "task/instruction_generator.h"
-#include "task/landmark_selector.h"
-#include "task/path_segmenter.h"
-#include "task/scene_descriptions.h"
-#include "task/tagged_text.h"
+#include "synth/instruction_generator.h"
+#include "synth/landmark_selector.h"
+#include "synth/path_segmenter.h"
+#include "synth/scene_descriptions.h"
+#include "synth/tagged_text.h"
 
 namespace rvinav::task_detail {
 

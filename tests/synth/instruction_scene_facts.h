@@ -8,7 +8,7 @@
 
 #include "scene/mpcat40.h"
 #include "scene/scene.h"
-#include "task/instruction_generator.h"
+#include "synth/instruction_generator.h"
 
 namespace rvinav::test {
 

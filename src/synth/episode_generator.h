@@ -14,7 +14,7 @@
 #include "sim/scene_model.h"
 #include "sim/sim_config.h"
 #include "task/episode.h"
-#include "task/instruction_generator.h"
+#include "synth/instruction_generator.h"
 #include "task/objectnav_episode.h"
 
 namespace rvinav {

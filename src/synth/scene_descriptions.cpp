@@ -1,4 +1,4 @@
-#include "task/scene_descriptions.h"
+#include "synth/scene_descriptions.h"
 
 #include <algorithm>
 #include <cmath>
@@ -103,12 +103,6 @@ double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
 }
 
 }  // namespace
-
-Vec2 polygon_centroid(const std::vector<Vec2>& poly) {
-  Vec2 c;
-  for (const Vec2& p : poly) c = c + p;
-  return poly.empty() ? c : c * (1.0 / static_cast<double>(poly.size()));
-}
 
 double footprint_gap(const Object& a, const Object& b) {
   double dx = std::max({0.0, a.bbox.lo.x - b.bbox.hi.x, b.bbox.lo.x - a.bbox.hi.x});
