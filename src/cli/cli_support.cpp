@@ -78,9 +78,28 @@ AgentFactory& checkpoint_agent_factory() {
   return f;
 }
 
+std::string shipped_predictor_path() {
+  return (std::filesystem::path(models_dir()) / kShippedWaypointPredictor).string();
+}
+
+WaypointAgentFactory& waypoint_agent_factory() {
+  static WaypointAgentFactory f;
+  return f;
+}
+
 std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task, const Simulator& sim,
-                                  const std::string& encoders) {
+                                  const std::string& encoders, const std::string& action_space,
+                                  const std::string& predictor) {
   const std::string prefix = "ckpt:";
+  if (action_space != "low_level" && action_space != "waypoint")
+    fail("--action-space", "", "", "expected low_level or waypoint, got '" + action_space + "'");
+  const bool waypoint = action_space == "waypoint" || name == "oracle-waypoint";
+  if (waypoint && name != "oracle-graph" && name.rfind(prefix, 0) != 0) {
+    if (name != "random" && name != "forward" && name != "oracle-waypoint")
+      fail("--agent", "", "", "'" + name + "' has no waypoint-space form (random, forward, oracle-waypoint, oracle-graph)");
+    if (!waypoint_agent_factory()) fail("--agent", "", "", "this rvinav was built without LibTorch: no waypoint predictor");
+    return waypoint_agent_factory()(name, sim, encoders, predictor.empty() ? shipped_predictor_path() : predictor);
+  }
   // The teacher of the waypoint space on the navigation graph's true waypoints (DESIGN §4a): the ceiling of
   // any candidate predictor.
   if (name == "oracle-graph")

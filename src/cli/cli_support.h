@@ -31,9 +31,20 @@ std::string encoders_or_shipped(const std::string& given);
 using AgentFactory = std::function<std::unique_ptr<Agent>(const std::string& checkpoint, TaskKind task,
                                                           const Simulator& sim, const std::string& encoders)>;
 AgentFactory& checkpoint_agent_factory();
-// Reference agents (random | forward | expert) or `ckpt:PATH` (a trained checkpoint, with the frozen
-// encoders file `encoders`).
+// The shipped candidate waypoint predictor (models/cwp-v1.pt, trained by `rvinav train waypoints` on the
+// shipped encoders): the default of every --predictor option.
+constexpr const char* kShippedWaypointPredictor = "cwp-v1.pt";
+std::string shipped_predictor_path();
+// Makes the agents of the waypoint space that read the predictor (oracle-waypoint | random | forward);
+// set by the LibTorch CLI files. `stop_after`: the forward floor's number of decisions.
+using WaypointAgentFactory = std::function<std::unique_ptr<Agent>(
+    const std::string& name, const Simulator& sim, const std::string& encoders, const std::string& predictor)>;
+WaypointAgentFactory& waypoint_agent_factory();
+// Reference agents (random | forward | expert | oracle-graph) or `ckpt:PATH` (a trained checkpoint, with
+// the frozen encoders file `encoders`). In the waypoint action space (`action_space` "waypoint"): random,
+// forward and oracle-waypoint on the candidates of `predictor`, and oracle-graph.
 std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task, const Simulator& sim,
-                                  const std::string& encoders);
+                                  const std::string& encoders, const std::string& action_space = "low_level",
+                                  const std::string& predictor = "");
 
 }  // namespace rvinav::cli

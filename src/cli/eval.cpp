@@ -21,6 +21,8 @@ struct EvalArgs {
   std::string run;      // default: the agent name
   std::string tag = "0";
   std::string encoders;  // default: the shipped models/encoders-v1.pt
+  std::string action_space = "low_level";
+  std::string predictor;  // default: the shipped models/cwp-v1.pt
   int episodes = -1;
   int batch = 16;
   uint64_t seed = 0;
@@ -30,11 +32,12 @@ void run_eval(const EvalArgs& a) {
   TaskKind task = cli::parse_task(a.task);
   std::string dataset = !a.dataset.empty() ? a.dataset : cli::default_dataset_dir(a.data, task);
   std::string episodes_path = (fs::path(dataset) / a.split / (a.split + ".json.gz")).string();
-  std::vector<EvalEpisode> episodes = load_eval_episodes(dataset, a.split, task);
   SimConfig sim_cfg = cli::sim_config_for(task);
   Simulator sim(sim_cfg);
   std::string encoders = cli::encoders_or_shipped(a.encoders);
-  std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task, sim, encoders);
+  // The agent first: a corrupt checkpoint or predictor fails before any data is read.
+  std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task, sim, encoders, a.action_space, a.predictor);
+  std::vector<EvalEpisode> episodes = load_eval_episodes(dataset, a.split, task);
   EvalConfig cfg;
   cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
   cfg.batch_size = a.batch;
@@ -43,17 +46,18 @@ void run_eval(const EvalArgs& a) {
   EvalResult r = evaluate(*agent, episodes, sim, cfg);
   std::string dir = (fs::path(a.data) / "results" / (a.run.empty() ? agent->name() : a.run)).string();
   write_eval_outputs(r, dir, a.tag, a.split, task);
-  Json resolved = {{"command", "eval"}, {"agent", a.agent}, {"task", a.task}, {"split", a.split},
+  Json resolved = {{"command", "eval"}, {"agent", a.agent}, {"action_space", a.action_space}, {"task", a.task}, {"split", a.split},
                    {"episodes_file", episodes_path}, {"num_episodes", r.episodes.size()}, {"seed", a.seed},
                    {"batch", a.batch}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
   std::printf("%s", metrics_markdown_table({{agent->name(), r.aggregate}}, task).c_str());
   if (const auto* w = dynamic_cast<const WaypointAgent*>(agent.get())) {
     const WaypointRunStats& st = w->stats();
-    std::printf("waypoint space: %.2f decisions per episode, %ld decisions with no candidate (only STOP), %ld episodes "
-                "stopped by the decision limit\n",
-                st.mean_decisions(), st.blocked, st.decision_limit);
-    resolved["waypoint_stats"] = {{"mean_decisions", st.mean_decisions()}, {"blocked_decisions", st.blocked},
+    std::printf("waypoint space: %.2f decisions per episode (median %.1f), %ld decisions with no candidate (only STOP), "
+                "%ld episodes stopped by the decision limit\n",
+                st.mean_decisions(), st.median_decisions(), st.blocked, st.decision_limit);
+    resolved["waypoint_stats"] = {{"mean_decisions", st.mean_decisions()}, {"median_decisions", st.median_decisions()},
+                                  {"blocked_decisions", st.blocked},
                                   {"decision_limit_episodes", st.decision_limit}};
     write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
     write_json((fs::path(dir) / ("decisions_" + a.split + ".json")).string(), decisions_to_json(w->episode_decisions()));
@@ -64,18 +68,26 @@ void run_eval(const EvalArgs& a) {
 const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "evaluate an agent on a split (VLN-CE metrics and result files)");
   auto a = std::make_shared<EvalArgs>();
-  cmd->add_option("--agent", a->agent, "random | forward | expert | oracle-graph | ckpt:PATH");
+  cmd->add_option("--agent", a->agent, "random | forward | expert | oracle-waypoint | oracle-graph | ckpt:PATH");
   cmd->add_option("--task", a->task, "vln | objectnav");
   cmd->add_option("--split", a->split, "train | val_seen | val_unseen | test");
   cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, results/)");
   cmd->add_option("--dataset", a->dataset, "dataset folder holding <split>/<split>.json.gz");
   cmd->add_option("--run", a->run, "results go to <data>/results/<run> (default: the agent name)");
   cmd->add_option("--encoders", a->encoders, "frozen encoders of ckpt: agents (default: the shipped models/encoders-v1.pt)");
+  cmd->add_option("--action-space", a->action_space,
+                  "low_level | waypoint (random and forward choose among predicted waypoints; oracle-waypoint and "
+                  "oracle-graph are always in it)")
+      ->capture_default_str();
+  cmd->add_option("--predictor", a->predictor, "candidate waypoint predictor (default: the shipped models/cwp-v1.pt)");
   cmd->add_option("--tag", a->tag, "checkpoint tag N in stats_ckpt_<N>_<split>.json");
   cmd->add_option("--episodes", a->episodes, "evaluate only the first N episodes");
   cmd->add_option("--batch", a->batch, "episodes in flight")->check(CLI::Range(1, 4096));
   cmd->add_option("--seed", a->seed, "evaluation seed (randomness is per (seed, episode_id))");
-  cmd->callback([a] { run_eval(*a); });
+  cmd->require_subcommand(0, 1);  // `eval waypoints` (torch_waypoints.cpp) scores a waypoint predictor instead
+  cmd->callback([a, cmd] {
+    if (cmd->get_subcommands().empty()) run_eval(*a);
+  });
 });
 
 }  // namespace

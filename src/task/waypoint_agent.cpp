@@ -1,5 +1,6 @@
 #include "task/waypoint_agent.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -16,6 +17,14 @@ void GraphCandidates::candidates(const std::vector<AgentStep>& steps, std::vecto
     for (int n : g.true_waypoints(s.scene->navmesh(), s.position))
       out[k].push_back(relative_waypoint(s.position, s.heading, g.nodes[n]));
   }
+}
+
+double WaypointRunStats::median_decisions() const {
+  if (per_episode.empty()) return 0;
+  std::vector<int> v = per_episode;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 WaypointAgent::WaypointAgent(std::shared_ptr<CandidateSource> source, SimConfig sim, int max_decisions)
@@ -98,6 +107,7 @@ void WaypointAgent::finish(size_t slot, const AgentState&, const EpisodeMetrics&
   ++stats_.episodes;
   if (slot >= slots_.size()) return;
   if (slots_[slot].limit_hit) ++stats_.decision_limit;
+  stats_.per_episode.push_back(static_cast<int>(slots_[slot].decisions.size()));
   finished_[slots_[slot].episode_id] = slots_[slot].decisions;
 }
 

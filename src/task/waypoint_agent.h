@@ -49,7 +49,9 @@ struct WaypointRunStats {
   long decisions = 0;       // STOP decisions included
   long blocked = 0;         // decisions with no candidate at all (only STOP was possible)
   long decision_limit = 0;  // episodes stopped by the decision limit
+  std::vector<int> per_episode;  // decisions of each finished episode, in finishing order
   double mean_decisions() const { return episodes ? static_cast<double>(decisions) / episodes : 0; }
+  double median_decisions() const;
 };
 
 class WaypointAgent : public Agent {

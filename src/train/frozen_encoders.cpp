@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/rng.h"
+#include "model/module_io.h"
 
 namespace rvinav {
 namespace {
@@ -15,45 +16,6 @@ constexpr int64_t kFormat = 1;
 constexpr const char* kFileKind = "rvinav_frozen_encoders";
 
 model::CnnImageEncoder* as_cnn(model::ImageEncoder* e) { return dynamic_cast<model::CnnImageEncoder*>(e); }
-
-// Module::load silently adopts a stored tensor of another shape, so the shapes are compared afterwards.
-void load_module(torch::nn::Module& m, torch::serialize::InputArchive& a, const std::string& path,
-                 const std::string& key) {
-  std::map<std::string, std::vector<int64_t>> want;
-  for (const auto& p : m.named_parameters()) want[p.key()] = p.value().sizes().vec();
-  for (const auto& p : m.named_buffers()) want[p.key()] = p.value().sizes().vec();
-  try {
-    m.load(a);
-  } catch (const c10::Error& e) {
-    std::string why = e.what_without_backtrace();
-    fail(path, key, "", "weights do not match the stored options: " + why.substr(0, why.find('\n')));
-  }
-  for (const auto& p : m.named_parameters())
-    if (p.value().sizes().vec() != want[p.key()]) fail(path, key, p.key(), "shape differs from the stored options");
-}
-
-// FNV-1a of a tensor's shape and bytes: the per-tensor checksum of the file.
-std::string tensor_hash(const torch::Tensor& t) {
-  auto c = t.detach().to(torch::kCPU).contiguous();
-  uint64_t h = hash_string(torch::str(c.sizes()));
-  h = hash_combine(h, hash_string(std::string_view(static_cast<const char*>(c.data_ptr()), c.nbytes())));
-  return hash_hex(h);
-}
-
-Json tensor_hashes(model::CnnEncoder& m) {
-  Json j = Json::object();
-  for (const auto& [name, t] : m->named_parameters().pairs()) j[name] = tensor_hash(t);
-  for (const auto& [name, t] : m->named_buffers().pairs()) j[name] = tensor_hash(t);
-  return j;
-}
-
-void verify_hashes(model::CnnEncoder& m, const Json& want, const std::string& path, const std::string& key) {
-  if (want.is_null()) return;  // files written before checksums were stored
-  const Json have = tensor_hashes(m);
-  for (auto it = have.begin(); it != have.end(); ++it)
-    if (!want.contains(it.key()) || want.at(it.key()) != it.value())
-      fail(path, key, it.key(), "tensor data does not match the checksum stored with it: the file is corrupt");
-}
 
 }  // namespace
 
@@ -129,7 +91,7 @@ void FrozenEncoders::save(const std::string& path) const {
     };
     save_cpu(rgb->module(), wr, device_);
     save_cpu(depth->module(), wd, device_);
-    meta["checksums"] = Json{{"rgb", tensor_hashes(rgb->module())}, {"depth", tensor_hashes(depth->module())}};
+    meta["checksums"] = Json{{"rgb", model::tensor_hashes(*rgb->module())}, {"depth", model::tensor_hashes(*depth->module())}};
     a.write("rgb", wr);
     a.write("depth", wd);
   } else {
@@ -183,8 +145,8 @@ FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& 
       for (auto [key, enc] : {std::pair<const char*, model::CnnImageEncoder*>{"rgb", rgb.get()}, {"depth", depth.get()}}) {
         torch::serialize::InputArchive w;
         if (!a.try_read(key, w)) fail(path, "encoders", key, "weights missing");
-        load_module(*enc->module(), w, path, key);
-        verify_hashes(enc->module(), meta.contains("checksums") ? meta["checksums"].value(key, Json()) : Json(), path,
+        model::load_module_checked(*enc->module(), w, path, key);
+        model::verify_tensor_hashes(*enc->module(), meta.contains("checksums") ? meta["checksums"].value(key, Json()) : Json(), path,
                       key);
       }
       out = std::make_unique<FrozenEncoders>(std::move(rgb), std::move(depth), std::move(info));
@@ -243,24 +205,44 @@ torch::Tensor FrozenEncoders::depth_tensor(const std::vector<const Frame*>& fram
   return t.div_(max_depth).clamp_(0.0, 1.0);
 }
 
-std::pair<torch::Tensor, torch::Tensor> FrozenEncoders::encode(const std::vector<const Panorama*>& panoramas) const {
-  if (panoramas.empty()) throw Error("FrozenEncoders::encode: no panoramas");
+namespace {
+
+// The frames of N panoramas of K views each, panorama-major; Error when the panoramas differ in K.
+std::vector<const Frame*> panorama_frames(const std::vector<const Panorama*>& panoramas, const char* who) {
+  if (panoramas.empty()) throw Error(std::string(who) + ": no panoramas");
   const size_t K = panoramas[0]->views.size();
-  if (K == 0) throw Error("FrozenEncoders::encode: panorama 0 has no views");
+  if (K == 0) throw Error(std::string(who) + ": panorama 0 has no views");
   std::vector<const Frame*> frames;
   frames.reserve(panoramas.size() * K);
   for (size_t i = 0; i < panoramas.size(); ++i) {
     if (panoramas[i]->views.size() != K)
-      throw Error("FrozenEncoders::encode: panorama " + std::to_string(i) + " has " +
+      throw Error(std::string(who) + ": panorama " + std::to_string(i) + " has " +
                   std::to_string(panoramas[i]->views.size()) + " views, panorama 0 has " + std::to_string(K));
     for (const Frame& f : panoramas[i]->views) frames.push_back(&f);
   }
+  return frames;
+}
+
+}  // namespace
+
+std::pair<torch::Tensor, torch::Tensor> FrozenEncoders::encode(const std::vector<const Panorama*>& panoramas) const {
+  const std::vector<const Frame*> frames = panorama_frames(panoramas, "FrozenEncoders::encode");
   torch::NoGradGuard no_grad;
   const auto N = static_cast<int64_t>(panoramas.size());
-  const auto k = static_cast<int64_t>(K);
+  const auto k = static_cast<int64_t>(panoramas[0]->views.size());
   auto rgb = rgb_->encode(rgb_tensor(frames).to(device_)).to(torch::kCPU, torch::kFloat32);
   auto depth = depth_->encode(depth_tensor(frames).to(device_)).to(torch::kCPU, torch::kFloat32);
   return {rgb.reshape({N, k, rgb_dim()}), depth.reshape({N, k, depth_dim()})};
+}
+
+torch::Tensor FrozenEncoders::encode_depth(const std::vector<const Panorama*>& panoramas, torch::Tensor* images) const {
+  const std::vector<const Frame*> frames = panorama_frames(panoramas, "FrozenEncoders::encode_depth");
+  torch::NoGradGuard no_grad;
+  const auto N = static_cast<int64_t>(panoramas.size());
+  const auto k = static_cast<int64_t>(panoramas[0]->views.size());
+  const torch::Tensor d = depth_tensor(frames);
+  if (images) *images = d.reshape({N, k, 1, d.size(2), d.size(3)});
+  return depth_->encode(d.to(device_)).to(torch::kCPU, torch::kFloat32).reshape({N, k, depth_dim()});
 }
 
 }  // namespace rvinav

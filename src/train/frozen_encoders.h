@@ -51,6 +51,9 @@ class FrozenEncoders {
   // Features of N panoramas of K views each (all with the same K and view size; RGB and depth images must
   // be rendered): {rgb [N, K, rgb_dim], depth [N, K, depth_dim]} float32 on the CPU.
   std::pair<torch::Tensor, torch::Tensor> encode(const std::vector<const Panorama*>& panoramas) const;
+  // Depth features only, [N, K, depth_dim] (the candidate waypoint predictor's input); `images`, when given,
+  // receives the depth images it encoded, [N, K, 1, H, W] in the pipeline's convention.
+  torch::Tensor encode_depth(const std::vector<const Panorama*>& panoramas, torch::Tensor* images = nullptr) const;
 
   // Image tensors of the pipeline's convention: RGB [N, 3, H, W] in [0, 1]; depth [N, 1, H, W] metres / 10
   // clipped to [0, 1] (`max_depth` metres is the clip).
