@@ -17,27 +17,6 @@ constexpr const char* kFileKind = "rvinav_waypoint_predictor";
 
 }  // namespace
 
-void to_json(Json& j, const WaypointPredictorOptions& o) {
-  j = Json{{"num_views", o.num_views}, {"depth_dim", o.depth_dim}, {"depth_grid", o.depth_grid},
-           {"rgb_dim", o.rgb_dim},     {"hidden", o.hidden},       {"heads", o.heads},
-           {"layers", o.layers},       {"dropout", o.dropout},     {"headings", o.headings},
-           {"distances", o.distances}, {"seed", o.seed}};
-}
-
-void from_json(const Json& j, WaypointPredictorOptions& o) {
-  o.num_views = j.value("num_views", o.num_views);
-  o.depth_dim = j.value("depth_dim", o.depth_dim);
-  o.depth_grid = j.value("depth_grid", o.depth_grid);
-  o.rgb_dim = j.value("rgb_dim", o.rgb_dim);
-  o.hidden = j.value("hidden", o.hidden);
-  o.heads = j.value("heads", o.heads);
-  o.layers = j.value("layers", o.layers);
-  o.dropout = j.value("dropout", o.dropout);
-  o.headings = j.value("headings", o.headings);
-  o.distances = j.value("distances", o.distances);
-  o.seed = j.value("seed", o.seed);
-}
-
 WaypointPredictorImpl::WaypointPredictorImpl(const WaypointPredictorOptions& o) : options(o) {
   if (o.num_views < 3 || o.headings % o.num_views != 0 || o.hidden % o.heads != 0 || o.depth_dim < 1)
     throw Error("waypoint predictor: num_views >= 3 dividing headings, hidden divisible by heads, depth_dim >= 1");

@@ -26,8 +26,8 @@ struct WaypointPredictorOptions {
   int64_t distances = 12;
   uint64_t seed = 0;          // initial weights
 };
-void to_json(Json& j, const WaypointPredictorOptions& o);
-void from_json(const Json& j, WaypointPredictorOptions& o);
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WaypointPredictorOptions, num_views, depth_dim, depth_grid, rgb_dim,
+                                                hidden, heads, layers, dropout, headings, distances, seed)
 
 struct WaypointPredictorImpl : torch::nn::Module {
   explicit WaypointPredictorImpl(const WaypointPredictorOptions& o);

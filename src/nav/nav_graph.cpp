@@ -169,21 +169,6 @@ bool NavGraphSettings::operator==(const NavGraphSettings& o) const {
          seed == o.seed;
 }
 
-void to_json(Json& j, const NavGraphSettings& s) {
-  j = Json{{"min_spacing", s.min_spacing}, {"max_edge", s.max_edge},   {"min_waypoint", s.min_waypoint},
-           {"min_clearance", s.min_clearance}, {"door_approach", s.door_approach}, {"attempts", s.attempts}, {"seed", s.seed}};
-}
-
-void from_json(const Json& j, NavGraphSettings& s) {
-  s.min_spacing = j.value("min_spacing", s.min_spacing);
-  s.max_edge = j.value("max_edge", s.max_edge);
-  s.min_waypoint = j.value("min_waypoint", s.min_waypoint);
-  s.min_clearance = j.value("min_clearance", s.min_clearance);
-  s.door_approach = j.value("door_approach", s.door_approach);
-  s.attempts = j.value("attempts", s.attempts);
-  s.seed = j.value("seed", s.seed);
-}
-
 std::string navgraph_path_for(const std::string& glb_path) {
   return std::filesystem::path(glb_path).replace_extension(".navgraph.json").string();
 }

@@ -31,8 +31,9 @@ struct NavGraphSettings {
   bool operator==(const NavGraphSettings& o) const;
   bool operator!=(const NavGraphSettings& o) const { return !(*this == o); }
 };
-void to_json(Json& j, const NavGraphSettings& s);
-void from_json(const Json& j, NavGraphSettings& s);  // missing keys keep their defaults
+// Missing keys keep their defaults.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(NavGraphSettings, min_spacing, max_edge, min_waypoint, min_clearance,
+                                                door_approach, attempts, seed)
 
 struct NavGraph {
   NavGraphSettings settings;

@@ -8,18 +8,6 @@
 
 namespace rvinav {
 
-void to_json(Json& j, const WaypointTrainOptions& o) {
-  j = Json{{"epochs", o.epochs}, {"batch", o.batch}, {"lr", o.lr}, {"weight_decay", o.weight_decay}, {"seed", o.seed}};
-}
-
-void from_json(const Json& j, WaypointTrainOptions& o) {
-  o.epochs = j.value("epochs", o.epochs);
-  o.batch = j.value("batch", o.batch);
-  o.lr = j.value("lr", o.lr);
-  o.weight_decay = j.value("weight_decay", o.weight_decay);
-  o.seed = j.value("seed", o.seed);
-}
-
 double waypoint_loss(model::WaypointPredictor& net, const WaypointDataset& data, int batch) {
   torch::NoGradGuard no_grad;
   net->eval();

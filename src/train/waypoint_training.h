@@ -19,8 +19,7 @@ struct WaypointTrainOptions {
   double weight_decay = 1e-4;
   uint64_t seed = 0;
 };
-void to_json(Json& j, const WaypointTrainOptions& o);
-void from_json(const Json& j, WaypointTrainOptions& o);
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WaypointTrainOptions, epochs, batch, lr, weight_decay, seed)
 
 struct WaypointTrainLog {
   std::vector<double> train_loss;  // per epoch, mean over minibatches
