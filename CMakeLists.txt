@@ -18,6 +18,8 @@ endif()
 
 option(RVINAV_WITH_TORCH "Build the LibTorch layers (model, train, eval)" ON)
 option(RVINAV_BUILD_TESTS "Build the GoogleTest suites" ON)
+# libFuzzer harnesses under fuzz/ (clang only; scripts/fuzz.sh configures build-fuzz/ with the sanitizers).
+option(RVINAV_BUILD_FUZZ "Build the libFuzzer harnesses (fuzz/)" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -108,4 +110,8 @@ set_target_properties(rvinav PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_
 if(RVINAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RVINAV_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
