@@ -31,6 +31,13 @@ void Config::apply_override(const std::string& assignment) {
     fail("override", assignment, "", "expected key=value (for example model.d=128)");
   std::string key = assignment.substr(0, eq);
   std::string text = assignment.substr(eq + 1);
+  // A config file's strings are UTF-8 (the JSON parser checks); an override's raw text must be too, or
+  // every later dump of the config (error messages, the resolved config a run writes) throws.
+  try {
+    (void)Json(assignment).dump();
+  } catch (const nlohmann::json::exception&) {
+    fail("override", "", "", "not valid UTF-8");
+  }
   Json value;
   try {
     value = Json::parse(text);

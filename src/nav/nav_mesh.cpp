@@ -128,8 +128,74 @@ uint64_t fnv1a(const char* p, size_t n) {
 // ---------------------------------------------------------------------------------------------------------
 // Impl
 
+namespace {
+
+// Detour trusts a tile's header counts and indices (dtNavMesh::addTile lays the arrays out from the counts
+// without the data size, and queries follow the indices): a file with a correct checksum but inconsistent
+// counts or indices read out of bounds. Returns the first inconsistency, "" for a tile laid out as
+// dtCreateNavMeshData writes it (as nav_mesh_build.cpp builds it: one detail mesh per polygon, no off-mesh
+// connections).
+std::string tile_problem(const std::vector<unsigned char>& data) {
+  if (data.size() < sizeof(dtMeshHeader)) return "Detour tile shorter than its header";
+  dtMeshHeader h;
+  std::memcpy(&h, data.data(), sizeof(h));
+  if (h.magic != DT_NAVMESH_MAGIC || h.version != DT_NAVMESH_VERSION) return "";  // Detour's own refusal
+  for (int c : {h.polyCount, h.vertCount, h.maxLinkCount, h.detailMeshCount, h.detailVertCount, h.detailTriCount,
+                h.bvNodeCount, h.offMeshConCount})
+    if (c < 0 || c > (1 << 24)) return "Detour tile header count out of range";
+  if (h.offMeshConCount != 0) return "Detour tile has off-mesh connections";
+  if (h.detailMeshCount != h.polyCount) return "Detour tile needs one detail mesh per polygon";
+  auto a4 = [](uint64_t n) { return (n + 3) & ~uint64_t{3}; };
+  const uint64_t sizes[] = {a4(sizeof(dtMeshHeader)),
+                            a4(sizeof(float) * 3 * uint64_t(h.vertCount)),
+                            a4(sizeof(dtPoly) * uint64_t(h.polyCount)),
+                            a4(sizeof(dtLink) * uint64_t(h.maxLinkCount)),
+                            a4(sizeof(dtPolyDetail) * uint64_t(h.detailMeshCount)),
+                            a4(sizeof(float) * 3 * uint64_t(h.detailVertCount)),
+                            a4(4 * uint64_t(h.detailTriCount)),
+                            a4(sizeof(dtBVNode) * uint64_t(h.bvNodeCount))};
+  uint64_t offset[8], total = 0;
+  for (int i = 0; i < 8; ++i) offset[i] = total, total += sizes[i];
+  if (total != data.size()) return "Detour tile size disagrees with its header counts";
+  const unsigned char* base = data.data();
+  const float* verts = reinterpret_cast<const float*>(base + offset[1]);
+  const dtPoly* polys = reinterpret_cast<const dtPoly*>(base + offset[2]);
+  const dtPolyDetail* details = reinterpret_cast<const dtPolyDetail*>(base + offset[4]);
+  const float* detail_verts = reinterpret_cast<const float*>(base + offset[5]);
+  const unsigned char* detail_tris = base + offset[6];
+  const dtBVNode* nodes = reinterpret_cast<const dtBVNode*>(base + offset[7]);
+  for (int i = 0; i < 3 * h.vertCount; ++i)
+    if (!std::isfinite(verts[i])) return "Detour tile vertex not finite";
+  for (int i = 0; i < 3 * h.detailVertCount; ++i)
+    if (!std::isfinite(detail_verts[i])) return "Detour tile detail vertex not finite";
+  for (int i = 0; i < h.polyCount; ++i) {
+    const dtPoly& p = polys[i];
+    const dtPolyDetail& d = details[i];
+    if (p.getType() != DT_POLYTYPE_GROUND || p.vertCount < 3 || p.vertCount > DT_VERTS_PER_POLYGON)
+      return "Detour tile polygon " + std::to_string(i) + " malformed";
+    for (int j = 0; j < p.vertCount; ++j) {
+      if (p.verts[j] >= h.vertCount) return "Detour tile polygon " + std::to_string(i) + " vertex out of range";
+      if (p.neis[j] != 0 && !(p.neis[j] & DT_EXT_LINK) && p.neis[j] > h.polyCount)
+        return "Detour tile polygon " + std::to_string(i) + " neighbour out of range";
+    }
+    if (uint64_t(d.vertBase) + d.vertCount > uint64_t(h.detailVertCount) ||
+        uint64_t(d.triBase) + d.triCount > uint64_t(h.detailTriCount))
+      return "Detour tile detail mesh " + std::to_string(i) + " out of range";
+    for (int t = 0; t < d.triCount; ++t)
+      for (int k = 0; k < 3; ++k)
+        if (detail_tris[(d.triBase + t) * 4 + k] >= p.vertCount + d.vertCount)
+          return "Detour tile detail triangle of polygon " + std::to_string(i) + " out of range";
+  }
+  for (int i = 0; i < h.bvNodeCount; ++i)
+    if (nodes[i].i >= h.polyCount) return "Detour tile BV node " + std::to_string(i) + " out of range";
+  return "";
+}
+
+}  // namespace
+
 std::string NavMesh::Impl::init(std::vector<unsigned char> data) {
   if (data.empty()) return "empty Detour tile";
+  if (std::string problem = tile_problem(data); !problem.empty()) return problem;
   tile_data = std::move(data);
   // Detour takes ownership of (and may patch) the buffer it is given, so it gets its own copy.
   auto* owned = static_cast<unsigned char*>(dtAlloc(tile_data.size(), DT_ALLOC_PERM));

@@ -50,3 +50,16 @@ TEST(HostileInput, ConfigSectionsAreCheckedKeyByKey) {
   c.apply_override("sim.max_steps=1e999");
   EXPECT_NE(what(c.at("sim")).find("config sim: max_steps: expected an integer"), std::string::npos);
 }
+
+// Found by fuzz/config_fuzz: an override whose text is not UTF-8 became a JSON string that every later dump
+// (the type-mismatch message here, the resolved config a run writes) threw nlohmann's type_error.316 on,
+// escaping as a foreign exception.
+TEST(HostileInput, OverridesThatAreNotUtf8AreRefused) {
+  Config c;
+  EXPECT_EQ(error_of([&] { c.apply_override("sim.navmesh.cell_size=0.1\xbd"); }), "override: not valid UTF-8");
+  EXPECT_EQ(error_of([&] { c.apply_override("model.\xff=1"); }), "override: not valid UTF-8");
+  EXPECT_FALSE(c.has("sim"));
+  c.apply_override("house.name=caf\xc3\xa9");  // UTF-8 beyond ASCII is fine
+  EXPECT_EQ(c.at("house.name").get<std::string>(), "caf\xc3\xa9");
+  EXPECT_NO_THROW(c.json().dump());
+}

@@ -5,9 +5,13 @@
 #include <atomic>
 #include <cstdio>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+
+#include <recastnavigation/DetourNavMesh.h>
 
 #include "core/error.h"
 #include "core/threads.h"
@@ -497,6 +501,59 @@ TEST(NavMesh, BigHouseBuildsAsOneIsland) {
   double d = m.geodesic_distance(a, b);
   EXPECT_GT(d, distance(a, b));
   EXPECT_LT(d, 40);
+}
+
+// Found by fuzz/navmesh_fuzz: Detour lays a tile out from its header counts and follows its indices without
+// checking them, so a file with a correct checksum but a polygon vertex out of range (or counts that
+// disagree with the data size) read out of bounds (SEGV in NavMesh::Impl::init). Each is now an Error.
+TEST(NavMesh, InconsistentDetourTileWithAValidChecksumIsAnError) {
+  auto dir = test::scratch_dir("nav_hostile_tile");
+  const std::string path = (dir / "house.navmesh").string();
+  house_mesh().save(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto u64 = [&](size_t at) {
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= uint64_t(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
+    return v;
+  };
+  const size_t tile = 8 + 8 + u64(8) + 8;  // magic, header length, header, tile length
+  dtMeshHeader h;
+  std::memcpy(&h, &bytes[tile], sizeof(h));
+  ASSERT_EQ(h.magic, DT_NAVMESH_MAGIC);
+  auto align4 = [](size_t n) { return (n + 3) & ~size_t{3}; };
+  const size_t polys = tile + align4(sizeof(dtMeshHeader)) + align4(12 * size_t(h.vertCount));
+  // The file's FNV-1a 64 trailer, recomputed as a hostile writer would.
+  auto with_checksum = [&](std::string b, const std::string& name) {
+    uint64_t f = 1469598103934665603ull;
+    for (size_t i = 0; i + 8 < b.size(); ++i) f = (f ^ static_cast<unsigned char>(b[i])) * 1099511628211ull;
+    for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((f >> (8 * i)) & 0xff);
+    const std::string p = (dir / name).string();
+    std::ofstream(p, std::ios::binary) << b;
+    return p;
+  };
+  EXPECT_NO_THROW(NavMesh::load(with_checksum(bytes, "same.navmesh")));
+
+  std::string bad_vertex = bytes;
+  const uint16_t far = 0xfff0;
+  std::memcpy(&bad_vertex[polys + offsetof(dtPoly, verts)], &far, sizeof(far));
+  const std::string p1 = with_checksum(bad_vertex, "bad_vertex.navmesh");
+  std::string e = error_of([&] { NavMesh::load(p1); });
+  EXPECT_EQ(e, p1 + ": corrupt navmesh: Detour tile polygon 0 vertex out of range");
+
+  std::string more_polys = bytes;
+  const int count = h.polyCount + 1000;
+  std::memcpy(&more_polys[tile + offsetof(dtMeshHeader, polyCount)], &count, sizeof(count));
+  const std::string p2 = with_checksum(more_polys, "more_polys.navmesh");
+  e = error_of([&] { NavMesh::load(p2); });
+  EXPECT_EQ(e, p2 + ": corrupt navmesh: Detour tile needs one detail mesh per polygon");
+  std::memcpy(&more_polys[tile + offsetof(dtMeshHeader, detailMeshCount)], &count, sizeof(count));
+  const std::string p3 = with_checksum(more_polys, "more_polys_and_details.navmesh");
+  e = error_of([&] { NavMesh::load(p3); });
+  EXPECT_EQ(e, p3 + ": corrupt navmesh: Detour tile size disagrees with its header counts");
 }
 
 }  // namespace
