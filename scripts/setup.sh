@@ -21,6 +21,7 @@ PACKAGES=(
   libembree-dev librecast-dev libtinygltf-dev nlohmann-json3-dev libcli11-dev libspdlog-dev
   liblmdb-dev liblink-grammar-dev link-grammar libgloo-dev zlib1g-dev libcairo2-dev libpng-dev libstb-dev
   libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev  # scripts/fuzz.sh (libFuzzer) and scripts/sanitize.sh (ASan + UBSan)
   fonts-dejavu-core  # cairo draws figure text with it
 )
 
