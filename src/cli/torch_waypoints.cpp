@@ -141,8 +141,8 @@ struct EvalArgs : DataArgs {
 void run_eval(const EvalArgs& a) {
   const std::string pred_path = a.predictor.empty() ? cli::shipped_predictor_path() : a.predictor;
   auto enc = std::make_shared<FrozenEncoders>(FrozenEncoders::load(cli::encoders_or_shipped(a.encoders)));
-  auto source = PredictedCandidates::load(pred_path, enc);  // checks the encoders' fingerprint
   model::LoadedWaypointPredictor p = model::load_waypoint_predictor(pred_path);
+  PredictedCandidates(enc, p.net, pred_path, p.info);  // refuses a predictor trained on other encoders
   SceneCache cache((fs::path(a.data) / "scene_datasets").string(), pose_sim());
   WaypointPoseOptions po;
   po.headings_per_node = 1;
