@@ -17,7 +17,7 @@ struct ActionHeadOptions {
   int64_t heads = 4;
   int64_t ffn = 256;
   double dropout = 0.1;
-  int64_t num_actions = 4;
+  int64_t num_actions = 4;  // 0: no logits layer (the waypoint space scores candidates with decision())
   bool words_only = false;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ActionHeadOptions, d, heads, ffn, dropout, num_actions, words_only)
@@ -28,6 +28,12 @@ struct ActionHeadImpl : torch::nn::Module {
   // query [N, d] (undefined: the learned token)
   torch::Tensor forward(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
                         const torch::Tensor& obs, const torch::Tensor& query = {});
+  // The normalised decision vector the logits are read from: [N, d].
+  torch::Tensor decision(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
+                         const torch::Tensor& obs, const torch::Tensor& query = {});
+  // What the decision attends to: {context [N, S, d], block [N, 1, S] (true = hidden)}.
+  std::pair<torch::Tensor, torch::Tensor> context(const torch::Tensor& fused, const torch::Tensor& pad,
+                                                  const torch::Tensor& grids, const torch::Tensor& obs) const;
   ActionHeadOptions options;
   torch::Tensor token_;  // [d]
   CrossLayer attend_{nullptr};

@@ -13,12 +13,27 @@ torch::Tensor batch_steps(int64_t B, int64_t T, const torch::Device& dev) {
   return torch::arange(T, torch::TensorOptions().dtype(torch::kLong).device(dev)).view({1, T}).expand({B, T}).reshape({B * T});
 }
 
-// o^t tokens for all steps of a batch: [B, T, K+1, d].
-torch::Tensor encode_batch(ObservationEncoder& enc, const TrajectoryBatch& b, int64_t d, const torch::Device& dev) {
+// o^t tokens for all steps of a batch: [B, T, K+1, d]; `prev` is the policy's previous-action input.
+torch::Tensor encode_batch(ObservationEncoder& enc, const TrajectoryBatch& b, const torch::Tensor& prev, int64_t d,
+                           const torch::Device& dev) {
   const int64_t B = b.batch_size(), T = b.steps(), K = b.views();
   return enc->forward(b.rgb.reshape({B * T, K, -1}), b.depth.reshape({B * T, K, -1}), b.view_heading.reshape({B * T, K}),
-                      b.pose.reshape({B * T, 4}), b.prev_action.reshape({B * T}), batch_steps(B, T, dev))
+                      b.pose.reshape({B * T, 4}), prev.flatten(0, 1), batch_steps(B, T, dev))
       .view({B, T, K + 1, d});
+}
+
+// The candidate scorer of a baseline (waypoint space): its state alone ranks the candidate tokens.
+CandidateScorer baseline_scorer(const PolicyOptions& o) {
+  return CandidateScorer(CandidateScorerOptions{o.d, o.heads, static_cast<int64_t>(o.ffn_mult) * o.d, o.dropout, false});
+}
+
+// Waypoint-space logits over every step of a batch: state [B, T, d], tokens [B, T, K+1, d] → [B, T, 1 + C].
+torch::Tensor score_batch(CandidateScorer& scorer, const torch::Tensor& state, const torch::Tensor& tokens,
+                          const TrajectoryBatch& b) {
+  const int64_t B = state.size(0), T = state.size(1), K = tokens.size(2) - 1;
+  return scorer->forward(state.flatten(0, 1), tokens.narrow(2, 0, K).flatten(0, 1), b.view_heading.flatten(0, 1),
+                         b.candidates.flatten(0, 1), b.candidate_mask.flatten(0, 1))
+      .view({B, T, -1});
 }
 
 void need_reset(const torch::Tensor& t) {
@@ -31,11 +46,12 @@ void need_reset(const torch::Tensor& t) {
 
 Seq2SeqPolicy::Seq2SeqPolicy(const PolicyOptions& o) : Policy(o) {
   const int64_t d = o.d, A = action_space_->num_actions();
-  obs_enc_ = register_module("obs_enc", ObservationEncoder(ObservationEncoderOptions{d, o.rgb_dim, o.depth_dim, A}));
+  obs_enc_ = register_module("obs_enc", ObservationEncoder(observation_options()));
   embed_ = register_module("embed", torch::nn::Embedding(torch::nn::EmbeddingOptions(o.vocab_size, d).padding_idx(0)));
   text_ = register_module("text", torch::nn::GRU(torch::nn::GRUOptions(d, d).batch_first(true)));
   cell_ = register_module("cell", torch::nn::GRUCell(torch::nn::GRUCellOptions(2 * d, d)));
-  logits_ = register_module("logits", torch::nn::Linear(d, A));
+  if (waypoint_space()) candidates_ = register_module("candidates", baseline_scorer(o));
+  else logits_ = register_module("logits", torch::nn::Linear(d, A));
   progress_ = register_module("progress", torch::nn::Linear(d, 1));
 }
 
@@ -59,10 +75,14 @@ StepOutput Seq2SeqPolicy::act(const StepObservation& obs_in) {
   need_reset(h_);
   torch::NoGradGuard g;
   auto o = prepare_step(obs_in);
-  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, o.prev_action, step_tensor(batch_, steps_, device_));
+  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), step_tensor(batch_, steps_, device_));
   h_ = cell_->forward(torch::cat({tok.mean(1), instr_}, -1), h_);
   ++steps_;
-  return {logits_->forward(h_), torch::sigmoid(progress_->forward(h_).squeeze(-1)), {}};
+  const int64_t K = tok.size(1) - 1;
+  auto logits = waypoint_space() ? candidates_->forward(h_, tok.narrow(1, 0, K), o.view_heading, o.candidates,
+                                                        o.candidate_mask)
+                                 : logits_->forward(h_);
+  return {logits, torch::sigmoid(progress_->forward(h_).squeeze(-1)), {}};
 }
 
 BatchOutput Seq2SeqPolicy::forward_batch(const TrajectoryBatch& batch) {
@@ -70,7 +90,8 @@ BatchOutput Seq2SeqPolicy::forward_batch(const TrajectoryBatch& batch) {
   const int64_t B = b.batch_size(), T = b.steps(), d = options_.d;
   auto [tokens, pad] = prepare_instruction(b.instruction);
   auto instr = encode(tokens, pad);
-  auto obs = encode_batch(obs_enc_, b, d, device_).mean(2);  // [B, T, d]
+  auto tokens_all = encode_batch(obs_enc_, b, previous(b), d, device_);  // [B, T, K+1, d]
+  auto obs = tokens_all.mean(2);                                          // [B, T, d]
   auto h = torch::zeros({B, d}, instr.options());
   std::vector<torch::Tensor> hs;
   for (int64_t t = 0; t < T; ++t) {
@@ -81,7 +102,7 @@ BatchOutput Seq2SeqPolicy::forward_batch(const TrajectoryBatch& batch) {
   auto H = torch::stack(hs, 1);
   BatchOutput out;
   out.word_pad = pad;
-  out.action_logits = logits_->forward(H);
+  out.action_logits = waypoint_space() ? score_batch(candidates_, H, tokens_all, b) : logits_->forward(H);
   out.progress = torch::sigmoid(progress_->forward(H).squeeze(-1));
   return out;
 }
@@ -95,20 +116,22 @@ std::vector<int64_t> Seq2SeqPolicy::state_sizes() const {
 CmaPolicy::CmaPolicy(const PolicyOptions& o) : Policy(o) {
   const int64_t d = o.d, A = action_space_->num_actions();
   if (d % 2 != 0) fail("", "model", "d", "CMA needs an even d (bidirectional text GRU)");
-  obs_enc_ = register_module("obs_enc", ObservationEncoder(ObservationEncoderOptions{d, o.rgb_dim, o.depth_dim, A}));
+  obs_enc_ = register_module("obs_enc", ObservationEncoder(observation_options()));
   embed_ = register_module("embed", torch::nn::Embedding(torch::nn::EmbeddingOptions(o.vocab_size, d).padding_idx(0)));
   text_ = register_module("text", torch::nn::GRU(torch::nn::GRUOptions(d, d / 2).batch_first(true).bidirectional(true)));
   state_cell_ = register_module("state_cell", torch::nn::GRUCell(torch::nn::GRUCellOptions(2 * d, d)));
   second_cell_ = register_module("second_cell", torch::nn::GRUCell(torch::nn::GRUCellOptions(4 * d, d)));
   text_attn_ = register_module("text_attn", Attention(d, o.heads, o.dropout));
   visual_attn_ = register_module("visual_attn", Attention(d, o.heads, o.dropout));
-  logits_ = register_module("logits", torch::nn::Linear(d, A));
+  if (waypoint_space()) candidates_ = register_module("candidates", baseline_scorer(o));
+  else logits_ = register_module("logits", torch::nn::Linear(d, A));
   progress_ = register_module("progress", torch::nn::Linear(2 * d, 1));
 }
 
 std::pair<torch::Tensor, torch::Tensor> CmaPolicy::step(const torch::Tensor& obs, const torch::Tensor& words,
                                                         const torch::Tensor& pad, torch::Tensor& h1,
-                                                        torch::Tensor& h2) {
+                                                        torch::Tensor& h2, const torch::Tensor& view_heading,
+                                                        const torch::Tensor& candidates, const torch::Tensor& mask) {
   const int64_t K = obs.size(1) - 1;
   auto views = obs.narrow(1, 0, K);
   auto state = obs.select(1, K);
@@ -116,7 +139,8 @@ std::pair<torch::Tensor, torch::Tensor> CmaPolicy::step(const torch::Tensor& obs
   auto t_ctx = text_attn_->forward(h1.unsqueeze(1), words, key_block(pad)).squeeze(1);
   auto v_ctx = visual_attn_->forward(t_ctx.unsqueeze(1), views, torch::Tensor()).squeeze(1);
   h2 = second_cell_->forward(torch::cat({h1, t_ctx, v_ctx, state}, -1), h2);
-  return {logits_->forward(h2), torch::sigmoid(progress_->forward(torch::cat({h2, t_ctx}, -1)).squeeze(-1))};
+  auto logits = waypoint_space() ? candidates_->forward(h2, views, view_heading, candidates, mask) : logits_->forward(h2);
+  return {logits, torch::sigmoid(progress_->forward(torch::cat({h2, t_ctx}, -1)).squeeze(-1))};
 }
 
 void CmaPolicy::reset(const torch::Tensor& instruction) {
@@ -134,8 +158,8 @@ StepOutput CmaPolicy::act(const StepObservation& obs_in) {
   need_reset(h1_);
   torch::NoGradGuard g;
   auto o = prepare_step(obs_in);
-  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, o.prev_action, step_tensor(batch_, steps_, device_));
-  auto [logits, progress] = step(tok, words_, pad_, h1_, h2_);
+  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), step_tensor(batch_, steps_, device_));
+  auto [logits, progress] = step(tok, words_, pad_, h1_, h2_, o.view_heading, o.candidates, o.candidate_mask);
   ++steps_;
   return {logits, progress, {}};
 }
@@ -145,7 +169,7 @@ BatchOutput CmaPolicy::forward_batch(const TrajectoryBatch& batch) {
   const int64_t B = b.batch_size(), T = b.steps(), d = options_.d;
   auto [tokens, pad] = prepare_instruction(b.instruction);
   auto words = std::get<0>(text_->forward(embed_->forward(tokens)));
-  auto obs = encode_batch(obs_enc_, b, d, device_);
+  auto obs = encode_batch(obs_enc_, b, previous(b), d, device_);
   auto h1 = torch::zeros({B, d}, words.options()), h2 = torch::zeros({B, d}, words.options());
   std::vector<torch::Tensor> ls, ps;
   for (int64_t t = 0; t < T; ++t) {
@@ -153,7 +177,9 @@ BatchOutput CmaPolicy::forward_batch(const TrajectoryBatch& batch) {
       h1 = h1.detach();
       h2 = h2.detach();
     }
-    auto [l, p] = step(obs.select(1, t), words, pad, h1, h2);
+    auto [l, p] = waypoint_space() ? step(obs.select(1, t), words, pad, h1, h2, b.view_heading.select(1, t),
+                                          b.candidates.select(1, t), b.candidate_mask.select(1, t))
+                                   : step(obs.select(1, t), words, pad, h1, h2);
     ls.push_back(l);
     ps.push_back(p);
   }
@@ -201,14 +227,15 @@ torch::Tensor HistoryLayerImpl::forward_last(const torch::Tensor& history, const
 
 HistoryPolicy::HistoryPolicy(const PolicyOptions& o) : Policy(o) {
   const int64_t d = o.d, A = action_space_->num_actions(), ffn = static_cast<int64_t>(o.ffn_mult) * d;
-  obs_enc_ = register_module("obs_enc", ObservationEncoder(ObservationEncoderOptions{d, o.rgb_dim, o.depth_dim, A}));
+  obs_enc_ = register_module("obs_enc", ObservationEncoder(observation_options()));
   token_ = register_module("token", torch::nn::Linear(d, d));
   text_ = register_module("text", InstructionEncoder(InstructionEncoderOptions{d, o.vocab_size, o.max_instruction_len,
                                                                                o.layers, o.heads, ffn, o.dropout}));
   layers_ = register_module("layers", torch::nn::ModuleList());
   for (int i = 0; i < o.layers; ++i) layers_->push_back(HistoryLayer(d, o.heads, ffn, o.dropout));
   norm_ = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
-  logits_ = register_module("logits", torch::nn::Linear(d, A));
+  if (waypoint_space()) candidates_ = register_module("candidates", baseline_scorer(o));
+  else logits_ = register_module("logits", torch::nn::Linear(d, A));
   progress_ = register_module("progress", torch::nn::Linear(d, 1));
 }
 
@@ -226,7 +253,7 @@ StepOutput HistoryPolicy::act(const StepObservation& obs_in) {
   need_reset(words_);
   torch::NoGradGuard g;
   auto o = prepare_step(obs_in);
-  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, o.prev_action, step_tensor(batch_, steps_, device_));
+  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), step_tensor(batch_, steps_, device_));
   auto x = token_->forward(tok.mean(1)).unsqueeze(1);  // [B, 1, d]
   for (size_t l = 0; l < layers_->size(); ++l) {
     cache_[l] = cache_[l].defined() ? torch::cat({cache_[l], x}, 1) : x;
@@ -234,7 +261,11 @@ StepOutput HistoryPolicy::act(const StepObservation& obs_in) {
   }
   auto h = norm_->forward(x.squeeze(1));
   ++steps_;
-  return {logits_->forward(h), torch::sigmoid(progress_->forward(h).squeeze(-1)), {}};
+  const int64_t K = tok.size(1) - 1;
+  auto logits = waypoint_space() ? candidates_->forward(h, tok.narrow(1, 0, K), o.view_heading, o.candidates,
+                                                        o.candidate_mask)
+                                 : logits_->forward(h);
+  return {logits, torch::sigmoid(progress_->forward(h).squeeze(-1)), {}};
 }
 
 BatchOutput HistoryPolicy::forward_batch(const TrajectoryBatch& batch) {
@@ -242,12 +273,13 @@ BatchOutput HistoryPolicy::forward_batch(const TrajectoryBatch& batch) {
   const int64_t d = options_.d;
   auto [tokens, pad] = prepare_instruction(b.instruction);
   auto words = text_->forward(tokens, pad);
-  auto x = token_->forward(encode_batch(obs_enc_, b, d, device_).mean(2));  // [B, T, d]
+  auto tokens_all = encode_batch(obs_enc_, b, previous(b), d, device_);  // [B, T, K+1, d]
+  auto x = token_->forward(tokens_all.mean(2));                           // [B, T, d]
   for (auto& layer : *layers_) x = layer->as<HistoryLayerImpl>()->forward(x, words, pad);
   auto h = norm_->forward(x);
   BatchOutput out;
   out.word_pad = pad;
-  out.action_logits = logits_->forward(h);
+  out.action_logits = waypoint_space() ? score_batch(candidates_, h, tokens_all, b) : logits_->forward(h);
   out.progress = torch::sigmoid(progress_->forward(h).squeeze(-1));
   return out;
 }

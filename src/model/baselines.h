@@ -3,10 +3,12 @@
 // (DESIGN §6.13): Seq2Seq (GRU, VLN-CE), CMA (VLN-CE's cross-modal attention policy with progress
 // monitor) and a full-history transformer (HAMT-like: each step attends over every past observation, so
 // its per-step cost and held state grow with t). The unimodal controls are the `modality` switch of
-// PolicyOptions and apply to every policy. Their losses: L_Action and L_Pro (progress monitor); the
+// PolicyOptions and apply to every policy. In the waypoint space each scores the candidate tokens with
+// its state vector (CandidateScorer: for CMA this is Hong et al.'s CWP-CMA). Their losses: L_Action and L_Pro (progress monitor); the
 // RVI/ALG terms need heads these models do not have and are absent.
 #include <torch/torch.h>
 
+#include "model/candidate_scorer.h"
 #include "model/instruction_encoder.h"
 #include "model/layers.h"
 #include "model/observation_encoder.h"
@@ -26,7 +28,8 @@ class Seq2SeqPolicy : public Policy {
   torch::nn::Embedding embed_{nullptr};
   torch::nn::GRU text_{nullptr};
   torch::nn::GRUCell cell_{nullptr};
-  torch::nn::Linear logits_{nullptr}, progress_{nullptr};
+  torch::nn::Linear logits_{nullptr}, progress_{nullptr};  // logits_: low-level space only
+  CandidateScorer candidates_{nullptr};                   // waypoint space only
 
  private:
   torch::Tensor encode(const torch::Tensor& tokens, const torch::Tensor& pad);  // → [B, d]
@@ -46,12 +49,16 @@ class CmaPolicy : public Policy {
   torch::nn::GRU text_{nullptr};  // bidirectional, d/2 per direction
   torch::nn::GRUCell state_cell_{nullptr}, second_cell_{nullptr};
   Attention text_attn_{nullptr}, visual_attn_{nullptr};
-  torch::nn::Linear logits_{nullptr}, progress_{nullptr};
+  torch::nn::Linear logits_{nullptr}, progress_{nullptr};  // logits_: low-level space only
+  CandidateScorer candidates_{nullptr};                   // waypoint space only
 
  private:
-  // One step: obs tokens [B, K+1, d] → {logits [B, A], progress [B]}, updating h1/h2.
+  // One step: obs tokens [B, K+1, d] → {logits [B, A], progress [B]}, updating h1/h2. Waypoint space:
+  // view_heading [B, K], candidates [B, C, 2], mask [B, C].
   std::pair<torch::Tensor, torch::Tensor> step(const torch::Tensor& obs, const torch::Tensor& words,
-                                               const torch::Tensor& pad, torch::Tensor& h1, torch::Tensor& h2);
+                                               const torch::Tensor& pad, torch::Tensor& h1, torch::Tensor& h2,
+                                               const torch::Tensor& view_heading = {},
+                                               const torch::Tensor& candidates = {}, const torch::Tensor& mask = {});
   torch::Tensor words_, pad_, h1_, h2_;
 };
 
@@ -83,7 +90,8 @@ class HistoryPolicy : public Policy {
   InstructionEncoder text_{nullptr};
   torch::nn::ModuleList layers_;
   torch::nn::LayerNorm norm_{nullptr};
-  torch::nn::Linear logits_{nullptr}, progress_{nullptr};
+  torch::nn::Linear logits_{nullptr}, progress_{nullptr};  // logits_: low-level space only
+  CandidateScorer candidates_{nullptr};                   // waypoint space only
 
  private:
   torch::Tensor words_, pad_;

@@ -26,6 +26,9 @@ TrajectoryBatch TrajectoryBatch::to(const torch::Device& dev) const {
   b.view_heading = move(view_heading, dev, f);
   b.pose = move(pose, dev, f);
   b.prev_action = move(prev_action, dev, l);
+  b.prev_move = move(prev_move, dev, f);
+  b.candidates = move(candidates, dev, f);
+  b.candidate_mask = move(candidate_mask, dev, torch::kBool);
   b.expert_action = move(expert_action, dev, l);
   b.step_mask = move(step_mask, dev, torch::kBool);
   b.ego_map = move(ego_map, dev, l);
@@ -68,7 +71,12 @@ void validate_batch(const TrajectoryBatch& b, int64_t rgb_dim, int64_t depth_dim
   check("depth", b.depth, {B, T, K, depth_dim}, true);
   check("view_heading", b.view_heading, {B, T, K}, true);
   check("pose", b.pose, {B, T, 4}, true);
-  check("prev_action", b.prev_action, {B, T}, true);
+  // Either space's previous-action input: the policy checks that its own one is present.
+  check("prev_action", b.prev_action, {B, T}, false);
+  check("prev_move", b.prev_move, {B, T, 4}, false);
+  check("candidates", b.candidates, {B, T, -1, 2}, false);
+  const int64_t C = b.candidates.defined() ? b.candidates.size(2) : -1;
+  check("candidate_mask", b.candidate_mask, {B, T, C}, b.candidates.defined());
   check("step_mask", b.step_mask, {B, T}, true);
   check("instruction", b.instruction, {B, -1}, true);
   const int64_t L = b.instruction.size(1);

@@ -13,8 +13,14 @@ struct TrajectoryBatch {
   torch::Tensor depth;          // [B, T, K, depth_dim]
   torch::Tensor view_heading;   // [B, T, K] radians, each view's heading relative to the agent's
   torch::Tensor pose;           // [B, T, 4] (x, y, sin θ, cos θ), start-relative, metres
-  torch::Tensor prev_action;    // [B, T] int64, −1 = none (step 0)
-  torch::Tensor expert_action;  // [B, T] int64 labels
+  torch::Tensor prev_action;    // [B, T] int64, −1 = none (step 0); low-level space
+  // Waypoint space (DESIGN §4a), where a step is a decision: the executed previous move (sin, cos of the
+  // turn, planar metres moved, STOP flag; all 0 at step 0), and the candidates (relative heading in rad,
+  // distance in metres; C = kMaxWaypointCandidates, padded) with their mask.
+  torch::Tensor prev_move;       // [B, T, 4]
+  torch::Tensor candidates;      // [B, T, C, 2]
+  torch::Tensor candidate_mask;  // [B, T, C] bool, true = a real candidate
+  torch::Tensor expert_action;  // [B, T] int64 labels (waypoint space: 0 STOP, 1 + i candidate i)
   torch::Tensor step_mask;      // [B, T] bool, true = real step
   torch::Tensor ego_map;        // [B, T, H, W] int64 category 0..C−1, −1 = never observed
   torch::Tensor vsp_presence;   // [B, T, K, vsp_categories] 0/1
@@ -47,7 +53,10 @@ struct StepObservation {
   torch::Tensor depth;         // [B, K, depth_dim]
   torch::Tensor view_heading;  // [B, K]
   torch::Tensor pose;          // [B, 4]
-  torch::Tensor prev_action;   // [B] int64, −1 at step 0
+  torch::Tensor prev_action;   // [B] int64, −1 at step 0 (low-level space)
+  torch::Tensor prev_move;       // [B, 4] waypoint space, as in TrajectoryBatch
+  torch::Tensor candidates;      // [B, C, 2]
+  torch::Tensor candidate_mask;  // [B, C] bool
 };
 
 struct StepOutput {

@@ -7,8 +7,7 @@ namespace rvinav::model {
 
 IsrPolicy::IsrPolicy(const PolicyOptions& o) : Policy(o) {
   const int64_t ffn = static_cast<int64_t>(o.ffn_mult) * o.d;
-  obs_enc_ = register_module("obs_enc", ObservationEncoder(ObservationEncoderOptions{o.d, o.rgb_dim, o.depth_dim,
-                                                                                     action_space_->num_actions()}));
+  obs_enc_ = register_module("obs_enc", ObservationEncoder(observation_options()));
   isr_ = register_module("isr", Isr(IsrOptions{o.d, o.grid_h, o.grid_w, o.layers, o.heads, ffn, o.dropout,
                                                o.grid_pos_scale}));
   vi_ = register_module("vi", ViHeads(ViHeadsOptions{o.d, o.rgb_dim, o.z_dim}));
@@ -21,8 +20,10 @@ IsrPolicy::IsrPolicy(const PolicyOptions& o) : Policy(o) {
   fusion_ = register_module("fusion", Fusion(FusionOptions{o.d, o.layers, o.heads, ffn, o.dropout,
                                                            o.fusion == "both_ways"}));
   action_ = register_module("action", ActionHead(ActionHeadOptions{o.d, o.heads, ffn, o.dropout,
-                                                                   action_space_->num_actions(),
+                                                                   waypoint_space() ? 0 : action_space_->num_actions(),
                                                                    o.decision_context == "words"}));
+  if (waypoint_space())
+    candidates_ = register_module("candidates", CandidateScorer(CandidateScorerOptions{o.d, o.heads, ffn, o.dropout, true}));
   progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d, o.progress_position}));
   pa_ = register_module("pa", PositionAlignHead(PositionAlignHeadOptions{o.d, o.max_instruction_len}));
 }
@@ -42,13 +43,13 @@ StepOutput IsrPolicy::act(const StepObservation& obs_in) {
   torch::NoGradGuard no_grad;
   auto obs = prepare_step(obs_in);
   auto step = torch::full({batch_}, steps_, torch::TensorOptions().dtype(torch::kLong).device(device_));
-  auto tokens = obs_enc_->forward(obs.rgb, obs.depth, obs.view_heading, obs.pose, obs.prev_action, step);
+  auto tokens = obs_enc_->forward(obs.rgb, obs.depth, obs.view_heading, obs.pose, previous(obs), step);
   m_ = isr_->forward(m_, tokens, torch::Tensor()).first;
   StepOutput out;
   torch::Tensor scene;
   auto fused = fusion_->forward(prepared_, pad_, m_, &out.affinity, both_ways() ? tokens : torch::Tensor(),
                                 both_ways() ? &scene : nullptr);
-  out.logits = decide(fused, pad_, m_, tokens, scene);
+  out.logits = decide(fused, pad_, m_, tokens, scene, obs.view_heading, obs.candidates, obs.candidate_mask);
   out.progress = progress_->forward(fused, pad_).second;
   ++steps_;
   return out;
@@ -60,12 +61,19 @@ std::vector<int64_t> IsrPolicy::state_sizes() const {
 }
 
 torch::Tensor IsrPolicy::decide(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
-                                const torch::Tensor& obs, const torch::Tensor& scene) {
-  if (!both_ways()) return action_->forward(fused, pad, grids, obs);
+                                const torch::Tensor& obs, const torch::Tensor& scene, const torch::Tensor& view_heading,
+                                const torch::Tensor& candidates, const torch::Tensor& mask) {
   const int64_t hw = grids.size(1), n_o = obs.size(1);
-  auto scene_obs = scene.narrow(1, hw, n_o);
-  // The state token (pose + previous action) is o^t's last token.
-  return action_->forward(fused, pad, scene.narrow(1, 0, hw), scene_obs, scene_obs.select(1, n_o - 1));
+  // both_ways: the language-aware grids and o^t, and the state token (pose + previous action, o^t's last
+  // token) as the query.
+  auto g = both_ways() ? scene.narrow(1, 0, hw) : grids;
+  auto o = both_ways() ? scene.narrow(1, hw, n_o) : obs;
+  auto query = both_ways() ? o.select(1, n_o - 1) : torch::Tensor();
+  if (!waypoint_space()) return action_->forward(fused, pad, g, o, query);
+  auto h = action_->decision(fused, pad, g, o, query);
+  auto [ctx, block] = action_->context(fused, pad, g, o);
+  // Candidate tokens from the raw view tokens of o^t: where each candidate points, before language.
+  return candidates_->forward(h, obs.narrow(1, 0, n_o - 1), view_heading, candidates, mask, ctx, block);
 }
 
 torch::Tensor IsrPolicy::fuse_by_trajectory(const torch::Tensor& prepared, const torch::Tensor& pad,
@@ -119,7 +127,7 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   auto lopt = torch::TensorOptions().dtype(torch::kLong).device(device_);
   auto step = torch::arange(T, lopt).view({1, T}).expand({B, T}).reshape({B * T}).index_select(0, pk.flat);
   auto obs = obs_enc_->forward(real(b.rgb), real(b.depth), real(b.view_heading), real(b.pose),
-                               real(b.prev_action), step);  // [N, K + 1, d]
+                               real(previous(b)), step);  // [N, K + 1, d]
 
   const bool vi_on = loss_enabled(lo, "con") || loss_enabled(lo, "kl");
   torch::Tensor query_tokens;
@@ -159,7 +167,13 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   torch::Tensor affinity, scene;
   auto fused = fuse_by_trajectory(prepared, pad, grids, pk, &affinity, both_ways() ? obs : torch::Tensor(),
                                   both_ways() ? &scene : nullptr);
-  out.action_logits = unpack_steps(decide(fused, pad_real, grids, obs, scene), pk);
+  torch::Tensor cand_view, cands, cand_mask;
+  if (waypoint_space()) {
+    cand_view = real(b.view_heading);
+    cands = real(b.candidates);
+    cand_mask = real(b.candidate_mask);
+  }
+  out.action_logits = unpack_steps(decide(fused, pad_real, grids, obs, scene, cand_view, cands, cand_mask), pk);
   out.affinity = unpack_steps(affinity, pk);
   if (!is_training()) {
     out.grids = unpack_steps(grids, pk);

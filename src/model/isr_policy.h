@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include "model/action_head.h"
+#include "model/candidate_scorer.h"
 #include "model/alg_losses.h"
 #include "model/fusion.h"
 #include "model/instruction_encoder.h"
@@ -37,6 +38,7 @@ class IsrPolicy : public Policy {
   InstructionEncoder text_{nullptr};
   Fusion fusion_{nullptr};
   ActionHead action_{nullptr};
+  CandidateScorer candidates_{nullptr};  // waypoint space only
   ProgressTracker progress_{nullptr};
   PositionAlignHead pa_{nullptr};
 
@@ -48,8 +50,11 @@ class IsrPolicy : public Policy {
                                    const torch::Tensor& grids, const StepPacking& pk, torch::Tensor* affinity,
                                    const torch::Tensor& obs, torch::Tensor* scene);
   // Action logits [N, A]: the learned decision token (fusion words) or the language-aware state token.
+  // Waypoint space: that token's vector scores the candidate tokens (view_heading [N, K], candidates
+  // [N, C, 2], mask [N, C]), which attend to the same words, grids and o^t first.
   torch::Tensor decide(const torch::Tensor& fused, const torch::Tensor& pad, const torch::Tensor& grids,
-                       const torch::Tensor& obs, const torch::Tensor& scene);
+                       const torch::Tensor& obs, const torch::Tensor& scene, const torch::Tensor& view_heading = {},
+                       const torch::Tensor& candidates = {}, const torch::Tensor& mask = {});
   bool both_ways() const { return options_.fusion == "both_ways"; }
   // Episode state between act() calls.
   torch::Tensor m_;         // [B, hw, d]

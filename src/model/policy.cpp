@@ -26,16 +26,26 @@ void Policy::set_device(const torch::Device& device) {
   to(device);
 }
 
+ObservationEncoderOptions Policy::observation_options() const {
+  return {options_.d, options_.rgb_dim, options_.depth_dim, action_space_->num_actions(), waypoint_space()};
+}
+
+LossOptions Policy::effective_loss() const {
+  LossOptions lo = options_.loss;
+  if (waypoint_space()) lo.gamma_iw = 1.0;
+  return lo;
+}
+
 LossResult Policy::loss(const TrajectoryBatch& batch, const BatchOutput& out) const {
   auto b = batch.to(device_);
-  return compute_losses(options_.loss, options_.k, b, out);
+  return compute_losses(effective_loss(), options_.k, b, out);
 }
 
 LossResult Policy::forward_loss(const TrajectoryBatch& batch) {
   auto b = batch.to(device_);
   if (!b.query_step.defined()) b.query_step = query_steps(b);
   auto out = forward_batch(b);
-  return compute_losses(options_.loss, options_.k, b, out);
+  return compute_losses(effective_loss(), options_.k, b, out);
 }
 
 std::pair<torch::Tensor, torch::Tensor> Policy::prepare_instruction(const torch::Tensor& tokens_in) const {
@@ -66,12 +76,19 @@ std::pair<torch::Tensor, torch::Tensor> Policy::prepare_instruction(const torch:
 
 TrajectoryBatch Policy::prepare_batch(const TrajectoryBatch& batch) const {
   validate_batch(batch, options_.rgb_dim, options_.depth_dim, false);
+  const char* prev = waypoint_space() ? "prev_move" : "prev_action";
+  if (!previous(batch).defined()) fail("batch", "", prev, "missing (needed by the " + options_.action_space + " space)");
+  if (waypoint_space() && (!batch.candidates.defined() || batch.candidates.size(2) != kMaxWaypointCandidates))
+    fail("batch", "", "candidates", "expected [B, T, " + std::to_string(kMaxWaypointCandidates) + ", 2]");
   auto b = batch.to(device_);
   if (options_.modality == "language_only") {
     b.rgb = torch::zeros_like(b.rgb);
     b.depth = torch::zeros_like(b.depth);
     b.view_heading = torch::zeros_like(b.view_heading);
     b.pose = torch::zeros_like(b.pose);
+    // The candidates come from the depth images: where they point is an observation too (their count,
+    // the mask, is kept so that the choice stays among real candidates).
+    if (b.candidates.defined()) b.candidates = torch::zeros_like(b.candidates);
   }
   return b;
 }
@@ -87,14 +104,27 @@ StepObservation Policy::prepare_step(const StepObservation& obs) const {
   check("depth", obs.depth, {B, K, options_.depth_dim});
   check("view_heading", obs.view_heading, {B, K});
   check("pose", obs.pose, {B, 4});
-  check("prev_action", obs.prev_action, {B});
+  if (waypoint_space()) {
+    check("prev_move", obs.prev_move, {B, 4});
+    check("candidates", obs.candidates, {B, kMaxWaypointCandidates, 2});
+    check("candidate_mask", obs.candidate_mask, {B, kMaxWaypointCandidates});
+  } else {
+    check("prev_action", obs.prev_action, {B});
+  }
   StepObservation o;
   o.rgb = obs.rgb.to(device_, torch::kFloat32);
   o.depth = obs.depth.to(device_, torch::kFloat32);
   o.view_heading = obs.view_heading.to(device_, torch::kFloat32);
   o.pose = obs.pose.to(device_, torch::kFloat32);
-  o.prev_action = obs.prev_action.to(device_, torch::kLong);
+  if (waypoint_space()) {
+    o.prev_move = obs.prev_move.to(device_, torch::kFloat32);
+    o.candidates = obs.candidates.to(device_, torch::kFloat32);
+    o.candidate_mask = obs.candidate_mask.to(device_, torch::kBool);
+  } else {
+    o.prev_action = obs.prev_action.to(device_, torch::kLong);
+  }
   if (options_.modality == "language_only") {
+    if (o.candidates.defined()) o.candidates = torch::zeros_like(o.candidates);
     o.rgb = torch::zeros_like(o.rgb);
     o.depth = torch::zeros_like(o.depth);
     o.view_heading = torch::zeros_like(o.view_heading);

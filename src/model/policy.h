@@ -12,6 +12,7 @@
 #include "model/action_space.h"
 #include "model/batch.h"
 #include "model/losses.h"
+#include "model/observation_encoder.h"
 #include "model/policy_options.h"
 
 namespace rvinav::model {
@@ -23,6 +24,8 @@ class Policy : public torch::nn::Module {
 
   const PolicyOptions& options() const { return options_; }
   const ActionSpace& action_space() const { return *action_space_; }
+  // DESIGN §4a: a step is a decision among candidate waypoints (logits [.., 1 + kMaxWaypointCandidates]).
+  bool waypoint_space() const { return options_.action_space == "waypoint"; }
   torch::Device device() const { return device_; }
 
   // Starts episodes for a batch of agents: instruction [B, L] int64 token ids (0 = pad).
@@ -50,6 +53,14 @@ class Policy : public torch::nn::Module {
   StepObservation prepare_step(const StepObservation& obs) const;
   // tokens [B, L] → {tokens trimmed to max_instruction_len (after the modality switch), pad [B, L]}.
   std::pair<torch::Tensor, torch::Tensor> prepare_instruction(const torch::Tensor& tokens) const;
+  // The observation encoder of this policy's action space (the previous action as an index or a move).
+  ObservationEncoderOptions observation_options() const;
+  // The previous-action input of that encoder: prev_move in the waypoint space, else prev_action.
+  const torch::Tensor& previous(const TrajectoryBatch& b) const { return waypoint_space() ? b.prev_move : b.prev_action; }
+  const torch::Tensor& previous(const StepObservation& o) const { return waypoint_space() ? o.prev_move : o.prev_action; }
+  // The loss options as applied: inflection weighting is off in the waypoint space (every decision is a
+  // choice, DESIGN §4a: γ_IW = 1).
+  LossOptions effective_loss() const;
   // VI query steps t' ~ U[0, min(t + k, T_b − 1)] for every (b, t) (or the batch's own).
   torch::Tensor query_steps(const TrajectoryBatch& batch) const;
 

@@ -247,7 +247,9 @@ void validate(const PolicyOptions& o, const std::string& source) {
     fail(source, "model", "decision_context", "only the ISR policy has a decision token");
   if (o.decision_context == "words" && o.modality == "vision_only")
     fail(source, "model", "decision_context", "'words' needs the instruction (modality is vision_only)");
-  one_of("action_space", o.action_space, {"low_level"});
+  one_of("action_space", o.action_space, {"low_level", "waypoint"});
+  if (o.action_space == "waypoint" && o.decision_context == "words")
+    fail(source, "model", "decision_context", "'words' has no waypoint-space form (the candidates attend to the words and grids)");
   one_of("fusion", o.fusion, {"words", "both_ways"});
   one_of("word_position", o.word_position, {"learned", "sinusoidal"});
   one_of("alg_select", o.alg_select, {"argmax", "straight_through"});

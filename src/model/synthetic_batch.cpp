@@ -65,12 +65,35 @@ TrajectoryBatch synthetic_batch(const PolicyOptions& o, const SyntheticBatchSpec
   b.label_action = label(2);
   b.label_orientation = label(3);
   b.label_other = label(4);
+  if (o.action_space == "waypoint") add_synthetic_waypoints(b);
   return b;
 }
 
+void add_synthetic_waypoints(TrajectoryBatch& b) {
+  const int64_t B = b.batch_size(), T = b.steps(), C = kMaxWaypointCandidates;
+  auto count = torch::randint(0, C + 1, {B, T}, torch::kLong);
+  b.candidate_mask = torch::arange(C, torch::kLong).view({1, 1, C}) < count.unsqueeze(-1);
+  auto heading = (torch::rand({B, T, C}) * 2 - 1) * M_PI;
+  auto distance = 0.5 + torch::rand({B, T, C}) * 2.5;
+  b.candidates = (torch::stack({heading, distance}, -1) * b.candidate_mask.unsqueeze(-1)).contiguous();
+  // The label: STOP or a real candidate; every trajectory ends with STOP.
+  b.expert_action = (torch::rand({B, T}) * (count + 1).to(torch::kFloat32)).floor().to(torch::kLong).clamp_max(count);
+  auto len = b.step_mask.sum(1);
+  for (int64_t i = 0; i < B; ++i) b.expert_action[i][len[i].item<int64_t>() - 1] = 0;
+  auto turn = (torch::rand({B, T}) * 2 - 1) * M_PI;
+  b.prev_move = torch::stack({torch::sin(turn), torch::cos(turn), torch::rand({B, T}) * 3, torch::zeros({B, T})}, -1);
+  b.prev_move.select(1, 0).zero_();
+}
+
 StepObservation step_of(const TrajectoryBatch& b, int64_t t) {
-  return {b.rgb.select(1, t), b.depth.select(1, t), b.view_heading.select(1, t), b.pose.select(1, t),
-          b.prev_action.select(1, t)};
+  StepObservation o{b.rgb.select(1, t), b.depth.select(1, t), b.view_heading.select(1, t), b.pose.select(1, t),
+                    b.prev_action.defined() ? b.prev_action.select(1, t) : torch::Tensor()};
+  if (b.prev_move.defined()) o.prev_move = b.prev_move.select(1, t);
+  if (b.candidates.defined()) {
+    o.candidates = b.candidates.select(1, t);
+    o.candidate_mask = b.candidate_mask.select(1, t);
+  }
+  return o;
 }
 
 }  // namespace rvinav::model

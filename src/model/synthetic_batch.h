@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "model/action_space.h"
 #include "model/batch.h"
 #include "model/policy_options.h"
 
@@ -23,8 +24,11 @@ struct SyntheticBatchSpec {
   uint64_t seed = 0;
 };
 
-// Uses torch's global generator, seeded with spec.seed. Tensors are on the CPU.
+// Uses torch's global generator, seeded with spec.seed. Tensors are on the CPU. With options.action_space
+// "waypoint", add_synthetic_waypoints runs last (the low-level fields are the same as without it).
 TrajectoryBatch synthetic_batch(const PolicyOptions& options, const SyntheticBatchSpec& spec);
+// Random candidates (0–5 per step), previous moves and labels among STOP and the real candidates.
+void add_synthetic_waypoints(TrajectoryBatch& b);
 
 // The observation of step t of a batch (for stepping act() along a training batch).
 StepObservation step_of(const TrajectoryBatch& batch, int64_t t);

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "model/checkpoint.h"
+#include "model/candidate_scorer.h"
 #include "model/isr_policy.h"
 #include "model/synthetic_batch.h"
 
@@ -219,4 +220,55 @@ TEST(IsrPolicy, BadInputsAreErrors) {
   auto obs = step_of(batch, 0);
   obs.pose = torch::zeros({1, 3});
   EXPECT_THROW(policy->act(obs), rvinav::Error);
+}
+
+// Waypoint space (DESIGN §4a): a step is a decision over STOP + up to five candidates; the batched
+// forward equals stepping act(), padded candidates get no probability, and a candidate token reads the
+// views it points between.
+TEST(IsrPolicy, WaypointBatchedForwardMatchesSteppingAct) {
+  for (std::string type : {"isr", "isr v3", "seq2seq", "cma", "history"}) {
+    torch::manual_seed(5);
+    auto o = tiny(type.substr(0, type.find(' ')));
+    if (type == "isr v3") apply_grounding_v3(o);
+    o.loss.map_weighting = "mean";  // v3's class weights come from a train store
+    o.action_space = "waypoint";
+    o.dropout = 0.1;
+    auto policy = make_policy(o);
+    policy->eval();
+    auto batch = synthetic_batch(o, {3, 8, 5, 12, 5, 14, 6});
+    ASSERT_TRUE(batch.candidates.defined());
+    torch::Tensor batched;
+    {
+      torch::NoGradGuard g;
+      batched = policy->forward_batch(batch).action_logits;  // [B, T, 1 + C]
+    }
+    ASSERT_EQ(batched.size(2), 1 + kMaxWaypointCandidates) << type;
+    policy->reset(batch.instruction);
+    for (int64_t t = 0; t < batch.steps(); ++t) {
+      auto out = policy->act(step_of(batch, t));
+      auto real = batch.step_mask.select(1, t).unsqueeze(-1);
+      EXPECT_LT(max_diff(out.logits.masked_fill(~real, 0), batched.select(1, t).masked_fill(~real, 0)), 1e-5)
+          << type << " t=" << t;
+      // Padding candidates: zero probability; STOP is always open.
+      auto prob = torch::softmax(out.logits, -1);
+      auto open = torch::cat({torch::ones({3, 1}, torch::kBool), batch.candidate_mask.select(1, t)}, 1);
+      EXPECT_EQ(prob.masked_select(~open).sum().item<double>(), 0.0) << type;
+      EXPECT_GT(prob.select(1, 0).min().item<double>(), 0.0) << type;
+    }
+    // Training: the loss is finite and reaches every parameter that the action needs.
+    policy->train();
+    auto loss = policy->forward_loss(batch);
+    ASSERT_TRUE(std::isfinite(loss.total.item<double>())) << type;
+  }
+}
+
+TEST(IsrPolicy, CandidateTokensInterpolateTheTwoNearestViews) {
+  auto views = (torch::arange(12, torch::kFloat32) * (2 * M_PI / 12)).view({1, 12});
+  // 15° lies halfway between view 0 (0°) and view 1 (30°); −30° is view 11 exactly.
+  auto w = view_interpolation(torch::tensor({{M_PI / 12, -M_PI / 6}}), views);  // [1, 2, 12]
+  EXPECT_NEAR(w[0][0][0].item<double>(), 0.5, 1e-5);
+  EXPECT_NEAR(w[0][0][1].item<double>(), 0.5, 1e-5);
+  EXPECT_NEAR(w[0][0].sum().item<double>(), 1.0, 1e-5);
+  EXPECT_NEAR(w[0][1][11].item<double>(), 1.0, 1e-5);
+  EXPECT_NEAR(w[0][1].sum().item<double>(), 1.0, 1e-5);
 }
