@@ -5,10 +5,6 @@
 namespace rvinav::model {
 namespace {
 
-torch::Tensor step_tensor(int64_t batch, int64_t t, const torch::Device& dev) {
-  return torch::full({batch}, t, torch::TensorOptions().dtype(torch::kLong).device(dev));
-}
-
 torch::Tensor batch_steps(int64_t B, int64_t T, const torch::Device& dev) {
   return torch::arange(T, torch::TensorOptions().dtype(torch::kLong).device(dev)).view({1, T}).expand({B, T}).reshape({B * T});
 }
@@ -68,21 +64,22 @@ void Seq2SeqPolicy::reset(const torch::Tensor& instruction) {
   batch_ = tokens.size(0);
   instr_ = encode(tokens, pad);
   h_ = torch::zeros({batch_, options_.d}, instr_.options());
-  steps_ = 0;
+  reset_rows(batch_);
 }
 
 StepOutput Seq2SeqPolicy::act(const StepObservation& obs_in) {
   need_reset(h_);
   torch::NoGradGuard g;
   auto o = prepare_step(obs_in);
-  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), step_tensor(batch_, steps_, device_));
-  h_ = cell_->forward(torch::cat({tok.mean(1), instr_}, -1), h_);
-  ++steps_;
+  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), row_steps());
+  auto h = cell_->forward(torch::cat({tok.mean(1), instr_}, -1), h_);
   const int64_t K = tok.size(1) - 1;
-  auto logits = waypoint_space() ? candidates_->forward(h_, tok.narrow(1, 0, K), o.view_heading, o.candidates,
+  auto logits = waypoint_space() ? candidates_->forward(h, tok.narrow(1, 0, K), o.view_heading, o.candidates,
                                                         o.candidate_mask)
-                                 : logits_->forward(h_);
-  return {logits, torch::sigmoid(progress_->forward(h_).squeeze(-1)), {}};
+                                 : logits_->forward(h);
+  h_ = keep_inactive(o.active, h, h_);
+  advance_rows(o.active);
+  return {logits, torch::sigmoid(progress_->forward(h).squeeze(-1)), {}};
 }
 
 BatchOutput Seq2SeqPolicy::forward_batch(const TrajectoryBatch& batch) {
@@ -151,16 +148,19 @@ void CmaPolicy::reset(const torch::Tensor& instruction) {
   words_ = std::get<0>(text_->forward(embed_->forward(tokens)));
   h1_ = torch::zeros({batch_, options_.d}, words_.options());
   h2_ = torch::zeros_like(h1_);
-  steps_ = 0;
+  reset_rows(batch_);
 }
 
 StepOutput CmaPolicy::act(const StepObservation& obs_in) {
   need_reset(h1_);
   torch::NoGradGuard g;
   auto o = prepare_step(obs_in);
-  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), step_tensor(batch_, steps_, device_));
-  auto [logits, progress] = step(tok, words_, pad_, h1_, h2_, o.view_heading, o.candidates, o.candidate_mask);
-  ++steps_;
+  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), row_steps());
+  auto h1 = h1_, h2 = h2_;
+  auto [logits, progress] = step(tok, words_, pad_, h1, h2, o.view_heading, o.candidates, o.candidate_mask);
+  h1_ = keep_inactive(o.active, h1, h1_);
+  h2_ = keep_inactive(o.active, h2, h2_);
+  advance_rows(o.active);
   return {logits, progress, {}};
 }
 
@@ -216,11 +216,11 @@ torch::Tensor HistoryLayerImpl::forward(const torch::Tensor& x, const torch::Ten
 }
 
 torch::Tensor HistoryLayerImpl::forward_last(const torch::Tensor& history, const torch::Tensor& words,
-                                             const torch::Tensor& pad) {
+                                             const torch::Tensor& pad, const torch::Tensor& hidden) {
   const int64_t t = history.size(1) - 1;
   auto h = ln1_->forward(history);
   auto x = history.narrow(1, t, 1);
-  auto y = x + drop_->forward(self_->forward(h.narrow(1, t, 1), h, torch::Tensor()));
+  auto y = x + drop_->forward(self_->forward(h.narrow(1, t, 1), h, hidden));
   y = y + drop_->forward(ffn_->forward(ln2_->forward(y)));
   return cross_->forward(y, words, key_block(pad));
 }
@@ -246,21 +246,30 @@ void HistoryPolicy::reset(const torch::Tensor& instruction) {
   pad_ = pad;
   words_ = text_->forward(tokens, pad);
   cache_.assign(layers_->size(), torch::Tensor());
-  steps_ = 0;
+  valid_ = torch::Tensor();
+  reset_rows(batch_);
 }
 
 StepOutput HistoryPolicy::act(const StepObservation& obs_in) {
   need_reset(words_);
   torch::NoGradGuard g;
   auto o = prepare_step(obs_in);
-  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), step_tensor(batch_, steps_, device_));
+  auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), row_steps());
   auto x = token_->forward(tok.mean(1)).unsqueeze(1);  // [B, 1, d]
+  // Rows that do not act now append a history entry too (one tensor for the batch), hidden from every
+  // later step's attention.
+  valid_ = valid_.defined() ? torch::cat({valid_, o.active.unsqueeze(1)}, 1) : o.active.unsqueeze(1);  // [B, t+1]
+  // The newest entry stays visible to its own row, so that no row attends to nothing (NaN would reach the
+  // cache and, through zero weights times NaN, the rows that act later).
+  auto hidden = (~valid_).clone();
+  hidden.select(1, hidden.size(1) - 1).fill_(false);
+  hidden = hidden.unsqueeze(1);  // [B, 1, t+1]
   for (size_t l = 0; l < layers_->size(); ++l) {
     cache_[l] = cache_[l].defined() ? torch::cat({cache_[l], x}, 1) : x;
-    x = layers_[l]->as<HistoryLayerImpl>()->forward_last(cache_[l], words_, pad_);
+    x = layers_[l]->as<HistoryLayerImpl>()->forward_last(cache_[l], words_, pad_, hidden);
   }
   auto h = norm_->forward(x.squeeze(1));
-  ++steps_;
+  advance_rows(o.active);
   const int64_t K = tok.size(1) - 1;
   auto logits = waypoint_space() ? candidates_->forward(h, tok.narrow(1, 0, K), o.view_heading, o.candidates,
                                                         o.candidate_mask)
@@ -285,7 +294,7 @@ BatchOutput HistoryPolicy::forward_batch(const TrajectoryBatch& batch) {
 }
 
 std::vector<int64_t> HistoryPolicy::state_sizes() const {
-  std::vector<int64_t> s{words_.defined() ? words_.numel() : 0};
+  std::vector<int64_t> s{words_.defined() ? words_.numel() : 0, valid_.defined() ? valid_.numel() : 0};
   for (const auto& c : cache_) s.push_back(c.defined() ? c.numel() : 0);
   return s;
 }

@@ -67,8 +67,10 @@ struct HistoryLayerImpl : torch::nn::Module {
   HistoryLayerImpl(int64_t d, int64_t heads, int64_t ffn, double dropout);
   // All positions with a causal mask: x [B, T, d] → [B, T, d].
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& words, const torch::Tensor& pad);
-  // Only the last position: history [B, t+1, d] (this layer's inputs so far) → [B, 1, d].
-  torch::Tensor forward_last(const torch::Tensor& history, const torch::Tensor& words, const torch::Tensor& pad);
+  // Only the last position: history [B, t+1, d] (this layer's inputs so far) → [B, 1, d]; hidden [B, 1, t+1]
+  // (true = an entry of a row that did not act then).
+  torch::Tensor forward_last(const torch::Tensor& history, const torch::Tensor& words, const torch::Tensor& pad,
+                             const torch::Tensor& hidden = {});
   torch::nn::LayerNorm ln1_{nullptr}, ln2_{nullptr};
   Attention self_{nullptr};
   Mlp ffn_{nullptr};
@@ -96,6 +98,7 @@ class HistoryPolicy : public Policy {
  private:
   torch::Tensor words_, pad_;
   std::vector<torch::Tensor> cache_;  // per layer: its inputs at every past step [B, t, d]
+  torch::Tensor valid_;               // [B, t] bool: the row acted at that step
 };
 
 }  // namespace rvinav::model

@@ -57,6 +57,9 @@ struct StepObservation {
   torch::Tensor prev_move;       // [B, 4] waypoint space, as in TrajectoryBatch
   torch::Tensor candidates;      // [B, C, 2]
   torch::Tensor candidate_mask;  // [B, C] bool
+  // [B] bool, true = this row acts now (undefined: all). The others keep their state and step counter: in
+  // the waypoint space episodes decide at different simulator steps, between decisions they execute.
+  torch::Tensor active;
 };
 
 struct StepOutput {

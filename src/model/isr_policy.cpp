@@ -35,23 +35,23 @@ void IsrPolicy::reset(const torch::Tensor& instruction) {
   pad_ = pad;
   prepared_ = fusion_->prepare(text_->forward(tokens, pad), pad);
   m_ = isr_->initial(batch_).contiguous();
-  steps_ = 0;
+  reset_rows(batch_);
 }
 
 StepOutput IsrPolicy::act(const StepObservation& obs_in) {
   if (!m_.defined()) fail("policy", "", "act", "reset() must be called before act()");
   torch::NoGradGuard no_grad;
   auto obs = prepare_step(obs_in);
-  auto step = torch::full({batch_}, steps_, torch::TensorOptions().dtype(torch::kLong).device(device_));
-  auto tokens = obs_enc_->forward(obs.rgb, obs.depth, obs.view_heading, obs.pose, previous(obs), step);
-  m_ = isr_->forward(m_, tokens, torch::Tensor()).first;
+  auto tokens = obs_enc_->forward(obs.rgb, obs.depth, obs.view_heading, obs.pose, previous(obs), row_steps());
+  auto m = isr_->forward(m_, tokens, torch::Tensor()).first;
   StepOutput out;
   torch::Tensor scene;
-  auto fused = fusion_->forward(prepared_, pad_, m_, &out.affinity, both_ways() ? tokens : torch::Tensor(),
+  auto fused = fusion_->forward(prepared_, pad_, m, &out.affinity, both_ways() ? tokens : torch::Tensor(),
                                 both_ways() ? &scene : nullptr);
-  out.logits = decide(fused, pad_, m_, tokens, scene, obs.view_heading, obs.candidates, obs.candidate_mask);
+  out.logits = decide(fused, pad_, m, tokens, scene, obs.view_heading, obs.candidates, obs.candidate_mask);
   out.progress = progress_->forward(fused, pad_).second;
-  ++steps_;
+  m_ = keep_inactive(obs.active, m, m_);
+  advance_rows(obs.active);
   return out;
 }
 

@@ -123,6 +123,9 @@ StepObservation Policy::prepare_step(const StepObservation& obs) const {
   } else {
     o.prev_action = obs.prev_action.to(device_, torch::kLong);
   }
+  o.active = obs.active.defined() ? obs.active.to(device_, torch::kBool)
+                                  : torch::ones({B}, torch::TensorOptions().dtype(torch::kBool).device(device_));
+  if (o.active.sizes().vec() != std::vector<int64_t>{B}) fail("observation", "", "active", "expected [B]");
   if (options_.modality == "language_only") {
     if (o.candidates.defined()) o.candidates = torch::zeros_like(o.candidates);
     o.rgb = torch::zeros_like(o.rgb);
@@ -131,6 +134,22 @@ StepObservation Policy::prepare_step(const StepObservation& obs) const {
     o.pose = torch::zeros_like(o.pose);
   }
   return o;
+}
+
+void Policy::reset_rows(int64_t batch) {
+  row_steps_ = torch::zeros({batch}, torch::TensorOptions().dtype(torch::kLong).device(device_));
+  steps_ = 0;
+}
+
+void Policy::advance_rows(const torch::Tensor& active) {
+  row_steps_ = row_steps_ + active.to(torch::kLong);
+  ++steps_;
+}
+
+torch::Tensor Policy::keep_inactive(const torch::Tensor& active, const torch::Tensor& updated, const torch::Tensor& old) {
+  std::vector<int64_t> shape(static_cast<size_t>(updated.dim()), 1);
+  shape[0] = active.size(0);
+  return torch::where(active.view(shape), updated, old);
 }
 
 torch::Tensor Policy::query_steps(const TrajectoryBatch& b) const {

@@ -61,6 +61,13 @@ class Policy : public torch::nn::Module {
   // The loss options as applied: inflection weighting is off in the waypoint space (every decision is a
   // choice, DESIGN §4a: γ_IW = 1).
   LossOptions effective_loss() const;
+  // Per-row step counters (decisions in the waypoint space): reset_rows at reset(), the counters of the
+  // active rows as the step input of act(), then advance_rows. keep_inactive: the updated state for active
+  // rows, the old one for the others (state [B, ...]).
+  void reset_rows(int64_t batch);
+  const torch::Tensor& row_steps() const { return row_steps_; }
+  void advance_rows(const torch::Tensor& active);
+  static torch::Tensor keep_inactive(const torch::Tensor& active, const torch::Tensor& updated, const torch::Tensor& old);
   // VI query steps t' ~ U[0, min(t + k, T_b − 1)] for every (b, t) (or the batch's own).
   torch::Tensor query_steps(const TrajectoryBatch& batch) const;
 
@@ -69,6 +76,7 @@ class Policy : public torch::nn::Module {
   torch::Device device_{torch::kCPU};
   int64_t steps_ = 0;
   int64_t batch_ = 0;  // agents since the last reset
+  torch::Tensor row_steps_;  // [B] int64: steps each row has taken since the last reset
 };
 
 // Builds the policy of options.type on options.device (after validate()).

@@ -26,7 +26,8 @@ model::TrajectoryBatch make_trajectory_batch(const std::vector<const TrajectoryR
   const int64_t K = r0.views, R = r0.rgb_dim, D = r0.depth_dim, H = r0.map_size, C = r0.vsp_categories;
   int64_t T = 0, L = 1;
   for (const TrajectoryRecord* r : records) {
-    if (r->views != K || r->rgb_dim != R || r->depth_dim != D || r->map_size != H || r->vsp_categories != C)
+    if (r->views != K || r->rgb_dim != R || r->depth_dim != D || r->map_size != H || r->vsp_categories != C ||
+        r->action_space != r0.action_space)
       fail("trajectories", "record " + r->key, "dimensions", "differ from record " + r0.key + " in the same batch");
     int64_t steps = max_steps > 0 ? std::min<int64_t>(r->steps, max_steps) : r->steps;
     T = std::max(T, steps);
@@ -82,6 +83,21 @@ model::TrajectoryBatch make_trajectory_batch(const std::vector<const TrajectoryR
   b.label_action = label(Component::kAction);
   b.label_orientation = label(Component::kOrientation);
   b.label_other = label(Component::kOther);
+  if (r0.action_space == TrajectoryRecord::kWaypoint) {
+    const int64_t NC = TrajectoryRecord::kCandidates;
+    b.prev_move = torch::zeros({B, T, 4}, f32);
+    b.candidates = torch::zeros({B, T, NC, 2}, f32);
+    auto count = torch::zeros({B, T}, i64);
+    for (int64_t i = 0; i < B; ++i) {
+      const TrajectoryRecord& r = *records[static_cast<size_t>(i)];
+      int64_t n = max_steps > 0 ? std::min<int64_t>(r.steps, max_steps) : r.steps;
+      copy_steps(b.prev_move, i, r.prev_move, n, 4);
+      copy_steps(b.candidates, i, r.candidates, n, NC * 2);
+      for (int64_t t = 0; t < n; ++t) count[i][t] = r.candidate_count[static_cast<size_t>(t)];
+    }
+    b.candidate_mask = torch::arange(NC, i64).view({1, 1, NC}) < count.unsqueeze(-1);
+    b.prev_action = torch::Tensor();  // the waypoint policies read the executed move instead
+  }
   return b;
 }
 

@@ -332,6 +332,7 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
       options.depth_dim = sc.depth_dim;
       options.map_size = sc.map_size;
       options.vsp_categories = sc.vsp_categories;
+      options.action_space = sc.action_space == TrajectoryRecord::kWaypoint ? "waypoint" : "low_level";
     }
     options.loss.stage = cfg.stage;
     if (options.loss.map_weighting == "class" && options.loss.map_class_weights.empty()) {
@@ -382,6 +383,10 @@ TrainResult train_bc(const TrainConfig& cfg_in, const model::PolicyOptions& opti
     need("depth_dim", o.depth_dim, sc.depth_dim);
     need("map_size", o.map_size, sc.map_size);
     need("vsp_categories", o.vsp_categories, sc.vsp_categories);
+    const std::string space = sc.action_space == TrajectoryRecord::kWaypoint ? "waypoint" : "low_level";
+    if (space != o.action_space)
+      fail(store_paths[i], "schema", "action_space",
+           "the store holds " + space + " decisions but the model acts in the " + o.action_space + " space");
   }
   const int64_t global_batch = policy->options().batch;
   if (global_batch % world != 0)

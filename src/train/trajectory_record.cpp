@@ -178,6 +178,8 @@ void TrajectoryRecord::validate(const std::string& source) const {
   dim("map_size", map_size, 0);
   dim("vsp_categories", vsp_categories, 0);
   dim("steps", steps, 1);
+  if (action_space != kLowLevel && action_space != kWaypoint)
+    fail(source, rec, "action_space", std::to_string(action_space) + " is not 0 (low_level) or 1 (waypoint)");
 
   const int64_t T = steps, K = views, H = map_size, C = vsp_categories, L = static_cast<int64_t>(instruction.size());
   check_size(source, *this, "rgb", rgb, T * K * rgb_dim, "steps*views*rgb_dim");
@@ -199,10 +201,28 @@ void TrajectoryRecord::validate(const std::string& source) const {
          "has " + std::to_string(sub_instructions.size()) + " elements, not a multiple of 4");
   }
 
-  // Action ids as DESIGN §4: 0 STOP, 1 FORWARD, 2 LEFT, 3 RIGHT; −1 = no previous action.
-  check_range(source, *this, "prev_action", prev_action, -1, 3);
-  check_range(source, *this, "expert_action", expert_action, 0, 3);
-  check_range(source, *this, "taken_action", taken_action, 0, 3);
+  // Action ids as DESIGN §4: 0 STOP, 1 FORWARD, 2 LEFT, 3 RIGHT; −1 = no previous action. Waypoint space:
+  // 0 STOP, 1 + i candidate i, and a label never names a candidate the decision does not have.
+  const int last_action = action_space == kWaypoint ? kCandidates : 3;
+  check_range(source, *this, "prev_action", prev_action, -1, last_action);
+  check_range(source, *this, "expert_action", expert_action, 0, last_action);
+  check_range(source, *this, "taken_action", taken_action, 0, last_action);
+  if (action_space == kWaypoint) {
+    check_size(source, *this, "prev_move", prev_move, T * 4, "steps*4");
+    check_size(source, *this, "candidates", candidates, T * kCandidates * 2, "steps*5*2");
+    check_size(source, *this, "candidate_count", candidate_count, T, "steps");
+    check_range(source, *this, "candidate_count", candidate_count, 0, kCandidates);
+    check_finite(source, *this, "prev_move", prev_move);
+    check_finite(source, *this, "candidates", candidates);
+    for (int64_t t = 0; t < T; ++t) {
+      const size_t i = static_cast<size_t>(t);
+      if (expert_action[i] > candidate_count[i] || taken_action[i] > candidate_count[i])
+        fail(source, rec, expert_action[i] > candidate_count[i] ? "expert_action" : "taken_action",
+             "step " + std::to_string(t) + " names a candidate beyond its " + std::to_string(candidate_count[i]));
+    }
+  } else if (!prev_move.empty() || !candidates.empty() || !candidate_count.empty()) {
+    fail(source, rec, "candidates", "waypoint fields in a low-level record");
+  }
   check_range(source, *this, "ego_map", ego_map, -1, 40);
   check_range(source, *this, "vsp_presence", vsp_presence, 0, 1);
   check_range(source, *this, "components", components, 0, kNumComponents - 1);
@@ -260,6 +280,15 @@ void visit_fields(Io& io, R& r) {
   io.vec(r.sub_instructions, "sub_instructions");
 }
 
+// Version 2's additions, after the version-1 fields.
+template <class Io, class R>
+void visit_waypoint_fields(Io& io, R& r) {
+  io.scalar(r.action_space, "action_space");
+  io.vec(r.prev_move, "prev_move");
+  io.vec(r.candidates, "candidates");
+  io.vec(r.candidate_count, "candidate_count");
+}
+
 struct EncodeIo {
   Writer& w;
   void str(const std::string& s, const char*) { w.str(s); }
@@ -281,9 +310,11 @@ struct DecodeIo {
 std::string encode_record(const TrajectoryRecord& r) {
   Writer w;
   w.bytes().append(kMagic, sizeof(kMagic));
-  w.scalar<uint32_t>(TrajectoryRecord::kFormatVersion);
+  const bool waypoint = r.action_space != TrajectoryRecord::kLowLevel;
+  w.scalar<uint32_t>(waypoint ? TrajectoryRecord::kFormatVersion : 1);
   EncodeIo io{w};
   visit_fields(io, r);
+  if (waypoint) visit_waypoint_fields(io, r);
   w.scalar<uint32_t>(crc_of(w.bytes().data(), w.bytes().size()));
   return std::move(w.bytes());
 }
@@ -297,15 +328,19 @@ TrajectoryRecord decode_record(const std::string& bytes, const std::string& sour
   const size_t payload_end = bytes.size() - kCrcBytes;
   Reader header(bytes, 4, payload_end, source, key);
   uint32_t version = header.scalar<uint32_t>("format_version");
-  if (version != TrajectoryRecord::kFormatVersion) {
+  if (version < 1 || version > TrajectoryRecord::kFormatVersion) {
     fail(source, rec, "format_version",
-         "is " + std::to_string(version) + ", this build reads " + std::to_string(TrajectoryRecord::kFormatVersion));
+         "is " + std::to_string(version) + ", this build reads 1 to " + std::to_string(TrajectoryRecord::kFormatVersion));
   }
   // Fields first (bounds-checked, so a truncated blob names the field it ends in), then the CRC over them.
   TrajectoryRecord r;
   Reader rd(bytes, kHeaderBytes, payload_end, source, key);
   DecodeIo io{rd};
   visit_fields(io, r);
+  if (version >= 2) {
+    visit_waypoint_fields(io, r);
+    if (r.action_space == TrajectoryRecord::kLowLevel) fail(source, rec, "action_space", "0 in a version-2 record");
+  }
   if (rd.remaining() != 0) fail(source, rec, "crc", std::to_string(rd.remaining()) + " unexpected bytes before it");
   Reader tail(bytes, payload_end, bytes.size(), source, key);
   uint32_t stored = tail.scalar<uint32_t>("crc");

@@ -13,7 +13,11 @@
 namespace rvinav {
 
 struct TrajectoryRecord {
-  static constexpr uint32_t kFormatVersion = 1;
+  // Version 1: the low-level space (still written for it, so stores made before the waypoint space
+  // re-encode byte-identical); version 2 adds the waypoint space's fields. Both are read.
+  static constexpr uint32_t kFormatVersion = 2;
+  static constexpr int kLowLevel = 0, kWaypoint = 1;
+  static constexpr int kCandidates = 5;  // padded candidates per decision (model::kMaxWaypointCandidates)
 
   std::string key;            // unique in a store: the episode id, "dagger<n>/<episode id>" for DAgger rollouts
   std::string episode_id;     // the dataset episode it came from
@@ -23,7 +27,8 @@ struct TrajectoryRecord {
   int rgb_dim = 0, depth_dim = 0;
   int map_size = 0;           // H = W of the ego map target
   int vsp_categories = 0;     // 40
-  int steps = 0;              // T (>= 1)
+  int steps = 0;              // T (>= 1): low-level actions, or decisions in the waypoint space
+  int action_space = kLowLevel;
 
   std::vector<uint16_t> rgb;           // [T, K, rgb_dim] fp16 bits
   std::vector<uint16_t> depth;         // [T, K, depth_dim] fp16 bits
@@ -33,6 +38,10 @@ struct TrajectoryRecord {
   std::vector<int8_t> prev_action;     // [T] −1 at step 0
   std::vector<int8_t> expert_action;   // [T] the expert's action from the agent's state (the label)
   std::vector<int8_t> taken_action;    // [T] the action executed (differs from the label under DAgger)
+  // Waypoint space only (actions above: 0 STOP, 1 + i candidate i; DESIGN §4a).
+  std::vector<float> prev_move;        // [T, 4] sin, cos of the executed turn, metres moved, STOP flag (0 at step 0)
+  std::vector<float> candidates;       // [T, kCandidates, 2] relative heading (rad), distance (m); padding 0
+  std::vector<uint8_t> candidate_count;  // [T] real candidates, <= kCandidates
   std::vector<int8_t> ego_map;         // [T, H, W] mpcat40 index 0..40, −1 = never observed
   std::vector<uint8_t> vsp_presence;   // [T, K, vsp_categories] 0/1 (category c + 1 at index c)
   std::vector<uint16_t> vsp_area;      // [T, K, vsp_categories] fp16 bits, fraction of the view's pixels

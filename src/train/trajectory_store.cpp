@@ -118,6 +118,8 @@ Json read_header(MDB_txn* txn, MDB_dbi dbi, const char* key, const std::string& 
 
 }  // namespace
 
+uint32_t store_format_version(int action_space) { return action_space == TrajectoryRecord::kLowLevel ? 1 : 2; }
+
 void to_json(Json& j, const StoreSchema& s) {
   j = Json{{"format_version", s.format_version},
            {"task", s.task},
@@ -126,6 +128,8 @@ void to_json(Json& j, const StoreSchema& s) {
            {"depth_dim", s.depth_dim},
            {"map_size", s.map_size},
            {"vsp_categories", s.vsp_categories}};
+  // Only waypoint stores carry the key: a low-level store's header is what it was before the waypoint space.
+  if (s.action_space != TrajectoryRecord::kLowLevel) j["action_space"] = s.action_space;
 }
 
 void from_json(const Json& j, StoreSchema& s) {
@@ -136,6 +140,7 @@ void from_json(const Json& j, StoreSchema& s) {
   j.at("depth_dim").get_to(s.depth_dim);
   j.at("map_size").get_to(s.map_size);
   j.at("vsp_categories").get_to(s.vsp_categories);
+  s.action_space = j.value("action_space", static_cast<int>(TrajectoryRecord::kLowLevel));
 }
 
 struct TrajectoryStore::Impl {
@@ -303,10 +308,11 @@ TrajectoryStore::~TrajectoryStore() = default;  // Impl's destructor commits and
 TrajectoryStore TrajectoryStore::open_for_write(const std::string& path, const StoreSchema& schema,
                                                 const Json& producer, int commit_every) {
   if (commit_every < 1) fail(path, "", "commit_every", "must be >= 1, got " + std::to_string(commit_every));
-  if (schema.format_version != TrajectoryRecord::kFormatVersion) {
+  if (schema.format_version != store_format_version(schema.action_space)) {
     fail(path, "schema", "format_version",
          "is " + std::to_string(schema.format_version) + ", this build writes " +
-             std::to_string(TrajectoryRecord::kFormatVersion));
+             std::to_string(store_format_version(schema.action_space)) + " for action space " +
+             std::to_string(schema.action_space));
   }
   std::error_code ec;
   std::filesystem::create_directories(path, ec);
@@ -337,6 +343,7 @@ TrajectoryStore TrajectoryStore::open_for_write(const std::string& path, const S
         {"depth_dim", {have.depth_dim, schema.depth_dim}},
         {"map_size", {have.map_size, schema.map_size}},
         {"vsp_categories", {have.vsp_categories, schema.vsp_categories}},
+        {"action_space", {have.action_space, schema.action_space}},
     };
     for (const auto& [name, values] : fields) {
       if (values.first != values.second) {
@@ -381,10 +388,11 @@ TrajectoryStore TrajectoryStore::open_for_read(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     fail(path, kSchemaKey, "", std::string("unreadable schema header: ") + e.what());
   }
-  if (impl->schema.format_version != TrajectoryRecord::kFormatVersion) {
+  if (impl->schema.format_version != store_format_version(impl->schema.action_space)) {
     fail(path, "schema", "format_version",
          "is " + std::to_string(impl->schema.format_version) + ", this build reads " +
-             std::to_string(TrajectoryRecord::kFormatVersion));
+             std::to_string(store_format_version(impl->schema.action_space)) + " for action space " +
+             std::to_string(impl->schema.action_space));
   }
   impl->producer = read_header(txn.get(), impl->dbi, kProducerKey, path, "producer");
   if (impl->producer.is_null()) impl->producer = Json::object();
@@ -414,6 +422,7 @@ void TrajectoryStore::put(const TrajectoryRecord& record) {
       {"depth_dim", {record.depth_dim, s.schema.depth_dim}},
       {"map_size", {record.map_size, s.schema.map_size}},
       {"vsp_categories", {record.vsp_categories, s.schema.vsp_categories}},
+      {"action_space", {record.action_space, s.schema.action_space}},
   };
   for (const auto& [name, values] : dims) {
     if (values.first != values.second) {

@@ -16,10 +16,13 @@
 namespace rvinav {
 
 struct StoreSchema {
-  uint32_t format_version = TrajectoryRecord::kFormatVersion;
+  uint32_t format_version = 1;  // 1: low-level stores (as before the waypoint space), 2: waypoint stores
   int task = 0;  // TaskKind as int
+  int action_space = TrajectoryRecord::kLowLevel;  // every record's
   int views = 0, rgb_dim = 0, depth_dim = 0, map_size = 0, vsp_categories = 0;
 };
+// The record format version a store of `action_space` is written in.
+uint32_t store_format_version(int action_space);
 void to_json(Json& j, const StoreSchema& s);
 void from_json(const Json& j, StoreSchema& s);
 

@@ -272,3 +272,58 @@ TEST(IsrPolicy, CandidateTokensInterpolateTheTwoNearestViews) {
   EXPECT_NEAR(w[0][1][11].item<double>(), 1.0, 1e-5);
   EXPECT_NEAR(w[0][1].sum().item<double>(), 1.0, 1e-5);
 }
+
+// Episodes decide at different simulator steps (between decisions they execute): the rows that do not act
+// keep their state, so every row's decisions equal the batched forward's, whatever the interleaving.
+TEST(IsrPolicy, RowsThatDoNotActKeepTheirState) {
+  for (std::string type : {"isr", "seq2seq", "cma", "history"}) {
+    torch::manual_seed(6);
+    auto o = tiny(type);
+    o.action_space = "waypoint";
+    auto policy = make_policy(o);
+    policy->eval();
+    auto batch = synthetic_batch(o, {3, 6, 3, 12, 5, 14, 7});
+    torch::Tensor batched;
+    {
+      torch::NoGradGuard g;
+      batched = policy->forward_batch(batch).action_logits;
+    }
+    policy->reset(batch.instruction);
+    std::vector<int64_t> next(3, 0);
+    auto len = batch.step_mask.sum(1);
+    for (int tick = 0; tick < 40; ++tick) {
+      auto first = step_of(batch, 0);  // views into the batch: copied before they are written
+      StepObservation obs{first.rgb.clone(), first.depth.clone(), first.view_heading.clone(), first.pose.clone(), {}};
+      obs.prev_move = first.prev_move.clone();
+      obs.candidates = first.candidates.clone();
+      obs.candidate_mask = first.candidate_mask.clone();
+      obs.active = torch::zeros({3}, torch::kBool);
+      bool any = false;
+      for (int64_t r = 0; r < 3; ++r) {
+        // Row r acts on ticks where (tick + r) % (r + 2) == 0, until its decisions run out.
+        if (next[r] >= len[r].item<int64_t>() || (tick + r) % (r + 2) != 0) {
+          obs.rgb[r].zero_();  // what a row between decisions is given: nothing
+          continue;
+        }
+        auto step = step_of(batch, next[r]);
+        obs.rgb[r] = step.rgb[r];
+        obs.depth[r] = step.depth[r];
+        obs.view_heading[r] = step.view_heading[r];
+        obs.pose[r] = step.pose[r];
+        obs.prev_move[r] = step.prev_move[r];
+        obs.candidates[r] = step.candidates[r];
+        obs.candidate_mask[r] = step.candidate_mask[r];
+        obs.active[r] = true;
+        any = true;
+      }
+      if (!any) continue;
+      auto out = policy->act(obs);
+      for (int64_t r = 0; r < 3; ++r) {
+        if (!obs.active[r].item<bool>()) continue;
+        EXPECT_LT(max_diff(out.logits[r], batched[r][next[r]]), 1e-5) << type << " row " << r << " decision " << next[r];
+        ++next[r];
+      }
+    }
+    for (int64_t r = 0; r < 3; ++r) EXPECT_EQ(next[r], len[r].item<int64_t>()) << type;
+  }
+}
