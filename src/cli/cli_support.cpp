@@ -106,7 +106,8 @@ std::unique_ptr<Agent> make_agent(const std::string& name, TaskKind task, const 
     return std::make_unique<WaypointTeacherAgent>(std::make_shared<GraphCandidates>(), sim.config());
   if (name.rfind(prefix, 0) != 0) return make_reference_agent(name);
   if (!checkpoint_agent_factory()) fail("--agent", "", "", "this rvinav was built without LibTorch: no checkpoints");
-  return checkpoint_agent_factory()(name.substr(prefix.size()), task, sim, encoders);
+  return checkpoint_agent_factory()(name.substr(prefix.size()), task, sim, encoders,
+                                    predictor.empty() ? shipped_predictor_path() : predictor);
 }
 
 }  // namespace rvinav::cli

@@ -27,9 +27,11 @@ std::string models_dir();
 std::string shipped_encoders_path();
 // `given` when set, otherwise shipped_encoders_path().
 std::string encoders_or_shipped(const std::string& given);
-// Makes `ckpt:PATH` agents; set by the LibTorch CLI files (empty in a build without LibTorch).
+// Makes `ckpt:PATH` agents; set by the LibTorch CLI files (empty in a build without LibTorch). A waypoint
+// checkpoint decides over the candidates of `predictor` (empty: the shipped one).
 using AgentFactory = std::function<std::unique_ptr<Agent>(const std::string& checkpoint, TaskKind task,
-                                                          const Simulator& sim, const std::string& encoders)>;
+                                                          const Simulator& sim, const std::string& encoders,
+                                                          const std::string& predictor)>;
 AgentFactory& checkpoint_agent_factory();
 // The shipped candidate waypoint predictor (models/cwp-v1.pt, trained by `rvinav train waypoints` on the
 // shipped encoders): the default of every --predictor option.

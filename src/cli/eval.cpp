@@ -51,7 +51,7 @@ void run_eval(const EvalArgs& a) {
                    {"batch", a.batch}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
   std::printf("%s", metrics_markdown_table({{agent->name(), r.aggregate}}, task).c_str());
-  if (const auto* w = dynamic_cast<const WaypointAgent*>(agent.get())) {
+  if (const WaypointAgent* w = agent->waypoint_agent()) {
     const WaypointRunStats& st = w->stats();
     std::printf("waypoint space: %.2f decisions per episode (median %.1f), %ld decisions with no candidate (only STOP), "
                 "%ld episodes stopped by the decision limit\n",

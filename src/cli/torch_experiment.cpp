@@ -49,6 +49,7 @@ void run(ExperimentArgs& a) {
                     : !spec.protocol.encoders.empty() ? (fs::path(cli::models_dir()) / spec.protocol.encoders).string()
                                                         : cli::encoders_path(a.data);
   o.work_dir = (fs::path(a.data) / "experiments").string();
+  if (spec.protocol.action_space == "waypoint") o.predictor_file = cli::shipped_predictor_path();
   Config c = cli::resolved_config();
   if (c.has("sim")) o.sim = c.at("sim");
   o.command = "rvinav experiment " + a.name + (a.data == "data" ? "" : " --data " + a.data);

@@ -45,6 +45,7 @@ Validator split_validator(const std::string& data, TaskKind task, const std::str
   pc.scenes_dir = scenes_path(data);
   pc.seed = seed;
   pc.progress = false;
+  pc.predictor = shipped_predictor_path();  // read by waypoint-space policies only
   return make_validator(std::move(eps), sim, encoders, pc, split, comm);
 }
 

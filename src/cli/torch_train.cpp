@@ -51,6 +51,7 @@ void run_collect(CollectArgs& a) {
   FrozenEncoders enc = FrozenEncoders::load(a.encoders_file());
   a.cfg.scenes_dir = cli::scenes_path(a.data);
   a.cfg.seed = a.seed;
+  if (a.cfg.action_space == "waypoint" && a.cfg.predictor.empty()) a.cfg.predictor = cli::shipped_predictor_path();
   CollectSummary s = collect_trajectories(episodes, sim, enc, path, a.cfg, nullptr,
                                           Json{{"split", a.split}, {"task", a.task}, {"encoders_file", a.encoders_file()}});
   std::printf("%s: %lld episodes (%lld already there), %lld new, %lld steps in %.1f s (%.0f steps/s)\n", path.c_str(),
@@ -141,6 +142,7 @@ void run_train_dagger(TrainArgs& a) {
   Validator v = cli::split_validator(a.data, task, a.val_split, a.val_episodes, sim, enc, a.seed, &comm);
   auto episodes = load_eval_episodes(cli::default_dataset_dir(a.data, task), a.train_split, task);
   a.collect.scenes_dir = cli::scenes_path(a.data);
+  if (a.collect.predictor.empty()) a.collect.predictor = cli::shipped_predictor_path();
   DaggerResult r = run_dagger(a.dagger, a.cfg, a.cfg.init_checkpoint, episodes, sim, enc, a.collect, v, &comm);
   if (!comm.is_root()) return;
   for (size_t i = 0; i < r.iterations.size(); ++i) {
@@ -152,8 +154,8 @@ void run_train_dagger(TrainArgs& a) {
 
 const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   cli::checkpoint_agent_factory() = [](const std::string& ckpt, TaskKind, const Simulator& sim,
-                                       const std::string& encoders) {
-    return make_checkpoint_agent(ckpt, encoders, sim, 64);  // `eval --batch` caps the episodes in flight
+                                       const std::string& encoders, const std::string& predictor) {
+    return make_checkpoint_agent(ckpt, encoders, sim, 64, "", predictor);  // `eval --batch` caps the episodes in flight
   };
 
   auto* collect = app.add_subcommand("collect", "expert trajectories with frozen features and every target into LMDB");
@@ -168,6 +170,11 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   collect->add_option("--expert", ca->cfg.expert, "demonstrator: shortest | search (ObjectNav: finds the goal first)")
       ->check(CLI::IsMember({"shortest", "search"}))
       ->capture_default_str();
+  collect->add_option("--action-space", ca->cfg.action_space,
+                      "low_level | waypoint (one record step per decision over predicted waypoints)")
+      ->check(CLI::IsMember({"low_level", "waypoint"}))
+      ->capture_default_str();
+  collect->add_option("--predictor", ca->cfg.predictor, "waypoint: candidate waypoint predictor (default: the shipped models/cwp-v1.pt)");
   collect->callback([ca] { run_collect(*ca); });
 
   auto* train = cli::find_or_add_subcommand(app, "train", "encoder pretraining, behaviour cloning, DAgger");

@@ -20,11 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace rvinav;
 
-// The forward floor stops after the teacher's median number of decisions (DESIGN §4a); measured with
-// `rvinav eval --agent oracle-waypoint --split train` on the shipped predictor: median 6 of 2,520 episodes
-// (docs/RESULTS.md "Waypoint space").
-constexpr int kForwardFloorDecisions = 6;
-
 struct DataArgs {
   std::string data = "data";
   std::string dataset;  // default <data>/datasets/r2r_synth
@@ -158,11 +153,7 @@ const cli::CommandRegistrar reg(215, [](CLI::App& app) {
   cli::waypoint_agent_factory() = [](const std::string& name, const Simulator& sim, const std::string& encoders,
                                      const std::string& predictor) -> std::unique_ptr<Agent> {
     auto enc = std::make_shared<FrozenEncoders>(FrozenEncoders::load(encoders));
-    std::shared_ptr<CandidateSource> source = PredictedCandidates::load(predictor, enc);
-    if (name == "oracle-waypoint")
-      return std::make_unique<WaypointTeacherAgent>(source, sim.config(), 20, "oracle-waypoint");
-    if (name == "random") return std::make_unique<RandomWaypointAgent>(source, sim.config());
-    return std::make_unique<ForwardWaypointAgent>(source, sim.config(), kForwardFloorDecisions);
+    return make_waypoint_reference_agent(name, PredictedCandidates::load(predictor, enc), sim.config());
   };
 
   auto* train = cli::find_or_add_subcommand(app, "train", "pretrain encoders, collect trajectories, train policies");

@@ -24,9 +24,11 @@
 #include "task/evaluator.h"
 #include "task/instruction_swap.h"
 #include "task/paired_bootstrap.h"
+#include "task/waypoint_agent.h"
 #include "train/collector.h"
 #include "train/dagger.h"
 #include "train/frozen_encoders.h"
+#include "train/predicted_candidates.h"
 #include "train/trainer.h"
 #include "train/validation.h"
 
@@ -61,7 +63,7 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   check_keys(j,
              {"task", "preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
               "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "encoders", "eval_split",
-              "eval_episodes", "eval_batch", "eval_seed", "swap_control"},
+              "eval_episodes", "eval_batch", "eval_seed", "swap_control", "action_space"},
              file, "protocol");
   get(j, "task", p.task, file, "protocol");
   get(j, "preset", p.preset, file, "protocol");
@@ -81,6 +83,10 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   get(j, "eval_batch", p.eval_batch, file, "protocol");
   get(j, "eval_seed", p.eval_seed, file, "protocol");
   get(j, "swap_control", p.swap_control, file, "protocol");
+  get(j, "action_space", p.action_space, file, "protocol");
+  if (p.action_space != "low_level" && p.action_space != "waypoint")
+    fail(file, "protocol", "action_space", "must be low_level or waypoint");
+  if (p.action_space == "waypoint" && p.task != "vln") fail(file, "protocol", "action_space", "the waypoint space is VLN's");
   if (p.swap_control && p.task != "vln") fail(file, "protocol", "swap_control", "is a VLN control (ObjectNav has no instruction)");
   if (p.task != "vln" && p.task != "objectnav") fail(file, "protocol", "task", "must be vln or objectnav");
   if (p.expert != "shortest" && p.expert != "search") fail(file, "protocol", "expert", "must be shortest or search");
@@ -229,7 +235,17 @@ Json protocol_json(const ExperimentProtocol& p) {
   if (p.expert != ExperimentProtocol{}.expert) j["expert"] = p.expert;
   if (!p.encoders.empty()) j["encoders"] = p.encoders;
   if (p.swap_control) j["swap_control"] = true;
+  if (p.action_space != ExperimentProtocol{}.action_space) j["action_space"] = p.action_space;
   return j;
+}
+
+// A run's model section as trained: the run's own keys, the protocol's preset and, in the waypoint space,
+// its action space (absent otherwise, so that low-level rows keep their keys).
+Json model_section(const ExperimentProtocol& p, const ExperimentRun& r) {
+  Json section = r.model;
+  section["preset"] = p.preset;
+  if (p.action_space != "low_level") section["action_space"] = p.action_space;
+  return section;
 }
 
 // What decides a (run, seed)'s numbers — the protocol, the resolved policy options (or the reference
@@ -245,9 +261,7 @@ std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t
                           "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "encoders"})
       what["protocol"].erase(k);  // a reference agent trains on nothing
   } else {
-    Json section = r.model;
-    section["preset"] = spec.protocol.preset;
-    what["options"] = model::resolve_policy_options(section, spec.file);
+    what["options"] = model::resolve_policy_options(model_section(spec.protocol, r), spec.file);
   }
   return hash_hex(hash_string(what.dump()));
 }
@@ -268,6 +282,8 @@ void ensure_store(Context& c, const ExperimentRun& r) {
   cc.labels = r.labels;
   cc.expert = c.spec.protocol.expert;
   cc.max_episodes = c.spec.protocol.train_episodes;
+  cc.action_space = c.spec.protocol.action_space;
+  cc.predictor = c.opt.predictor_file;
   collect_trajectories(c.train_episodes, c.sim, *c.encoders, store_for(c, r), cc, nullptr,
                        Json{{"split", "train"}, {"task", c.spec.protocol.task}, {"labels", r.labels},
                             {"encoders_file", c.opt.encoders_file}, {"experiment", c.spec.name}});
@@ -310,7 +326,11 @@ EvalResult evaluate_row(Context& c, const ExperimentRun& r, const std::string& c
                         const std::vector<EvalEpisode>& episodes) {
   const ExperimentProtocol& p = c.spec.protocol;
   if (!r.agent.empty()) {
-    auto agent = make_reference_agent(r.agent);
+    std::unique_ptr<Agent> agent;
+    if (p.action_space == "waypoint")
+      agent = make_waypoint_reference_agent(r.agent, PredictedCandidates::load(c.opt.predictor_file, std::shared_ptr<const FrozenEncoders>(c.encoders.get(), [](const FrozenEncoders*) {})), c.sim.config());
+    else
+      agent = make_reference_agent(r.agent);
     return evaluate(*agent, episodes, c.sim, eval_config(c));
   }
   auto policy = model::load_checkpoint(checkpoint).policy;
@@ -319,6 +339,7 @@ EvalResult evaluate_row(Context& c, const ExperimentRun& r, const std::string& c
   pc.batch = p.eval_batch;
   pc.max_episodes = p.eval_episodes;
   pc.seed = p.eval_seed;
+  pc.predictor = c.opt.predictor_file;
   EvalResult result = evaluate_policy(policy, *c.encoders, episodes, c.sim, pc);
   result.agent = r.name;
   return result;
@@ -362,9 +383,7 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
     phases["eval_s"] = since(t0);
   } else {
     ensure_store(c, r);
-    Json section = r.model;
-    section["preset"] = p.preset;
-    model::PolicyOptions options = model::resolve_policy_options(section, c.spec.file);
+    model::PolicyOptions options = model::resolve_policy_options(model_section(p, r), c.spec.file);
     TrainConfig tc;
     tc.stores = {store_for(c, r)};
     tc.batch = p.batch;
@@ -400,6 +419,8 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
       cc.scenes_dir = c.opt.scenes_dir;
       cc.labels = r.labels;
       cc.expert = p.expert;
+      cc.action_space = p.action_space;
+      cc.predictor = c.opt.predictor_file;
       auto t0 = Clock::now();
       last = run_dagger(dc, base, last, c.train_episodes, c.sim, *c.encoders, cc).final_checkpoint;
       phases["dagger_s"] = since(t0);
@@ -413,7 +434,8 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
   // Kept beside the report (and committed with it): the per-episode metrics make the paired bootstraps
   // of later sessions, whose checkouts start without this run's data folder.
   Json fingerprint = c.fingerprint;
-  if (!r.agent.empty()) fingerprint.erase("encoders");  // reference agents see no features
+  // Low-level reference agents see no features (the waypoint ones read the CWP's candidates).
+  if (!r.agent.empty() && p.action_space == "low_level") fingerprint.erase("encoders");
   Json done{{"run", r.name},       {"seed", seed}, {"key", run_key(c.spec, r, seed)},
             {"metrics", stats_json(result.aggregate)},
             {"seconds", since(t_all)}, {"phases", phases},
@@ -614,12 +636,16 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     c.eval_episodes.resize(static_cast<size_t>(spec.protocol.eval_episodes));
   bool trains = false;
   for (const auto& r : spec.runs) trains |= r.agent.empty();
-  if (trains) {
-    c.train_episodes = load_eval_episodes(opt.dataset_dir, "train", task);
-    c.encoders = std::make_unique<FrozenEncoders>(FrozenEncoders::load(opt.encoders_file));
-  }
+  if (trains) c.train_episodes = load_eval_episodes(opt.dataset_dir, "train", task);
+  // The waypoint space's reference agents read the panorama through the encoders and the CWP too.
+  const bool waypoint = spec.protocol.action_space == "waypoint";
+  if (waypoint && opt.predictor_file.empty())
+    fail(spec.file, "protocol", "action_space", "waypoint protocols need a candidate waypoint predictor");
+  if (trains || waypoint) c.encoders = std::make_unique<FrozenEncoders>(FrozenEncoders::load(opt.encoders_file));
   c.fingerprint = data_fingerprint(opt, spec.protocol, trains);
   if (c.encoders) c.fingerprint["encoders"] = c.encoders->weights_fingerprint();
+  // Waypoint rows also depend on the candidates: the predictor file's content (not its path).
+  if (!opt.predictor_file.empty()) c.fingerprint["predictor"] = hash_hex(hash_string(read_file(opt.predictor_file)));
   fs::create_directories(c.root);
   if (spec.protocol.swap_control) {
     const std::string& split = spec.protocol.eval_split;

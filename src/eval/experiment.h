@@ -34,6 +34,7 @@ struct ExperimentProtocol {
   int dagger_episodes = 300;
   int dagger_epochs = 1;
   std::string expert = "shortest"; // demonstrator of the trajectories and DAgger labels: shortest | search
+  std::string action_space = "low_level";  // low_level | waypoint (DESIGN §4a; the CWP: options.predictor_file)
   std::string encoders;            // frozen encoders under models/ (e.g. encoders-v1.pt); empty: the
                                    // <data>/encoders/encoders.pt that protocols v1 and v2 were measured on
   std::string eval_split = "val_unseen";
@@ -76,6 +77,7 @@ struct ExperimentOptions {
   std::string scenes_dir;          // <data>/scene_datasets
   std::string trajectories_dir;    // <data>/trajectories
   std::string encoders_file;       // <data>/encoders/encoders.pt
+  std::string predictor_file;      // the candidate waypoint predictor of waypoint protocols (models/cwp-v1.pt)
   std::string work_dir;            // <data>/experiments
   Json sim = Json::object();       // SimConfig overrides (the config's `sim` section)
   std::string out_dir = "docs/results";

@@ -15,6 +15,8 @@
 
 namespace rvinav {
 
+class WaypointAgent;
+
 // An episode as every task looks to an agent and to the metrics.
 struct EvalEpisode {
   std::string episode_id;
@@ -60,6 +62,8 @@ class Agent {
   // The episode in `slot` has ended (STOP or the step limit) with these metrics; called before the slot
   // is reused. Recording agents (trajectory collection, DAgger) finalise the episode's record here.
   virtual void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) {}
+  // The waypoint-space agent behind this one (its decisions and stats), or null in the low-level space.
+  virtual const WaypointAgent* waypoint_agent() const { return nullptr; }
   // True: the evaluator starts new episodes only once every slot is free, so that all episodes in flight
   // started together (for policies whose batched state cannot reset one row).
   virtual bool refill_together() const { return false; }

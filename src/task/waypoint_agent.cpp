@@ -180,6 +180,14 @@ void RandomWaypointAgent::choose(const std::vector<AgentStep>& steps,
   }
 }
 
+std::unique_ptr<Agent> make_waypoint_reference_agent(const std::string& name, std::shared_ptr<CandidateSource> source,
+                                                     const SimConfig& sim) {
+  if (name == "oracle-waypoint") return std::make_unique<WaypointTeacherAgent>(source, sim, 20, "oracle-waypoint");
+  if (name == "random") return std::make_unique<RandomWaypointAgent>(source, sim);
+  if (name == "forward") return std::make_unique<ForwardWaypointAgent>(source, sim, kForwardFloorDecisions);
+  fail("--agent", "", "", "'" + name + "' has no waypoint-space form (random, forward, oracle-waypoint)");
+}
+
 int straightest_candidate(const std::vector<Waypoint>& candidates) {
   int best = -1;
   for (int i = 0; i < static_cast<int>(candidates.size()); ++i)

@@ -69,6 +69,7 @@ class WaypointAgent : public Agent {
   // Every finished episode's decisions, by episode id (for `eval`'s decisions file and `show`).
   const std::map<std::string, std::vector<WaypointDecision>>& episode_decisions() const { return finished_; }
   const Simulator& simulator() const { return sim_; }
+  const WaypointAgent* waypoint_agent() const override { return this; }
 
  protected:
   // One choice per step among its candidates: an index, or kWaypointStop.
@@ -145,6 +146,16 @@ Json decisions_to_json(const std::map<std::string, std::vector<WaypointDecision>
 // Reads that file's entry for one episode; Error naming the file, record and field when it is malformed.
 std::vector<WaypointDecision> decisions_of_episode(const Json& file, const std::string& source,
                                                    const std::string& episode_id);
+
+// The forward floor stops after the teacher's median number of decisions (DESIGN §4a); measured with
+// `rvinav eval --agent oracle-waypoint --split train` on the shipped predictor: median 6 of 2,520 episodes
+// (docs/RESULTS.md "Waypoint space").
+constexpr int kForwardFloorDecisions = 6;
+
+// The reference agents of the waypoint space on `source`'s candidates: oracle-waypoint (the teacher),
+// random and forward (the floors). Error for other names.
+std::unique_ptr<Agent> make_waypoint_reference_agent(const std::string& name, std::shared_ptr<CandidateSource> source,
+                                                     const SimConfig& sim);
 
 // The candidate whose heading is nearest straight ahead (-1 when there are none).
 int straightest_candidate(const std::vector<Waypoint>& candidates);

@@ -9,8 +9,10 @@
 namespace rvinav {
 
 // Loads `checkpoint` (on `device`) and the encoders file. Error naming the file when either is missing or
-// the encoders' feature sizes differ from the policy's rgb_dim / depth_dim.
+// the encoders' feature sizes differ from the policy's rgb_dim / depth_dim. A waypoint-space checkpoint
+// decides over the candidates of the predictor file `predictor` (required then).
 std::unique_ptr<Agent> make_checkpoint_agent(const std::string& checkpoint, const std::string& encoders,
-                                             const Simulator& sim, int batch = 16, const std::string& device = "");
+                                             const Simulator& sim, int batch = 16, const std::string& device = "",
+                                             const std::string& predictor = "");
 
 }  // namespace rvinav

@@ -10,7 +10,9 @@
 #include "model/policy.h"
 #include "model/torch_threads.h"
 #include "render/vsp_labels.h"
+#include "train/predicted_candidates.h"
 #include "train/rollout_agent.h"
+#include "train/waypoint_rollout_agent.h"
 #include "train/trajectory_store.h"
 
 namespace rvinav {
@@ -21,6 +23,11 @@ void to_json(Json& j, const CollectConfig& c) {
            {"expert_probability", c.expert_probability}, {"key_prefix", c.key_prefix}, {"ego_map", c.ego_map}};
   // Only written when it differs from the default, so that the headers of earlier stores stay as they were.
   if (c.expert != CollectConfig{}.expert) j["expert"] = c.expert;
+  if (c.action_space != CollectConfig{}.action_space) {
+    j["action_space"] = c.action_space;
+    j["predictor"] = c.predictor;
+    j["max_decisions"] = c.max_decisions;
+  }
 }
 
 void from_json(const Json& j, CollectConfig& c) {
@@ -34,6 +41,9 @@ void from_json(const Json& j, CollectConfig& c) {
   c.expert_probability = j.value("expert_probability", d.expert_probability);
   c.key_prefix = j.value("key_prefix", d.key_prefix);
   c.expert = j.value("expert", d.expert);
+  c.action_space = j.value("action_space", d.action_space);
+  c.predictor = j.value("predictor", d.predictor);
+  c.max_decisions = j.value("max_decisions", d.max_decisions);
   if (j.contains("ego_map")) c.ego_map = j["ego_map"].get<EgoMapSpec>();
 }
 
@@ -72,7 +82,21 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
                                     const Json& producer) {
   auto t0 = std::chrono::steady_clock::now();
   model::apply_torch_threads();
+  const bool waypoint = cfg.action_space == "waypoint";
+  if (!waypoint && cfg.action_space != "low_level")
+    fail(store_path, "collect", "action_space", "'" + cfg.action_space + "' is not low_level or waypoint");
+  // The candidate source first: a missing or corrupt predictor fails before the store is touched.
+  std::shared_ptr<PredictedCandidates> candidates;
+  if (waypoint) {
+    if (cfg.predictor.empty()) fail(store_path, "collect", "predictor", "the waypoint space needs a candidate waypoint predictor");
+    // Non-owning: the caller's encoders outlive the collection.
+    candidates = PredictedCandidates::load(cfg.predictor, std::shared_ptr<const FrozenEncoders>(&encoders, [](const FrozenEncoders*) {}));
+  }
   StoreSchema schema;
+  if (waypoint) {
+    schema.action_space = TrajectoryRecord::kWaypoint;
+    schema.format_version = store_format_version(schema.action_space);
+  }
   schema.task = all.empty() ? 0 : static_cast<int>(all.front().task);
   schema.views = sim.config().num_views;
   schema.rgb_dim = static_cast<int>(encoders.rgb_dim());
@@ -84,6 +108,8 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
   header["sim"] = sim.config();
   header["encoders"] = encoders.info();
   header["encoders_fingerprint"] = encoders.weights_fingerprint();
+  // Stores name the CWP their candidates came from (DESIGN §4a).
+  if (waypoint) header["predictor"] = Json{{"path", cfg.predictor}, {"info", candidates->info()}};
   // The policy's embedding and instruction length must cover the data (the trainer reads these).
   int max_token = 1, max_length = 1;
   for (const auto& e : all) {
@@ -134,18 +160,23 @@ CollectSummary collect_trajectories(const std::vector<EvalEpisode>& all, const S
     ro.key_prefix = run_cfg.key_prefix;
     ro.batch = cfg.batch;
     ro.ego_map = cfg.ego_map;
-    RolloutAgent agent(sim, encoders, cfg.expert_probability < 1 ? policy : nullptr, ro,
-                       [&](TrajectoryRecord&& r) {
-                         sum.steps += r.steps;
-                         ++sum.collected;
-                         store.put(r);
-                       });
+    auto sink = [&](TrajectoryRecord&& r) {
+      sum.steps += r.steps;
+      ++sum.collected;
+      store.put(r);
+    };
+    std::unique_ptr<Agent> agent;
+    if (waypoint)
+      agent = std::make_unique<WaypointRolloutAgent>(sim, encoders, cfg.expert_probability < 1 ? policy : nullptr,
+                                                     candidates, ro, sink, cfg.max_decisions);
+    else
+      agent = std::make_unique<RolloutAgent>(sim, encoders, cfg.expert_probability < 1 ? policy : nullptr, ro, sink);
     EvalConfig ec;
     ec.scenes_dir = cfg.scenes_dir;
     ec.batch_size = cfg.batch;
     ec.seed = cfg.seed;
     ec.progress = cfg.progress;
-    EvalResult r = evaluate(agent, todo, sim, ec);
+    EvalResult r = evaluate(*agent, todo, sim, ec);
     sum.metrics = r.aggregate;
   }
   store.commit();

@@ -28,6 +28,9 @@ struct CollectConfig {
   double expert_probability = 1; // 1: expert demonstrations; DAgger: p^n
   std::string expert = "shortest"; // shortest (the geodesic follower) | search (ObjectNav: task/search_expert.h)
   std::string key_prefix;        // record keys = key_prefix + episode_id ("dagger2/")
+  std::string action_space = "low_level";  // low_level | waypoint (DESIGN §4a: one record step per decision)
+  std::string predictor;         // waypoint: the candidate waypoint predictor file (the CLI's default: shipped)
+  int max_decisions = 20;        // waypoint: decisions per episode
   bool progress = true;
   EgoMapSpec ego_map;
 };

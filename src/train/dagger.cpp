@@ -76,6 +76,9 @@ DaggerResult run_dagger(const DaggerConfig& cfg, const TrainConfig& train, const
     auto policy = model::load_checkpoint(current).policy;
     policy->eval();
     CollectConfig cc = collect;
+    // The rollouts decide in the policy's own space (waypoint: the teacher's pseudo labels on the
+    // candidates predicted at every visited state).
+    cc.action_space = policy->options().action_space;
     cc.expert_probability = beta;
     cc.key_prefix = "dagger" + std::to_string(n) + "/";
     cc.seed = Rng::derive(cfg.seed + static_cast<uint64_t>(comm.rank()), "dagger_rollouts", static_cast<uint64_t>(n))

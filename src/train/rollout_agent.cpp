@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "core/error.h"
 #include "core/threads.h"
-#include "lang/decoupler.h"
 #include "model/policy.h"
-#include "render/vsp_labels.h"
 #include "sim/scene_model.h"
 #include "task/search_expert.h"
 
@@ -23,52 +20,6 @@ struct RolloutAgent::SlotState {
   std::unique_ptr<SearchExpert> search;  // the episode's searching expert (expert = search), built at step 0
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
-
-namespace {
-
-std::vector<int32_t> unpadded_tokens(const std::vector<int>& tokens) {
-  std::vector<int32_t> out;
-  for (int t : tokens) {
-    if (t == 0) break;
-    out.push_back(t);
-  }
-  return out;
-}
-
-// Appends the fp16 bit patterns of a float tensor.
-void append_half(std::vector<uint16_t>& out, const torch::Tensor& t) {
-  auto h = t.to(torch::kHalf).contiguous();
-  size_t n = static_cast<size_t>(h.numel());
-  size_t at = out.size();
-  out.resize(at + n);
-  std::memcpy(out.data() + at, h.data_ptr<at::Half>(), n * sizeof(uint16_t));
-}
-
-}  // namespace
-
-std::vector<uint8_t> instruction_components(const EvalEpisode& ep, const std::string& mode) {
-  size_t n = unpadded_tokens(ep.instruction_tokens).size();
-  std::vector<uint8_t> out(n, static_cast<uint8_t>(Component::kOther));
-  if (mode == "other") return out;
-  if (mode != "gold" && mode != "parser")
-    fail("rollout", "", "labels", "unknown label source '" + mode + "' (gold|parser|other)");
-  if (mode == "gold" && !ep.component_labels.empty()) {
-    if (ep.component_labels.size() != n)
-      fail("", "episode " + ep.episode_id, "info.component_labels",
-           std::to_string(ep.component_labels.size()) + " labels for " + std::to_string(n) + " tokens");
-    for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(ep.component_labels[i]);
-    return out;
-  }
-  // One decoupler per thread: link-grammar state is not thread-safe.
-  thread_local Decoupler decoupler;
-  Decoupled d = decoupler.decouple(ep.instruction_text);
-  // More labels than tokens is a truncated instruction; fewer would leave words silently "other".
-  if (d.components.size() < n)
-    fail("", "episode " + ep.episode_id, "instruction.instruction_text",
-         "the parser labelled " + std::to_string(d.components.size()) + " words of " + std::to_string(n) + " tokens");
-  for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(d.components[i]);
-  return out;
-}
 
 RolloutAgent::RolloutAgent(const Simulator& sim, const FrozenEncoders& encoders,
                            std::shared_ptr<model::Policy> policy, RolloutOptions options, Sink sink)
@@ -107,18 +58,8 @@ void RolloutAgent::reset(size_t slot, const EvalEpisode& episode) {
   }
   if (!options_.record) return;
   TrajectoryRecord& r = s->record;
-  r = TrajectoryRecord{};
-  r.key = options_.key_prefix + episode.episode_id;
-  r.episode_id = episode.episode_id;
-  r.scene_id = episode.scene_id;
-  r.task = static_cast<int>(episode.task);
-  r.views = sim_.config().num_views;
-  r.rgb_dim = static_cast<int>(encoders_.rgb_dim());
-  r.depth_dim = static_cast<int>(encoders_.depth_dim());
-  r.map_size = options_.ego_map.size;
-  r.vsp_categories = kVspCategories;
-  r.instruction = unpadded_tokens(episode.instruction_tokens);
-  r.components = instruction_components(episode, options_.labels);
+  r = start_record(episode, options_.key_prefix, options_.labels, sim_.config().num_views, encoders_,
+                   options_.ego_map.size);
   // The gold alignment refers to the expert's steps: it describes only a pure expert trajectory.
   if (options_.expert_probability >= 1)
     for (const SubInstruction& si : episode.sub_instructions)
@@ -130,18 +71,10 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
   const int64_t B = static_cast<int64_t>(wave_.size());
   const int64_t K = rgb.size(1);
   if (wave_pending_) {
-    // A new wave of episodes: reset the policy with all their instructions at once (cut to the policy's L,
-    // as an instruction longer than any seen in training has no position embedding).
-    const size_t max_len = static_cast<size_t>(policy_->options().max_instruction_len);
-    size_t L = 1;
-    for (size_t slot : wave_) L = std::max(L, unpadded_tokens(slots_.at(slot)->episode->instruction_tokens).size());
-    L = std::min(L, max_len);
-    auto instr = torch::zeros({B, static_cast<int64_t>(L)}, torch::kLong);
-    for (int64_t b = 0; b < B; ++b) {
-      auto tok = unpadded_tokens(slots_.at(wave_[static_cast<size_t>(b)])->episode->instruction_tokens);
-      for (size_t i = 0; i < tok.size() && i < L; ++i) instr[b][static_cast<int64_t>(i)] = tok[i];
-    }
-    policy_->reset(instr);
+    // A new wave of episodes: reset the policy with all their instructions at once.
+    std::vector<const EvalEpisode*> eps;
+    for (size_t slot : wave_) eps.push_back(slots_.at(slot)->episode);
+    policy_->reset(instruction_batch(eps, policy_->options().max_instruction_len));
     wave_pending_ = false;
   }
   // Rows of episodes that already ended get zeros; their outputs are ignored.
@@ -170,24 +103,13 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
   torch::NoGradGuard no_grad;
   auto logits = policy_->act(obs).logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
-  for (size_t k = 0; k < steps.size(); ++k) {
-    auto row = logits[rows[k]];
-    if (!options_.sample) {
-      out[k] = static_cast<int>(row.argmax().item<int64_t>());
-      continue;
-    }
-    auto prob = torch::softmax(row, 0);
-    std::vector<double> w(static_cast<size_t>(prob.numel()));
-    for (size_t a = 0; a < w.size(); ++a) w[a] = prob[static_cast<int64_t>(a)].item<float>();
-    out[k] = static_cast<int>(steps[k].rng->weighted(w));
-  }
+  for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
   return out;
 }
 
 void RolloutAgent::record_step(SlotState& s, const AgentStep& step, const torch::Tensor& rgb,
                                const torch::Tensor& depth, int64_t row, int expert, int taken) {
   const AgentState& st = *step.state;
-  const Panorama& pano = step.observation->panorama;
   TrajectoryRecord& r = s.record;
   const NavMesh& mesh = st.scene->navmesh();
   double d = mesh.geodesic_distance(st.position, s.episode->goals);
@@ -195,30 +117,10 @@ void RolloutAgent::record_step(SlotState& s, const AgentStep& step, const torch:
   if (!std::isfinite(d) || !std::isfinite(s.d0))
     fail("", "episode " + s.episode->episode_id, "goals", "unreachable from the agent's position");
   r.progress.push_back(s.d0 > 1e-6 ? static_cast<float>(std::clamp(d / s.d0, 0.0, 1.0)) : 0.0f);
-  append_half(r.rgb, rgb[row]);
-  append_half(r.depth, depth[row]);
-  append_half(r.pano_rgb, rgb[row].mean(0));
-  for (double vh : pano.view_headings) r.view_heading.push_back(static_cast<float>(wrap_angle(vh - st.heading)));
-  auto p = st.pose_vector();
-  r.pose.insert(r.pose.end(), p.begin(), p.end());
-  Pose2 rel = st.relative_pose();
-  r.position.push_back(static_cast<float>(rel.x));
-  r.position.push_back(static_cast<float>(rel.y));
   r.prev_action.push_back(static_cast<int8_t>(st.prev_action));
   r.expert_action.push_back(static_cast<int8_t>(expert));
   r.taken_action.push_back(static_cast<int8_t>(taken));
-  s.maps.observe(pano, st.position, sim_.config().camera);
-  s.maps.map(st.position, st.heading, s.map);
-  for (int16_t c : s.map.cells) r.ego_map.push_back(static_cast<int8_t>(c));
-  for (const Frame& f : pano.views) {
-    VspLabels v = vsp_labels(f.semantic);
-    std::vector<float> area(kVspCategories);
-    for (int c = 0; c < kVspCategories; ++c) {
-      r.vsp_presence.push_back(v.present[static_cast<size_t>(c + 1)]);
-      area[static_cast<size_t>(c)] = v.fraction[static_cast<size_t>(c + 1)];
-    }
-    append_half(r.vsp_area, torch::from_blob(area.data(), {kVspCategories}, torch::kFloat));
-  }
+  append_observation(r, s.maps, s.map, step, rgb[row], depth[row], sim_.config().camera);
   r.steps += 1;
 }
 

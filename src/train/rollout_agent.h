@@ -14,6 +14,7 @@
 #include "task/agent.h"
 #include "train/frozen_encoders.h"
 #include "train/trajectory_record.h"
+#include "train/trajectory_recording.h"
 
 namespace rvinav {
 class SearchExpert;
@@ -64,9 +65,5 @@ class RolloutAgent final : public Agent {
   std::vector<size_t> wave_;  // slots of the policy's current batch, in row order
   bool wave_pending_ = false;
 };
-
-// Component labels of an episode's non-pad tokens by `mode` (gold | parser | other); gold falls back to
-// the parser when the episode has no gold labels. Error naming the episode when the counts disagree.
-std::vector<uint8_t> instruction_components(const EvalEpisode& episode, const std::string& mode);
 
 }  // namespace rvinav

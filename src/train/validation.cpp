@@ -2,7 +2,10 @@
 
 #include "model/policy.h"
 #include "train/communicator.h"
+#include "core/error.h"
+#include "train/predicted_candidates.h"
 #include "train/rollout_agent.h"
+#include "train/waypoint_rollout_agent.h"
 
 namespace rvinav {
 
@@ -14,14 +17,23 @@ EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEn
   ro.batch = cfg.batch;
   bool was_training = policy->is_training();
   policy->eval();
-  RolloutAgent agent(sim, encoders, policy, ro);
+  std::unique_ptr<Agent> agent;
+  if (policy->waypoint_space()) {
+    if (cfg.predictor.empty()) fail("validation", "", "predictor", "a waypoint policy needs a candidate waypoint predictor");
+    // Non-owning: the caller's encoders outlive the evaluation.
+    auto candidates = PredictedCandidates::load(
+        cfg.predictor, std::shared_ptr<const FrozenEncoders>(&encoders, [](const FrozenEncoders*) {}));
+    agent = std::make_unique<WaypointRolloutAgent>(sim, encoders, policy, candidates, ro);
+  } else {
+    agent = std::make_unique<RolloutAgent>(sim, encoders, policy, ro);
+  }
   EvalConfig ec;
   ec.scenes_dir = cfg.scenes_dir;
   ec.batch_size = cfg.batch;
   ec.max_episodes = cfg.max_episodes;
   ec.seed = cfg.seed;
   ec.progress = cfg.progress;
-  EvalResult r = evaluate(agent, episodes, sim, ec);
+  EvalResult r = evaluate(*agent, episodes, sim, ec);
   policy->train(was_training);
   return r;
 }

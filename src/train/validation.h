@@ -18,6 +18,7 @@ struct PolicyEvalConfig {
   int max_episodes = -1;
   uint64_t seed = 0;
   bool progress = true;
+  std::string predictor;  // waypoint-space policies: the candidate waypoint predictor file
 };
 
 EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEncoders& encoders,

@@ -1,0 +1,125 @@
+#include "train/trajectory_recording.h"
+
+#include <cstring>
+
+#include "core/error.h"
+#include "core/geometry.h"
+#include "lang/decoupler.h"
+#include "render/vsp_labels.h"
+#include "sim/agent_state.h"
+
+namespace rvinav {
+
+namespace {
+
+// Appends the fp16 bit patterns of a float tensor.
+void append_half(std::vector<uint16_t>& out, const torch::Tensor& t) {
+  auto h = t.to(torch::kHalf).contiguous();
+  size_t n = static_cast<size_t>(h.numel());
+  size_t at = out.size();
+  out.resize(at + n);
+  std::memcpy(out.data() + at, h.data_ptr<at::Half>(), n * sizeof(uint16_t));
+}
+
+}  // namespace
+
+std::vector<int32_t> unpadded_tokens(const std::vector<int>& tokens) {
+  std::vector<int32_t> out;
+  for (int t : tokens) {
+    if (t == 0) break;
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<uint8_t> instruction_components(const EvalEpisode& ep, const std::string& mode) {
+  size_t n = unpadded_tokens(ep.instruction_tokens).size();
+  std::vector<uint8_t> out(n, static_cast<uint8_t>(Component::kOther));
+  if (mode == "other") return out;
+  if (mode != "gold" && mode != "parser")
+    fail("rollout", "", "labels", "unknown label source '" + mode + "' (gold|parser|other)");
+  if (mode == "gold" && !ep.component_labels.empty()) {
+    if (ep.component_labels.size() != n)
+      fail("", "episode " + ep.episode_id, "info.component_labels",
+           std::to_string(ep.component_labels.size()) + " labels for " + std::to_string(n) + " tokens");
+    for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(ep.component_labels[i]);
+    return out;
+  }
+  // One decoupler per thread: link-grammar state is not thread-safe.
+  thread_local Decoupler decoupler;
+  Decoupled d = decoupler.decouple(ep.instruction_text);
+  // More labels than tokens is a truncated instruction; fewer would leave words silently "other".
+  if (d.components.size() < n)
+    fail("", "episode " + ep.episode_id, "instruction.instruction_text",
+         "the parser labelled " + std::to_string(d.components.size()) + " words of " + std::to_string(n) + " tokens");
+  for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>(d.components[i]);
+  return out;
+}
+
+TrajectoryRecord start_record(const EvalEpisode& episode, const std::string& key_prefix, const std::string& labels,
+                              int views, const FrozenEncoders& encoders, int map_size) {
+  TrajectoryRecord r;
+  r.key = key_prefix + episode.episode_id;
+  r.episode_id = episode.episode_id;
+  r.scene_id = episode.scene_id;
+  r.task = static_cast<int>(episode.task);
+  r.views = views;
+  r.rgb_dim = static_cast<int>(encoders.rgb_dim());
+  r.depth_dim = static_cast<int>(encoders.depth_dim());
+  r.map_size = map_size;
+  r.vsp_categories = kVspCategories;
+  r.instruction = unpadded_tokens(episode.instruction_tokens);
+  r.components = instruction_components(episode, labels);
+  return r;
+}
+
+void append_observation(TrajectoryRecord& r, EgoMapBuilder& maps, EgoMap& map, const AgentStep& step,
+                        const torch::Tensor& rgb, const torch::Tensor& depth, const CameraSpec& camera) {
+  const AgentState& st = *step.state;
+  const Panorama& pano = step.observation->panorama;
+  append_half(r.rgb, rgb);
+  append_half(r.depth, depth);
+  append_half(r.pano_rgb, rgb.mean(0));
+  for (double vh : pano.view_headings) r.view_heading.push_back(static_cast<float>(wrap_angle(vh - st.heading)));
+  auto p = st.pose_vector();
+  r.pose.insert(r.pose.end(), p.begin(), p.end());
+  Pose2 rel = st.relative_pose();
+  r.position.push_back(static_cast<float>(rel.x));
+  r.position.push_back(static_cast<float>(rel.y));
+  maps.observe(pano, st.position, camera);
+  maps.map(st.position, st.heading, map);
+  for (int16_t c : map.cells) r.ego_map.push_back(static_cast<int8_t>(c));
+  for (const Frame& f : pano.views) {
+    VspLabels v = vsp_labels(f.semantic);
+    std::vector<float> area(kVspCategories);
+    for (int c = 0; c < kVspCategories; ++c) {
+      r.vsp_presence.push_back(v.present[static_cast<size_t>(c + 1)]);
+      area[static_cast<size_t>(c)] = v.fraction[static_cast<size_t>(c + 1)];
+    }
+    append_half(r.vsp_area, torch::from_blob(area.data(), {kVspCategories}, torch::kFloat));
+  }
+}
+
+torch::Tensor instruction_batch(const std::vector<const EvalEpisode*>& episodes, int64_t max_len) {
+  // Cut to the policy's L: an instruction longer than any seen in training has no position embedding.
+  size_t L = 1;
+  for (const EvalEpisode* e : episodes) L = std::max(L, unpadded_tokens(e->instruction_tokens).size());
+  L = std::min(L, static_cast<size_t>(max_len));
+  const int64_t B = static_cast<int64_t>(episodes.size());
+  auto instr = torch::zeros({B, static_cast<int64_t>(L)}, torch::kLong);
+  for (int64_t b = 0; b < B; ++b) {
+    auto tok = unpadded_tokens(episodes[static_cast<size_t>(b)]->instruction_tokens);
+    for (size_t i = 0; i < tok.size() && i < L; ++i) instr[b][static_cast<int64_t>(i)] = tok[i];
+  }
+  return instr;
+}
+
+int pick_action(const torch::Tensor& row, bool sample, Rng& rng) {
+  if (!sample) return static_cast<int>(row.argmax().item<int64_t>());
+  auto prob = torch::softmax(row, 0);
+  std::vector<double> w(static_cast<size_t>(prob.numel()));
+  for (size_t a = 0; a < w.size(); ++a) w[a] = prob[static_cast<int64_t>(a)].item<float>();
+  return static_cast<int>(rng.weighted(w));
+}
+
+}  // namespace rvinav
