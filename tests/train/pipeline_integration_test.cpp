@@ -54,3 +54,28 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
   EXPECT_GE(policy, 0.5);
   EXPECT_GE(policy, forward + 0.25);
 }
+
+// The same pipeline in the waypoint space (DESIGN §4a, issue 21): the shipped encoders and waypoint
+// predictor propose the candidates (12 views, as the predictor reads), one record step per decision, and
+// the tiny policy must learn its 20 episodes to SR >= 80%; the forward floor is measured beside it.
+TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodesOverWaypoints) {
+  fs::path root = test::scratch_dir("pipeline_waypoint");
+  std::string R = root.string();
+  run("scenes generate --out " + R + "/scene_datasets/synth --count 4 --seed 0");
+  run("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
+      "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 10 --reference-vocab " +
+      (test::shared_dir() / "data" / "r2r" / "train_vocab.txt").string());
+  run("collect --data " + R + " --split train --episodes 20 --store w20 --action-space waypoint");
+  const std::string common = " --store w20 --preset tiny --val-episodes 0 --batch 2 --grad-clip 5";
+  run("train bc --data " + R + " --run stage1 --stage 1 --epochs 90 --lr 3e-3" + common);
+  std::string s1 = latest_checkpoint(R + "/checkpoints/stage1");
+  ASSERT_FALSE(s1.empty());
+  run("train bc --data " + R + " --run stage2 --stage 2 --epochs 20 --lr 1e-3 --init " + s1 + common);
+  std::string s2 = latest_checkpoint(R + "/checkpoints/stage2");
+  ASSERT_FALSE(s2.empty());
+  run("eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy");
+  run("eval --data " + R + " --agent forward --action-space waypoint --split train --episodes 20 --run forward");
+  double policy = success(root, "policy"), forward = success(root, "forward");
+  std::printf("train-episode SR over waypoints: policy %.1f%%, forward-only %.1f%%\n", 100 * policy, 100 * forward);
+  EXPECT_GE(policy, 0.8);
+}

@@ -107,6 +107,30 @@ void expect_equal(const TrajectoryRecord& a, const TrajectoryRecord& b) {
   EXPECT_EQ(a.instruction, b.instruction);
   EXPECT_EQ(a.components, b.components);
   EXPECT_EQ(a.sub_instructions, b.sub_instructions);
+  EXPECT_EQ(a.action_space, b.action_space);
+  EXPECT_EQ(a.prev_move, b.prev_move);
+  EXPECT_EQ(a.candidates, b.candidates);
+  EXPECT_EQ(a.candidate_count, b.candidate_count);
+}
+
+// A waypoint-space record (DESIGN §4a): actions 0 STOP, 1 + i, never beyond the decision's candidates.
+TrajectoryRecord make_waypoint_record(const std::string& key, int steps, uint64_t seed) {
+  TrajectoryRecord r = make_record(key, steps, seed);
+  Rng rng(seed + 1);
+  r.action_space = TrajectoryRecord::kWaypoint;
+  for (int t = 0; t < steps; ++t) {
+    const int n = static_cast<int>(rng.uniform_int(0, TrajectoryRecord::kCandidates));
+    r.candidate_count.push_back(static_cast<uint8_t>(n));
+    for (int c = 0; c < TrajectoryRecord::kCandidates; ++c) {
+      r.candidates.push_back(c < n ? static_cast<float>(rng.uniform(-3, 3)) : 0.0f);
+      r.candidates.push_back(c < n ? static_cast<float>(rng.uniform(0.25, 3)) : 0.0f);
+    }
+    r.expert_action[static_cast<size_t>(t)] = static_cast<int8_t>(rng.uniform_int(0, n));
+    r.taken_action[static_cast<size_t>(t)] = static_cast<int8_t>(rng.uniform_int(0, n));
+    r.prev_action[static_cast<size_t>(t)] = t == 0 ? -1 : r.taken_action[static_cast<size_t>(t - 1)];
+    for (int i = 0; i < 4; ++i) r.prev_move.push_back(t == 0 ? 0.0f : static_cast<float>(rng.uniform(-1, 1)));
+  }
+  return r;
 }
 
 // Runs `f`, expecting an rvinav::Error whose message contains every one of `parts`.
@@ -128,6 +152,48 @@ TEST(TrajectoryRecord, EncodeDecodeRoundTrip) {
   expect_equal(decode_record(blob, "mem", "dagger2/17"), r);
   // Encoding is deterministic.
   EXPECT_EQ(encode_record(r), blob);
+}
+
+TEST(TrajectoryRecord, WaypointRecordsRoundTripAsVersion2AndLowLevelStaysVersion1) {
+  TrajectoryRecord w = make_waypoint_record("dagger1/3", 6, 7);
+  std::string blob = encode_record(w);
+  EXPECT_EQ(static_cast<uint8_t>(blob[4]), 2);
+  expect_equal(decode_record(blob, "mem", "dagger1/3"), w);
+  // Low-level records keep the version-1 layout byte for byte (stores written before the waypoint space).
+  TrajectoryRecord l = make_record("5", 4, 3);
+  std::string lb = encode_record(l);
+  EXPECT_EQ(static_cast<uint8_t>(lb[4]), 1);
+  expect_equal(decode_record(lb, "mem", "5"), l);
+  // A label naming a candidate the decision does not have is refused, naming the field.
+  TrajectoryRecord bad = w;
+  for (size_t t = 0; t < bad.candidate_count.size(); ++t)
+    if (bad.candidate_count[t] < TrajectoryRecord::kCandidates) {
+      bad.expert_action[t] = static_cast<int8_t>(bad.candidate_count[t] + 1);
+      break;
+    }
+  expect_error([&] { bad.validate("s.lmdb"); }, {"s.lmdb", "record dagger1/3", "expert_action"});
+  TrajectoryRecord short_move = w;
+  short_move.prev_move.pop_back();
+  expect_error([&] { short_move.validate("s.lmdb"); }, {"prev_move"});
+}
+
+TEST(TrajectoryStore, WaypointStoreRefusesLowLevelRecords) {
+  auto dir = test::scratch_dir("store_waypoint");
+  StoreSchema s = small_schema();
+  s.action_space = TrajectoryRecord::kWaypoint;
+  s.format_version = store_format_version(s.action_space);
+  {
+    auto store = TrajectoryStore::open_for_write((dir / "w.lmdb").string(), s, Json::object());
+    store.put(make_waypoint_record("a", 3, 1));
+    expect_error([&] { store.put(make_record("b", 3, 2)); }, {"record b", "action_space"});
+    store.commit();
+  }
+  auto read = TrajectoryStore::open_for_read((dir / "w.lmdb").string());
+  EXPECT_EQ(read.schema().action_space, TrajectoryRecord::kWaypoint);
+  expect_equal(read.get("a"), make_waypoint_record("a", 3, 1));
+  // Reopening it for low-level collection names the differing field.
+  expect_error([&] { TrajectoryStore::open_for_write((dir / "w.lmdb").string(), small_schema(), Json::object()); },
+               {"w.lmdb", "format_version"});
 }
 
 TEST(TrajectoryRecord, ValidateNamesTheField) {
