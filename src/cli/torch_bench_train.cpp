@@ -33,6 +33,9 @@ const cli::CommandRegistrar reg(910, [](CLI::App& app) {
                   "10th-90th percentiles of expert lengths are 32-69)");
   cmd->add_option("--views", a->bench.views, "views per step (K)")->capture_default_str();
   cmd->add_option("--iters", a->bench.iters, "timed updates")->capture_default_str();
+  cmd->add_option("--action-space", a->bench.action_space, "low_level | waypoint (steps are decisions)")
+      ->check(CLI::IsMember({"low_level", "waypoint"}))
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "also write the result as JSON here (rank 0)");
   cli::add_distributed_options(cmd, a->dist);
   cmd->callback([a] {
@@ -44,7 +47,8 @@ const cli::CommandRegistrar reg(910, [](CLI::App& app) {
                                        "--steps", std::to_string(a->bench.steps),
                                        "--min-steps", std::to_string(a->bench.min_steps),
                                        "--views", std::to_string(a->bench.views),
-                                       "--iters", std::to_string(a->bench.iters)};
+                                       "--iters", std::to_string(a->bench.iters),
+                                       "--action-space", a->bench.action_space};
       if (!a->out.empty()) command.insert(command.end(), {"--out", a->out});
       int rc = cli::launch_local(lo, command);
       if (rc != 0) std::exit(rc);
@@ -53,9 +57,11 @@ const cli::CommandRegistrar reg(910, [](CLI::App& app) {
     Communicator comm(a->dist);
     Json r = run_train_bench(a->bench, comm);
     if (!comm.is_root()) return;
-    std::printf("bench train: %s preset, global batch %d, T %d, K %d: %d rank(s) x %d thread(s): %.1f trajectory steps/s\n",
-                a->bench.preset.c_str(), a->bench.batch, a->bench.steps, a->bench.views, comm.world_size(),
-                r["threads_per_rank"].get<int>(), r["steps_per_s"].get<double>());
+    const bool waypoint = a->bench.action_space == "waypoint";
+    std::printf("bench train: %s preset, %s space, global batch %d, T %d, K %d: %d rank(s) x %d thread(s): %.1f %s/s\n",
+                a->bench.preset.c_str(), a->bench.action_space.c_str(), a->bench.batch, a->bench.steps,
+                a->bench.views, comm.world_size(), r["threads_per_rank"].get<int>(), r["steps_per_s"].get<double>(),
+                waypoint ? "decisions" : "trajectory steps");
     if (!a->out.empty()) write_file_atomic(a->out, r.dump(2) + "\n");
   });
 });

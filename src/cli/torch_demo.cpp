@@ -1,7 +1,9 @@
 // `rvinav demo`: the main job on the embedded default dataset, end to end on a laptop CPU — generate houses
 // and R2R-style episodes, render what the agent sees at the first episode's start, load the shipped frozen
-// encoders (models/encoders-v1.pt; --encoders F for others), collect expert trajectories, train the RVI + ALG policy (stage 1, then stage 2), evaluate it
-// next to the reference agents on val_unseen, and draw its episodes and training curves. Everything lands
+// encoders (models/encoders-v1.pt; --encoders F for others), collect the teacher's trajectories over the
+// shipped waypoint predictor's candidates, train the RVI + ALG policy (stage 1, then stage 2), evaluate it
+// next to the reference agents of the same action space on val_unseen (with paired bootstraps against the
+// floors), and draw its episodes and training curves. Everything lands
 // under --out in DESIGN §3's data layout.
 #include <cstdio>
 #include <filesystem>
@@ -20,7 +22,9 @@
 #include "eval/training_plot.h"
 #include "model/checkpoint.h"
 #include "model/policy.h"
+#include "task/paired_bootstrap.h"
 #include "train/collector.h"
+#include "train/pipeline.h"
 #include "train/encoder_pretraining.h"
 #include "train/trainer.h"
 #include "train/validation.h"
@@ -41,6 +45,8 @@ struct DemoArgs {
   int batch = 4;       // trajectories per update: more updates from the demo's 96 trajectories
   double lr = 5e-4;    // above the paper's 1e-4, which needs far more updates than a demo can make
   std::string encoders;  // default: the shipped models/encoders-v1.pt
+  std::string action_space = "waypoint";  // VLN's space (DESIGN §4a); low_level for the earlier demo
+  std::string predictor;  // default: the shipped models/cwp-v1.pt
 };
 
 constexpr int kSteps = 8;
@@ -108,59 +114,70 @@ void run_demo(const DemoArgs& a) {
                           .c_str());
   }
 
-  spdlog::info("5/{} collecting expert trajectories of the train split", kSteps);
-  Simulator sim(sim_cfg);
-  std::vector<EvalEpisode> train_eps = load_eval_episodes(dataset_dir, "train", TaskKind::kVln);
-  CollectConfig ccfg;
-  ccfg.scenes_dir = (root / "scene_datasets").string();
-  ccfg.seed = a.seed;
-  std::string store = cli::store_path(a.out, "vln_train");
-  CollectSummary cs = collect_trajectories(train_eps, sim, encoders, store, ccfg, nullptr, Json{{"split", "train"}});
-  std::printf("collected %lld trajectories, %lld steps (%lld already there) in %.0f s\n",
-              static_cast<long long>(cs.collected), static_cast<long long>(cs.steps),
-              static_cast<long long>(cs.skipped), cs.seconds);
-
+  // Steps 5–7 are one library call (train/pipeline.h), the experiments' too. VLN decides over the
+  // candidates of the shipped waypoint predictor (DESIGN §4a), as the paper does.
+  spdlog::info("5/{} collecting the teacher's trajectories of the train split over predicted waypoints", kSteps);
   spdlog::info("6/{} behaviour cloning, stage 1 ({} epochs) and stage 2 ({} epochs), {} preset", kSteps,
                a.stage1_epochs, a.stage2_epochs, a.preset);
-  TrainConfig t1;
-  t1.run_dir = cli::run_path(a.out, "demo_stage1");
-  t1.stores = {store};
-  t1.stage = 1;
-  t1.epochs = a.stage1_epochs;
-  t1.seed = a.seed;
-  t1.batch = a.batch;
-  t1.lr = a.lr;
-  t1.validate_every = 0;  // the demo evaluates once, at the end
-  TrainResult r1 = train_bc(t1, cli::policy_options(a.preset));
-  TrainConfig t2 = t1;
-  t2.run_dir = cli::run_path(a.out, "demo_stage2");
-  t2.stage = 2;
-  t2.epochs = a.stage2_epochs;
-  t2.init_checkpoint = r1.last_checkpoint;
-  TrainResult r2 = train_bc(t2, cli::policy_options(a.preset));
-  std::printf("stage 1: %lld updates, stage 2: %lld updates, %.0f trajectory steps/s\n",
-              static_cast<long long>(r1.updates), static_cast<long long>(r2.updates), r2.steps_per_second);
-
   spdlog::info("7/{} evaluating the trained policy and the reference agents on {} ({} episodes)", kSteps, split,
                episodes.size());
-  EvalConfig ecfg;
-  ecfg.scenes_dir = (root / "scene_datasets").string();
-  ecfg.seed = a.seed;
+  Simulator sim(sim_cfg);
+  std::vector<EvalEpisode> train_eps = load_eval_episodes(dataset_dir, "train", TaskKind::kVln);
+  const std::string predictor = a.predictor.empty() ? cli::shipped_predictor_path() : a.predictor;
+  PipelineConfig pc;
+  pc.store = cli::store_path(a.out, "vln_train_waypoint");
+  pc.collect.scenes_dir = (root / "scene_datasets").string();
+  pc.collect.seed = a.seed;
+  pc.collect.action_space = a.action_space;
+  pc.collect.predictor = predictor;
+  pc.producer = Json{{"split", "train"}};
+  pc.train.seed = a.seed;
+  pc.train.batch = a.batch;
+  pc.train.lr = a.lr;
+  pc.train.validate_every = 0;  // the demo evaluates once, at the end
+  pc.stage1_epochs = a.stage1_epochs;
+  pc.stage2_epochs = a.stage2_epochs;
+  pc.stage1_dir = cli::run_path(a.out, "demo_stage1");
+  pc.stage2_dir = cli::run_path(a.out, "demo_stage2");
+  pc.dagger_dir = cli::run_path(a.out, "demo_dagger");
+  pc.eval.scenes_dir = pc.collect.scenes_dir;
+  pc.eval.seed = a.seed;
+  pc.eval.predictor = predictor;
+  model::PolicyOptions options = cli::policy_options(a.preset);
+  options.action_space = a.action_space;
+  PipelineResult run = run_training_pipeline(pc, options, train_eps, episodes, sim, encoders);
+  const CollectSummary& cs = run.collect;
+  std::printf("collected %lld trajectories, %lld %s (%lld already there) in %.0f s\n",
+              static_cast<long long>(cs.collected), static_cast<long long>(cs.steps),
+              a.action_space == "waypoint" ? "decisions" : "steps", static_cast<long long>(cs.skipped), cs.seconds);
+  std::printf("stage 1: %lld updates, stage 2: %lld updates, %.0f trajectory steps/s\n",
+              static_cast<long long>(run.stage1.updates), static_cast<long long>(run.stage2.updates),
+              run.stage2.steps_per_second);
+  const TrainResult& r1 = run.stage1;
+  const TrainResult& r2 = run.stage2;
+
   std::vector<std::pair<std::string, AggregateMetrics>> rows;
-  PolicyEvalConfig pcfg;
-  pcfg.scenes_dir = ecfg.scenes_dir;
-  pcfg.seed = a.seed;
-  auto policy = model::load_checkpoint(r2.last_checkpoint).policy;
-  EvalResult pr = evaluate_policy(policy, encoders, episodes, sim, pcfg);
+  EvalResult& pr = run.eval;
   write_eval_outputs(pr, (root / "results" / "demo_policy").string(), "0", split, TaskKind::kVln);
   rows.emplace_back("RVI+ALG (" + a.preset + ", demo)", pr.aggregate);
-  for (const char* name : {"random", "forward", "expert"}) {
-    auto agent = make_reference_agent(name);
-    EvalResult r = evaluate(*agent, episodes, sim, ecfg);
+  // The floors and the teacher in the policy's own space, so that the comparison is like for like.
+  std::vector<std::pair<std::string, EvalResult>> floors;
+  for (const char* name : {"random", "forward", a.action_space == "waypoint" ? "oracle-waypoint" : "expert"}) {
+    auto agent = cli::make_agent(name, TaskKind::kVln, sim, encoders_file, a.action_space, predictor);
+    EvalResult r = evaluate(*agent, episodes, sim, pc.eval);
     write_eval_outputs(r, (root / "results" / name).string(), "0", split, TaskKind::kVln);
     rows.emplace_back(name, r.aggregate);
+    floors.emplace_back(name, std::move(r));
   }
   std::string table = metrics_markdown_table(rows, TaskKind::kVln);
+  PairedBootstrapConfig bc;
+  bc.seed = a.seed;
+  std::string paired = "policy − floor on the same episodes (paired bootstrap, success):\n" + paired_markdown_header();
+  for (size_t i = 0; i < 2 && i < floors.size(); ++i)
+    paired += "| vs " + floors[i].first + " " +
+              paired_markdown_row(paired_bootstrap(pr.episodes, floors[i].second.episodes, bc, "policy", floors[i].first), bc)
+                  .substr(1);
+  auto policy = model::load_checkpoint(run.checkpoint).policy;
 
   spdlog::info("8/{} drawing {} of the policy's episodes from above and the training curves", kSteps, a.figures);
   Predictions expert = read_predictions((root / "results" / "demo_policy" / ("predictions_" + split + ".json")).string());
@@ -179,16 +196,17 @@ void run_demo(const DemoArgs& a) {
     draw_episode_figure(cache.get(ep.scene_id)->scene(), fig,
                         (fs::path(demo_dir) / ("episode_" + ep.episode_id + ".png")).string());
   }
-  for (const auto& [run, r] : {std::pair{"stage1", &r1}, std::pair{"stage2", &r2}}) {
+  for (const auto& [stage, r] : {std::pair{"stage1", &r1}, std::pair{"stage2", &r2}}) {
     std::string log = (fs::path(r->last_checkpoint).parent_path() / "train_log.jsonl").string();
-    draw_training_curves(read_train_log(log), (fs::path(demo_dir) / (std::string("training_") + run + ".png")).string());
+    draw_training_curves(read_train_log(log), (fs::path(demo_dir) / (std::string("training_") + stage + ".png")).string());
   }
   write_json((fs::path(demo_dir) / "config.json").string(),
              {{"scenes", a.scenes}, {"per_scene", a.per_scene}, {"seed", a.seed}, {"house", house},
-              {"episodes", epcfg}, {"sim", sim_cfg}, {"encoders", Json{{"file", encoders_file}, {"fingerprint", encoders.weights_fingerprint()}}}, {"collect", ccfg}, {"stage1", t1},
-              {"stage2", t2}, {"model", policy->options()}},
+              {"episodes", epcfg}, {"sim", sim_cfg}, {"encoders", Json{{"file", encoders_file}, {"fingerprint", encoders.weights_fingerprint()}}}, {"collect", pc.collect},
+              {"train", pc.train}, {"stage1_epochs", pc.stage1_epochs}, {"stage2_epochs", pc.stage2_epochs},
+              {"phases", run.phases}, {"model", policy->options()}},
              2);
-  std::printf("\n%s\nresults in %s, pictures in %s\n", table.c_str(), (root / "results").string().c_str(),
+  std::printf("\n%s\n%s\nresults in %s, pictures in %s\n", table.c_str(), paired.c_str(), (root / "results").string().c_str(),
               demo_dir.c_str());
 }
 
@@ -206,6 +224,10 @@ const cli::CommandRegistrar reg(5, [](CLI::App& app) {
   cmd->add_option("--batch", a->batch, "trajectories per update")->capture_default_str();
   cmd->add_option("--lr", a->lr, "learning rate of both stages")->capture_default_str();
   cmd->add_option("--encoders", a->encoders, "frozen encoders (default: the shipped models/encoders-v1.pt)");
+  cmd->add_option("--action-space", a->action_space, "waypoint (predicted candidates, the paper's setting) | low_level")
+      ->check(CLI::IsMember({"waypoint", "low_level"}))
+      ->capture_default_str();
+  cmd->add_option("--predictor", a->predictor, "candidate waypoint predictor (default: the shipped models/cwp-v1.pt)");
   cmd->callback([a] { run_demo(*a); });
 });
 

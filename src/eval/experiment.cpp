@@ -29,6 +29,7 @@
 #include "train/dagger.h"
 #include "train/frozen_encoders.h"
 #include "train/predicted_candidates.h"
+#include "train/pipeline.h"
 #include "train/trainer.h"
 #include "train/validation.h"
 
@@ -275,8 +276,9 @@ std::string store_for(const Context& c, const ExperimentRun& r) {
   return (fs::path(c.opt.trajectories_dir) / (name + ".lmdb")).string();
 }
 
-// The expert trajectories of the protocol's first N train episodes with the run's labels (resumes).
-void ensure_store(Context& c, const ExperimentRun& r) {
+// How the expert trajectories of the protocol's first N train episodes are collected with the run's labels,
+// and what their store's header says it came from.
+CollectConfig collect_config(const Context& c, const ExperimentRun& r) {
   CollectConfig cc;
   cc.scenes_dir = c.opt.scenes_dir;
   cc.labels = r.labels;
@@ -284,9 +286,12 @@ void ensure_store(Context& c, const ExperimentRun& r) {
   cc.max_episodes = c.spec.protocol.train_episodes;
   cc.action_space = c.spec.protocol.action_space;
   cc.predictor = c.opt.predictor_file;
-  collect_trajectories(c.train_episodes, c.sim, *c.encoders, store_for(c, r), cc, nullptr,
-                       Json{{"split", "train"}, {"task", c.spec.protocol.task}, {"labels", r.labels},
-                            {"encoders_file", c.opt.encoders_file}, {"experiment", c.spec.name}});
+  return cc;
+}
+
+Json store_producer(const Context& c, const ExperimentRun& r) {
+  return Json{{"split", "train"}, {"task", c.spec.protocol.task}, {"labels", r.labels},
+              {"encoders_file", c.opt.encoders_file}, {"experiment", c.spec.name}};
 }
 
 // Every loss term averaged over a stage's first and last `n` updates (its train_log.jsonl): whether each
@@ -321,6 +326,13 @@ EvalConfig eval_config(const Context& c) {
   return ec;
 }
 
+PolicyEvalConfig policy_eval_config(const Context& c) {
+  PolicyEvalConfig pc;
+  static_cast<EvalConfig&>(pc) = eval_config(c);
+  pc.predictor = c.opt.predictor_file;
+  return pc;
+}
+
 // A row's evaluation on `episodes`: the reference agent, or the policy of `checkpoint`.
 EvalResult evaluate_row(Context& c, const ExperimentRun& r, const std::string& checkpoint,
                         const std::vector<EvalEpisode>& episodes) {
@@ -334,13 +346,7 @@ EvalResult evaluate_row(Context& c, const ExperimentRun& r, const std::string& c
     return evaluate(*agent, episodes, c.sim, eval_config(c));
   }
   auto policy = model::load_checkpoint(checkpoint).policy;
-  PolicyEvalConfig pc;
-  pc.scenes_dir = c.opt.scenes_dir;
-  pc.batch = p.eval_batch;
-  pc.max_episodes = p.eval_episodes;
-  pc.seed = p.eval_seed;
-  pc.predictor = c.opt.predictor_file;
-  EvalResult result = evaluate_policy(policy, *c.encoders, episodes, c.sim, pc);
+  EvalResult result = evaluate_policy(policy, *c.encoders, episodes, c.sim, policy_eval_config(c));
   result.agent = r.name;
   return result;
 }
@@ -382,52 +388,37 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
     result = evaluate_row(c, r, "", c.eval_episodes);
     phases["eval_s"] = since(t0);
   } else {
-    ensure_store(c, r);
     model::PolicyOptions options = model::resolve_policy_options(model_section(p, r), c.spec.file);
-    TrainConfig tc;
-    tc.stores = {store_for(c, r)};
-    tc.batch = p.batch;
-    tc.lr = p.lr;
-    tc.seed = seed;
-    tc.validate_every = 0;
-    tc.checkpoint_every = 50;
-    std::string last;
-    for (int stage = 1; stage <= 2; ++stage) {
-      int epochs = stage == 1 ? p.stage1_epochs : p.stage2_epochs;
-      if (epochs == 0) continue;
-      tc.run_dir = (dir / ("stage" + std::to_string(stage))).string();
-      tc.stage = stage;
-      tc.epochs = epochs;
-      tc.init_checkpoint = last;
-      tc.resume = !latest_checkpoint(tc.run_dir).empty();
-      auto t0 = Clock::now();
-      last = train_bc(tc, options).last_checkpoint;
-      phases["stage" + std::to_string(stage) + "_s"] = since(t0);
-      phases["stage" + std::to_string(stage) + "_loss"] = loss_trend(tc.run_dir);
-    }
-    if (last.empty()) fail(c.spec.file, r.name, "protocol", "no training stage has epochs");
-    if (p.dagger_iterations > 0) {
-      DaggerConfig dc;
-      dc.iterations = p.dagger_iterations;
-      dc.episodes_per_iteration = p.dagger_episodes;
-      dc.epochs = p.dagger_epochs;
-      dc.store = (dir / "dagger_rollouts.lmdb").string();
-      dc.seed = seed;
-      TrainConfig base = tc;
-      base.run_dir = (dir / "dagger").string();
-      CollectConfig cc;
-      cc.scenes_dir = c.opt.scenes_dir;
-      cc.labels = r.labels;
-      cc.expert = p.expert;
-      cc.action_space = p.action_space;
-      cc.predictor = c.opt.predictor_file;
-      auto t0 = Clock::now();
-      last = run_dagger(dc, base, last, c.train_episodes, c.sim, *c.encoders, cc).final_checkpoint;
-      phases["dagger_s"] = since(t0);
-    }
-    auto t0 = Clock::now();
-    result = evaluate_row(c, r, last, c.eval_episodes);
-    phases["eval_s"] = since(t0);
+    PipelineConfig pc;
+    pc.store = store_for(c, r);
+    pc.collect = collect_config(c, r);
+    pc.producer = store_producer(c, r);
+    pc.train.batch = p.batch;
+    pc.train.lr = p.lr;
+    pc.train.seed = seed;
+    pc.train.validate_every = 0;
+    pc.train.checkpoint_every = 50;
+    pc.stage1_epochs = p.stage1_epochs;
+    pc.stage2_epochs = p.stage2_epochs;
+    pc.stage1_dir = (dir / "stage1").string();
+    pc.stage2_dir = (dir / "stage2").string();
+    pc.dagger_dir = (dir / "dagger").string();
+    pc.resume = true;
+    pc.dagger.iterations = p.dagger_iterations;
+    pc.dagger.episodes_per_iteration = p.dagger_episodes;
+    pc.dagger.epochs = p.dagger_epochs;
+    pc.dagger.store = (dir / "dagger_rollouts.lmdb").string();
+    pc.dagger.seed = seed;
+    pc.eval = policy_eval_config(c);
+    PipelineResult run = run_training_pipeline(pc, options, c.train_episodes, c.eval_episodes, c.sim, *c.encoders);
+    for (const char* k : {"stage1_s", "stage2_s", "dagger_s", "eval_s"})
+      if (run.phases.contains(k)) phases[k] = run.phases[k];
+    for (int stage = 1; stage <= 2; ++stage)
+      if (run.phases.contains("stage" + std::to_string(stage) + "_s"))
+        phases["stage" + std::to_string(stage) + "_loss"] = loss_trend(stage == 1 ? pc.stage1_dir : pc.stage2_dir);
+    result = std::move(run.eval);
+    result.agent = r.name;
+    const std::string last = run.checkpoint;
     phases["checkpoint"] = last;
   }
   write_eval_outputs(result, (dir / "results").string(), "0", p.eval_split, c.task);

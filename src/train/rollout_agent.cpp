@@ -24,17 +24,9 @@ struct RolloutAgent::SlotState {
 RolloutAgent::RolloutAgent(const Simulator& sim, const FrozenEncoders& encoders,
                            std::shared_ptr<model::Policy> policy, RolloutOptions options, Sink sink)
     : sim_(sim), encoders_(encoders), policy_(std::move(policy)), options_(std::move(options)), sink_(std::move(sink)) {
-  if (!policy_ && options_.expert_probability < 1)
-    fail("rollout", "", "policy", "an agent without a policy must follow the expert (expert_probability = 1)");
-  if (options_.expert_probability < 0 || options_.expert_probability > 1)
-    fail("rollout", "", "expert_probability", "must be in [0, 1]");
-  if (options_.record && !sim_.config().render_semantic)
-    fail("rollout", "", "sim.render_semantic", "recording needs semantic images for the map and VSP targets");
-  if (options_.record && !sink_) fail("rollout", "", "sink", "recording needs a sink");
-  if (options_.batch < 1) fail("rollout", "", "batch", "must be >= 1");
+  check_rollout_options(options_, policy_ != nullptr, sink_ != nullptr, sim_.config());
   if (options_.expert != "shortest" && options_.expert != "search")
     fail("rollout", "", "expert", "unknown expert '" + options_.expert + "' (shortest|search)");
-  options_.ego_map.validate("rollout.ego_map");
 }
 
 RolloutAgent::~RolloutAgent() = default;
@@ -78,27 +70,15 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
     wave_pending_ = false;
   }
   // Rows of episodes that already ended get zeros; their outputs are ignored.
-  model::StepObservation obs;
-  obs.rgb = torch::zeros({B, K, rgb.size(2)});
-  obs.depth = torch::zeros({B, K, depth.size(2)});
-  obs.view_heading = torch::zeros({B, K});
-  obs.pose = torch::zeros({B, 4});
-  obs.pose.select(1, 3).fill_(1.0);
-  obs.prev_action = torch::full({B}, -1, torch::kLong);
+  model::StepObservation obs = empty_observation(B, K, rgb.size(2), depth.size(2), false);
   std::vector<int64_t> rows(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) {
     auto it = std::find(wave_.begin(), wave_.end(), steps[k].slot);
     if (it == wave_.end()) fail("rollout", "", "slot", "an episode outside the policy's current batch");
     int64_t row = it - wave_.begin();
     rows[k] = row;
-    const AgentState& st = *steps[k].state;
-    obs.rgb[row] = rgb[static_cast<int64_t>(k)];
-    obs.depth[row] = depth[static_cast<int64_t>(k)];
-    const auto& vh = steps[k].observation->panorama.view_headings;
-    for (int64_t v = 0; v < K; ++v) obs.view_heading[row][v] = wrap_angle(vh[static_cast<size_t>(v)] - st.heading);
-    auto p = st.pose_vector();
-    for (int i = 0; i < 4; ++i) obs.pose[row][i] = p[static_cast<size_t>(i)];
-    obs.prev_action[row] = st.prev_action;
+    set_observation_row(obs, row, steps[k], rgb[static_cast<int64_t>(k)], depth[static_cast<int64_t>(k)]);
+    obs.prev_action[row] = steps[k].state->prev_action;
   }
   torch::NoGradGuard no_grad;
   auto logits = policy_->act(obs).logits.to(torch::kCPU).to(torch::kFloat).contiguous();

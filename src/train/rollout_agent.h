@@ -22,16 +22,6 @@ namespace model {
 class Policy;
 }
 
-struct RolloutOptions {
-  double expert_probability = 0;  // per step: execute the expert's action with this probability
-  std::string expert = "shortest"; // whose labels: shortest (geodesic follower) | search (ObjectNav searcher)
-  bool sample = false;            // policy actions sampled from softmax(logits) instead of the argmax
-  bool record = false;            // build TrajectoryRecords (needs the semantic images)
-  std::string labels = "gold";    // instruction components: gold (parser when absent) | parser | other
-  std::string key_prefix;         // record key = key_prefix + episode_id
-  int batch = 16;                 // episodes in flight
-  EgoMapSpec ego_map;
-};
 
 class RolloutAgent final : public Agent {
  public:

@@ -24,6 +24,7 @@ Json run_train_bench(const TrainBenchOptions& o, Communicator& comm) {
                                          std::to_string(world) + " ranks");
   auto opts = model::preset_options(o.preset);
   opts.loss.stage = 2;  // every term on
+  opts.action_space = o.action_space;
   torch::manual_seed(o.seed);
   auto policy = model::make_policy(opts);
   policy->train();
@@ -61,6 +62,7 @@ Json run_train_bench(const TrainBenchOptions& o, Communicator& comm) {
     steps += static_cast<int64_t>(comm.sum(static_cast<double>(batch.step_mask.sum().item<int64_t>()), "bench steps"));
   }
   Json r{{"preset", o.preset},
+         {"action_space", o.action_space},
          {"world_size", world},
          {"threads_per_rank", num_threads()},
          {"batch", o.batch},

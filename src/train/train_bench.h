@@ -18,6 +18,9 @@ struct TrainBenchOptions {
   int min_steps = -1;  // lengths drawn uniformly in [min_steps, steps]; -1: steps − 10
   int views = 12;  // K
   int iters = 5;   // timed updates after one warm-up
+  // waypoint: a step is a decision over STOP + ≤ 5 candidates (DESIGN §4a; pass --steps ~8, the episodes'
+  // decisions), so steps/s are decisions/s.
+  std::string action_space = "low_level";
   uint64_t seed = 0;
 };
 

@@ -4,6 +4,8 @@
 
 #include "core/error.h"
 #include "core/geometry.h"
+#include "model/action_space.h"
+#include "model/batch.h"
 #include "lang/decoupler.h"
 #include "render/vsp_labels.h"
 #include "sim/agent_state.h"
@@ -112,6 +114,47 @@ torch::Tensor instruction_batch(const std::vector<const EvalEpisode*>& episodes,
     for (size_t i = 0; i < tok.size() && i < L; ++i) instr[b][static_cast<int64_t>(i)] = tok[i];
   }
   return instr;
+}
+
+void check_rollout_options(const RolloutOptions& o, bool has_policy, bool has_sink, const SimConfig& sim) {
+  if (!has_policy && o.expert_probability < 1)
+    fail("rollout", "", "policy", "an agent without a policy must follow the expert (expert_probability = 1)");
+  if (o.expert_probability < 0 || o.expert_probability > 1) fail("rollout", "", "expert_probability", "must be in [0, 1]");
+  if (o.record && !sim.render_semantic)
+    fail("rollout", "", "sim.render_semantic", "recording needs semantic images for the map and VSP targets");
+  if (o.record && !has_sink) fail("rollout", "", "sink", "recording needs a sink");
+  if (o.batch < 1) fail("rollout", "", "batch", "must be >= 1");
+  o.ego_map.validate("rollout.ego_map");
+}
+
+model::StepObservation empty_observation(int64_t B, int64_t K, int64_t rgb_dim, int64_t depth_dim, bool waypoint) {
+  model::StepObservation obs;
+  obs.rgb = torch::zeros({B, K, rgb_dim});
+  obs.depth = torch::zeros({B, K, depth_dim});
+  obs.view_heading = torch::zeros({B, K});
+  obs.pose = torch::zeros({B, 4});
+  obs.pose.select(1, 3).fill_(1.0);
+  if (!waypoint) {
+    obs.prev_action = torch::full({B}, -1, torch::kLong);
+    return obs;
+  }
+  const int64_t C = model::kMaxWaypointCandidates;
+  obs.prev_move = torch::zeros({B, 4});
+  obs.candidates = torch::zeros({B, C, 2});
+  obs.candidate_mask = torch::zeros({B, C}, torch::kBool);
+  obs.active = torch::zeros({B}, torch::kBool);
+  return obs;
+}
+
+void set_observation_row(model::StepObservation& obs, int64_t row, const AgentStep& step, const torch::Tensor& rgb,
+                         const torch::Tensor& depth) {
+  const AgentState& st = *step.state;
+  obs.rgb[row] = rgb;
+  obs.depth[row] = depth;
+  const auto& vh = step.observation->panorama.view_headings;
+  for (size_t v = 0; v < vh.size(); ++v) obs.view_heading[row][static_cast<int64_t>(v)] = wrap_angle(vh[v] - st.heading);
+  auto p = st.pose_vector();
+  for (int i = 0; i < 4; ++i) obs.pose[row][i] = p[static_cast<size_t>(i)];
 }
 
 int pick_action(const torch::Tensor& row, bool sample, Rng& rng) {

@@ -8,11 +8,31 @@
 #include <vector>
 
 #include "render/ego_map.h"
+#include "sim/sim_config.h"
 #include "task/agent.h"
 #include "train/frozen_encoders.h"
 #include "train/trajectory_record.h"
 
 namespace rvinav {
+namespace model {
+struct StepObservation;
+}
+
+struct RolloutOptions {
+  double expert_probability = 0;  // per step: execute the expert's action with this probability
+  std::string expert = "shortest"; // whose labels: shortest (geodesic follower) | search (ObjectNav searcher)
+  bool sample = false;            // policy actions sampled from softmax(logits) instead of the argmax
+  bool record = false;            // build TrajectoryRecords (needs the semantic images)
+  std::string labels = "gold";    // instruction components: gold (parser when absent) | parser | other
+  std::string key_prefix;         // record key = key_prefix + episode_id
+  int batch = 16;                 // episodes in flight
+  EgoMapSpec ego_map;
+};
+
+// Errors naming the option when `o` cannot work: a policy-less agent that does not always follow the
+// expert, p outside [0, 1], recording without semantic images or a sink, a batch < 1.
+void check_rollout_options(const RolloutOptions& o, bool has_policy, bool has_sink, const SimConfig& sim);
+
 
 // Component labels of an episode's non-pad tokens by `mode` (gold | parser | other); gold falls back to
 // the parser when the episode has no gold labels. Error naming the episode when the counts disagree.
@@ -33,6 +53,14 @@ void append_observation(TrajectoryRecord& r, EgoMapBuilder& maps, EgoMap& map, c
 
 // [B, L] int64 instruction tokens of the episodes, L = the longest, cut to max_len.
 torch::Tensor instruction_batch(const std::vector<const EvalEpisode*>& episodes, int64_t max_len);
+
+// B rows of nothing (zero features, identity pose, no previous action): what a row that does not act now
+// is given; `waypoint` adds the previous move and empty candidates.
+model::StepObservation empty_observation(int64_t B, int64_t K, int64_t rgb_dim, int64_t depth_dim, bool waypoint);
+// Row `row` of `obs` ← one deciding step's features (rgb [K, rgb_dim], depth [K, depth_dim]), view headings
+// relative to the agent and start-relative pose.
+void set_observation_row(model::StepObservation& obs, int64_t row, const AgentStep& step, const torch::Tensor& rgb,
+                         const torch::Tensor& depth);
 
 // argmax of a logits row, or a sample from its softmax with `rng`.
 int pick_action(const torch::Tensor& logits_row, bool sample, Rng& rng);

@@ -14,7 +14,7 @@ EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEn
                            const PolicyEvalConfig& cfg) {
   RolloutOptions ro;
   ro.expert_probability = 0;
-  ro.batch = cfg.batch;
+  ro.batch = cfg.batch_size;
   bool was_training = policy->is_training();
   policy->eval();
   std::unique_ptr<Agent> agent;
@@ -27,13 +27,7 @@ EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEn
   } else {
     agent = std::make_unique<RolloutAgent>(sim, encoders, policy, ro);
   }
-  EvalConfig ec;
-  ec.scenes_dir = cfg.scenes_dir;
-  ec.batch_size = cfg.batch;
-  ec.max_episodes = cfg.max_episodes;
-  ec.seed = cfg.seed;
-  ec.progress = cfg.progress;
-  EvalResult r = evaluate(*agent, episodes, sim, ec);
+  EvalResult r = evaluate(*agent, episodes, sim, cfg);
   policy->train(was_training);
   return r;
 }

@@ -12,13 +12,10 @@
 
 namespace rvinav {
 
-struct PolicyEvalConfig {
-  std::string scenes_dir = "data/scene_datasets";
-  int batch = 16;
-  int max_episodes = -1;
-  uint64_t seed = 0;
-  bool progress = true;
-  std::string predictor;  // waypoint-space policies: the candidate waypoint predictor file
+// One evaluation config for reference agents and policies (task's EvalConfig); a policy of the waypoint
+// space also needs the candidate waypoint predictor file.
+struct PolicyEvalConfig : EvalConfig {
+  std::string predictor;
 };
 
 EvalResult evaluate_policy(std::shared_ptr<model::Policy> policy, const FrozenEncoders& encoders,

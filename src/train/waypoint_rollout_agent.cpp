@@ -58,20 +58,12 @@ WaypointRolloutAgent::WaypointRolloutAgent(const Simulator& sim, const FrozenEnc
                                            int max_decisions)
     : WaypointAgent(std::move(source), sim.config(), max_decisions),
       sim_(sim), encoders_(encoders), policy_(std::move(policy)), options_(std::move(options)), sink_(std::move(sink)) {
-  if (!policy_ && options_.expert_probability < 1)
-    fail("rollout", "", "policy", "an agent without a policy must follow the teacher (expert_probability = 1)");
-  if (options_.expert_probability < 0 || options_.expert_probability > 1)
-    fail("rollout", "", "expert_probability", "must be in [0, 1]");
+  check_rollout_options(options_, policy_ != nullptr, sink_ != nullptr, sim_.config());
   if (policy_ && !policy_->waypoint_space())
     fail("rollout", "", "action_space", "the policy acts in the " + policy_->options().action_space +
                                             " space, this agent decides over waypoints");
   if (options_.expert != "shortest")
     fail("rollout", "", "expert", "the waypoint space has one teacher (shortest), not '" + options_.expert + "'");
-  if (options_.record && !sim_.config().render_semantic)
-    fail("rollout", "", "sim.render_semantic", "recording needs semantic images for the map and VSP targets");
-  if (options_.record && !sink_) fail("rollout", "", "sink", "recording needs a sink");
-  if (options_.batch < 1) fail("rollout", "", "batch", "must be >= 1");
-  options_.ego_map.validate("rollout.ego_map");
 }
 
 WaypointRolloutAgent::~WaypointRolloutAgent() = default;
@@ -104,7 +96,7 @@ void WaypointRolloutAgent::on_reset(size_t slot, const EvalEpisode& episode) {
 std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentStep>& steps,
                                                       const std::vector<std::vector<Waypoint>>& candidates,
                                                       const torch::Tensor& rgb, const torch::Tensor& depth) {
-  const int64_t B = static_cast<int64_t>(wave_.size()), K = rgb.size(1), C = model::kMaxWaypointCandidates;
+  const int64_t B = static_cast<int64_t>(wave_.size()), K = rgb.size(1);
   if (wave_pending_) {
     std::vector<const EvalEpisode*> eps;
     for (size_t slot : wave_) eps.push_back(slots_.at(slot)->episode);
@@ -112,16 +104,7 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
     wave_pending_ = false;
   }
   // Rows that do not decide now (executing a waypoint, or ended) are inactive: they keep their state.
-  model::StepObservation obs;
-  obs.rgb = torch::zeros({B, K, rgb.size(2)});
-  obs.depth = torch::zeros({B, K, depth.size(2)});
-  obs.view_heading = torch::zeros({B, K});
-  obs.pose = torch::zeros({B, 4});
-  obs.pose.select(1, 3).fill_(1.0);
-  obs.prev_move = torch::zeros({B, 4});
-  obs.candidates = torch::zeros({B, C, 2});
-  obs.candidate_mask = torch::zeros({B, C}, torch::kBool);
-  obs.active = torch::zeros({B}, torch::kBool);
+  model::StepObservation obs = empty_observation(B, K, rgb.size(2), depth.size(2), true);
   std::vector<int64_t> rows(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) {
     auto it = std::find(wave_.begin(), wave_.end(), steps[k].slot);
@@ -130,12 +113,7 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
     rows[k] = row;
     const SlotState& s = *slots_.at(steps[k].slot);
     const AgentState& st = *steps[k].state;
-    obs.rgb[row] = rgb[static_cast<int64_t>(k)];
-    obs.depth[row] = depth[static_cast<int64_t>(k)];
-    const auto& vh = steps[k].observation->panorama.view_headings;
-    for (int64_t v = 0; v < K; ++v) obs.view_heading[row][v] = wrap_angle(vh[static_cast<size_t>(v)] - st.heading);
-    auto p = st.pose_vector();
-    for (int i = 0; i < 4; ++i) obs.pose[row][i] = p[static_cast<size_t>(i)];
+    set_observation_row(obs, row, steps[k], rgb[static_cast<int64_t>(k)], depth[static_cast<int64_t>(k)]);
     if (s.decided) {
       auto m = executed_move(s.last_position, s.last_heading, st.position, st.heading);
       for (int i = 0; i < 4; ++i) obs.prev_move[row][i] = m[static_cast<size_t>(i)];

@@ -201,7 +201,7 @@ TEST(Collector, PolicyEvaluationRunsInWaves) {
   auto policy = model::make_policy(o);
   PolicyEvalConfig pc;
   pc.scenes_dir = (f.root / "scene_datasets").string();
-  pc.batch = 2;
+  pc.batch_size = 2;
   pc.progress = false;
   EvalResult a = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
   ASSERT_EQ(a.episodes.size(), 3u);

@@ -26,15 +26,20 @@ double success(const fs::path& root, const std::string& run) {
   return j.at("success").get<double>();
 }
 
+// Four houses and short episodes (3–6 m) under `root`.
+void make_tiny_dataset(const std::string& R) {
+  run("scenes generate --out " + R + "/scene_datasets/synth --count 4 --seed 0");
+  run("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
+      "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 10 --reference-vocab " +
+      (test::shared_dir() / "data" / "r2r" / "train_vocab.txt").string());
+}
+
 }  // namespace
 
 TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
   fs::path root = test::scratch_dir("pipeline");
   std::string R = root.string();
-  run("scenes generate --out " + R + "/scene_datasets/synth --count 4 --seed 0");
-  run("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
-      "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 10 --reference-vocab " +
-      (test::shared_dir() / "data" / "r2r" / "train_vocab.txt").string());
+  make_tiny_dataset(R);
   // The small preset (encoders v0) keeps this test fast; the shipped encoders are the other tests' default.
   const std::string enc = " --encoders " + R + "/encoders/encoders.pt";
   run("train encoders --preset small --data " + R + " --scenes 2 --views-per-scene 40 --epochs 1 --probe-split none");
@@ -61,10 +66,7 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
 TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodesOverWaypoints) {
   fs::path root = test::scratch_dir("pipeline_waypoint");
   std::string R = root.string();
-  run("scenes generate --out " + R + "/scene_datasets/synth --count 4 --seed 0");
-  run("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
-      "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 10 --reference-vocab " +
-      (test::shared_dir() / "data" / "r2r" / "train_vocab.txt").string());
+  make_tiny_dataset(R);
   run("collect --data " + R + " --split train --episodes 20 --store w20 --action-space waypoint");
   const std::string common = " --store w20 --preset tiny --val-episodes 0 --batch 2 --grad-clip 5";
   run("train bc --data " + R + " --run stage1 --stage 1 --epochs 90 --lr 3e-3" + common);
