@@ -116,11 +116,9 @@ void run_demo(const DemoArgs& a) {
 
   // Steps 5–7 are one library call (train/pipeline.h), the experiments' too. VLN decides over the
   // candidates of the shipped waypoint predictor (DESIGN §4a), as the paper does.
-  spdlog::info("5/{} collecting the teacher's trajectories of the train split over predicted waypoints", kSteps);
-  spdlog::info("6/{} behaviour cloning, stage 1 ({} epochs) and stage 2 ({} epochs), {} preset", kSteps,
-               a.stage1_epochs, a.stage2_epochs, a.preset);
-  spdlog::info("7/{} evaluating the trained policy and the reference agents on {} ({} episodes)", kSteps, split,
-               episodes.size());
+  spdlog::info("5-7/{} the pipeline ({} space): the teacher's trajectories of the train split, behaviour "
+               "cloning stage 1 ({} epochs) and stage 2 ({} epochs) of the {} preset, evaluation on {} ({} episodes)",
+               kSteps, a.action_space, a.stage1_epochs, a.stage2_epochs, a.preset, split, episodes.size());
   Simulator sim(sim_cfg);
   std::vector<EvalEpisode> train_eps = load_eval_episodes(dataset_dir, "train", TaskKind::kVln);
   const std::string predictor = a.predictor.empty() ? cli::shipped_predictor_path() : a.predictor;
@@ -156,6 +154,7 @@ void run_demo(const DemoArgs& a) {
   const TrainResult& r1 = run.stage1;
   const TrainResult& r2 = run.stage2;
 
+  spdlog::info("7/{} evaluating the reference agents of the {} space on {}", kSteps, a.action_space, split);
   std::vector<std::pair<std::string, AggregateMetrics>> rows;
   EvalResult& pr = run.eval;
   write_eval_outputs(pr, (root / "results" / "demo_policy").string(), "0", split, TaskKind::kVln);

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "model/checkpoint.h"
 #include "model/policy.h"
 
@@ -22,6 +23,8 @@ PipelineResult run_training_pipeline(const PipelineConfig& cfg, const model::Pol
   if (cfg.stage1_epochs <= 0 && cfg.stage2_epochs <= 0) fail("pipeline", "", "epochs", "no training stage has epochs");
   PipelineResult out;
   auto t0 = Clock::now();
+  spdlog::info("pipeline: trajectories of {} train episodes into {} ({} space)", train_episodes.size(), cfg.store,
+               cfg.collect.action_space);
   out.collect = collect_trajectories(train_episodes, sim, encoders, cfg.store, cfg.collect, nullptr, cfg.producer);
   out.phases["collect_s"] = since(t0);
 
@@ -36,6 +39,7 @@ PipelineResult run_training_pipeline(const PipelineConfig& cfg, const model::Pol
     tc.epochs = epochs;
     tc.init_checkpoint = last;
     tc.resume = cfg.resume && !latest_checkpoint(tc.run_dir).empty();
+    spdlog::info("pipeline: behaviour cloning stage {}, {} epoch(s), into {}", stage, epochs, tc.run_dir);
     auto ts = Clock::now();
     TrainResult r = train_bc(tc, options, validator);
     out.phases["stage" + std::to_string(stage) + "_s"] = since(ts);
@@ -47,12 +51,15 @@ PipelineResult run_training_pipeline(const PipelineConfig& cfg, const model::Pol
     base.run_dir = cfg.dagger_dir;
     CollectConfig cc = cfg.collect;
     cc.max_episodes = -1;
+    spdlog::info("pipeline: DAgger, {} iteration(s) of {} episodes", cfg.dagger.iterations,
+                 cfg.dagger.episodes_per_iteration);
     auto td = Clock::now();
     last = run_dagger(cfg.dagger, base, last, train_episodes, sim, encoders, cc, validator).final_checkpoint;
     out.phases["dagger_s"] = since(td);
   }
   out.checkpoint = last;
   if (!eval_episodes.empty()) {
+    spdlog::info("pipeline: evaluating {} on {} episodes", last, eval_episodes.size());
     auto te = Clock::now();
     out.eval = evaluate_policy(model::load_checkpoint(last).policy, encoders, eval_episodes, sim, cfg.eval);
     out.phases["eval_s"] = since(te);

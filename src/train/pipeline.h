@@ -25,7 +25,12 @@ struct PipelineConfig {
   int stage2_epochs = 1;
   std::string stage1_dir, stage2_dir, dagger_dir;  // run directories
   bool resume = false;      // continue a stage from the newest checkpoint in its directory
-  DaggerConfig dagger;      // iterations 0: none; dagger.store: the aggregate rollout store
+  // iterations 0 (the default here): none; dagger.store: the aggregate rollout store.
+  DaggerConfig dagger = [] {
+    DaggerConfig d;
+    d.iterations = 0;
+    return d;
+  }();
   PolicyEvalConfig eval;    // of the final policy
 };
 
