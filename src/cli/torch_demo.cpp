@@ -35,8 +35,10 @@ using namespace rvinav;
 
 struct DemoArgs {
   std::string out = "data";
-  int64_t scenes = 12;
-  int per_scene = 12;
+  // 30 houses × 40 episodes per house and split (800 train, 200 val_unseen episodes): the smallest demo
+  // measured whose policy beats both waypoint floors with paired intervals above 0 (docs/RESULTS.md).
+  int64_t scenes = 30;
+  int per_scene = 40;
   uint64_t seed = 0;
   int figures = 3;
   std::string preset = "cpu";

@@ -1,5 +1,6 @@
 #include "train/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/error.h"
@@ -23,8 +24,10 @@ PipelineResult run_training_pipeline(const PipelineConfig& cfg, const model::Pol
   if (cfg.stage1_epochs <= 0 && cfg.stage2_epochs <= 0) fail("pipeline", "", "epochs", "no training stage has epochs");
   PipelineResult out;
   auto t0 = Clock::now();
-  spdlog::info("pipeline: trajectories of {} train episodes into {} ({} space)", train_episodes.size(), cfg.store,
-               cfg.collect.action_space);
+  const size_t n = cfg.collect.max_episodes >= 0
+                       ? std::min(train_episodes.size(), static_cast<size_t>(cfg.collect.max_episodes))
+                       : train_episodes.size();
+  spdlog::info("pipeline: trajectories of {} train episodes into {} ({} space)", n, cfg.store, cfg.collect.action_space);
   out.collect = collect_trajectories(train_episodes, sim, encoders, cfg.store, cfg.collect, nullptr, cfg.producer);
   out.phases["collect_s"] = since(t0);
 
