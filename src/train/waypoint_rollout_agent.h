@@ -7,6 +7,7 @@
 // decisions: features, candidates, the teacher's label (the paper's pseudo label at states the policy
 // reached), the executed previous move, ego map of the decision panoramas, VSP labels, and progress and
 // sub-instruction spans read off the reference-path point geodesically nearest the agent.
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
