@@ -34,6 +34,17 @@ void make_tiny_dataset(const std::string& R) {
       (test::shared_dir() / "data" / "r2r" / "train_vocab.txt").string());
 }
 
+// BC stage 1 (90 epochs) then stage 2 (20 epochs) of the tiny preset on `store`; the stage-2 checkpoint, or
+// "" when a stage wrote none.
+std::string train_two_stages(const std::string& R, const std::string& store) {
+  const std::string common = " --store " + store + " --preset tiny --val-episodes 0 --batch 2 --grad-clip 5";
+  run("train bc --data " + R + " --run stage1 --stage 1 --epochs 90 --lr 3e-3" + common);
+  const std::string s1 = latest_checkpoint(R + "/checkpoints/stage1");
+  if (s1.empty()) return "";
+  run("train bc --data " + R + " --run stage2 --stage 2 --epochs 20 --lr 1e-3 --init " + s1 + common);
+  return latest_checkpoint(R + "/checkpoints/stage2");
+}
+
 }  // namespace
 
 TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
@@ -45,12 +56,7 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
   run("train encoders --preset small --data " + R + " --scenes 2 --views-per-scene 40 --epochs 1 --probe-split none");
   const std::string sim = "--set sim.num_views=4 ";
   run(sim + "collect --data " + R + " --split train --episodes 20 --store t20" + enc);
-  const std::string common = " --store t20 --preset tiny --val-episodes 0 --batch 2 --grad-clip 5";
-  run("train bc --data " + R + " --run stage1 --stage 1 --epochs 90 --lr 3e-3" + common);
-  std::string s1 = latest_checkpoint(R + "/checkpoints/stage1");
-  ASSERT_FALSE(s1.empty());
-  run("train bc --data " + R + " --run stage2 --stage 2 --epochs 20 --lr 1e-3 --init " + s1 + common);
-  std::string s2 = latest_checkpoint(R + "/checkpoints/stage2");
+  const std::string s2 = train_two_stages(R, "t20");
   ASSERT_FALSE(s2.empty());
   run(sim + "eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy" + enc);
   run(sim + "eval --data " + R + " --agent forward --split train --episodes 20 --run forward");
@@ -68,12 +74,7 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodesOverWaypoints) {
   std::string R = root.string();
   make_tiny_dataset(R);
   run("collect --data " + R + " --split train --episodes 20 --store w20 --action-space waypoint");
-  const std::string common = " --store w20 --preset tiny --val-episodes 0 --batch 2 --grad-clip 5";
-  run("train bc --data " + R + " --run stage1 --stage 1 --epochs 90 --lr 3e-3" + common);
-  std::string s1 = latest_checkpoint(R + "/checkpoints/stage1");
-  ASSERT_FALSE(s1.empty());
-  run("train bc --data " + R + " --run stage2 --stage 2 --epochs 20 --lr 1e-3 --init " + s1 + common);
-  std::string s2 = latest_checkpoint(R + "/checkpoints/stage2");
+  const std::string s2 = train_two_stages(R, "w20");
   ASSERT_FALSE(s2.empty());
   run("eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy");
   run("eval --data " + R + " --agent forward --action-space waypoint --split train --episodes 20 --run forward");
