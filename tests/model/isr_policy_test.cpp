@@ -226,10 +226,11 @@ TEST(IsrPolicy, BadInputsAreErrors) {
 // forward equals stepping act(), padded candidates get no probability, and a candidate token reads the
 // views it points between.
 TEST(IsrPolicy, WaypointBatchedForwardMatchesSteppingAct) {
-  for (std::string type : {"isr", "isr v3", "seq2seq", "cma", "history"}) {
+  for (std::string type : {"isr", "isr v3", "isr vision_only", "isr language_only", "seq2seq", "cma", "history"}) {
     torch::manual_seed(5);
     auto o = tiny(type.substr(0, type.find(' ')));
     if (type == "isr v3") apply_grounding_v3(o);
+    if (type == "isr vision_only" || type == "isr language_only") o.modality = type.substr(4);  // the unimodal controls
     o.loss.map_weighting = "mean";  // v3's class weights come from a train store
     o.action_space = "waypoint";
     o.dropout = 0.1;
