@@ -257,13 +257,20 @@ StepOutput HistoryPolicy::act(const StepObservation& obs_in) {
   auto tok = obs_enc_->forward(o.rgb, o.depth, o.view_heading, o.pose, previous(o), row_steps());
   auto x = token_->forward(tok.mean(1)).unsqueeze(1);  // [B, 1, d]
   // Rows that do not act now append a history entry too (one tensor for the batch), hidden from every
-  // later step's attention.
-  valid_ = valid_.defined() ? torch::cat({valid_, o.active.unsqueeze(1)}, 1) : o.active.unsqueeze(1);  // [B, t+1]
-  // The newest entry stays visible to its own row, so that no row attends to nothing (NaN would reach the
-  // cache and, through zero weights times NaN, the rows that act later).
-  auto hidden = (~valid_).clone();
-  hidden.select(1, hidden.size(1) - 1).fill_(false);
-  hidden = hidden.unsqueeze(1);  // [B, 1, t+1]
+  // later step's attention. Only tracked once some row has waited: with every row acting there is no mask.
+  torch::Tensor hidden;
+  if (o.active.defined() || valid_.defined()) {
+    const auto bool_opts = torch::TensorOptions().dtype(torch::kBool).device(device_);
+    auto acting = (o.active.defined() ? o.active : torch::ones({batch_}, bool_opts)).unsqueeze(1);
+    const int64_t past = !cache_.empty() && cache_.front().defined() ? cache_.front().size(1) : 0;
+    if (!valid_.defined()) valid_ = torch::ones({batch_, past}, bool_opts);  // every earlier step acted
+    valid_ = torch::cat({valid_, acting}, 1);  // [B, t+1]
+    // The newest entry stays visible to its own row, so that no row attends to nothing (NaN would reach the
+    // cache and, through zero weights times NaN, the rows that act later).
+    hidden = (~valid_).clone();
+    hidden.select(1, hidden.size(1) - 1).fill_(false);
+    hidden = hidden.unsqueeze(1);  // [B, 1, t+1]
+  }
   for (size_t l = 0; l < layers_->size(); ++l) {
     cache_[l] = cache_[l].defined() ? torch::cat({cache_[l], x}, 1) : x;
     x = layers_[l]->as<HistoryLayerImpl>()->forward_last(cache_[l], words_, pad_, hidden);

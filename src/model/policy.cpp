@@ -123,9 +123,12 @@ StepObservation Policy::prepare_step(const StepObservation& obs) const {
   } else {
     o.prev_action = obs.prev_action.to(device_, torch::kLong);
   }
-  o.active = obs.active.defined() ? obs.active.to(device_, torch::kBool)
-                                  : torch::ones({B}, torch::TensorOptions().dtype(torch::kBool).device(device_));
-  if (o.active.sizes().vec() != std::vector<int64_t>{B}) fail("observation", "", "active", "expected [B]");
+  // Undefined stays undefined (every row acts): the policies then update their whole state, as before rows
+  // could wait, without a select over it per step.
+  if (obs.active.defined()) {
+    if (obs.active.sizes().vec() != std::vector<int64_t>{B}) fail("observation", "", "active", "expected [B]");
+    o.active = obs.active.to(device_, torch::kBool);
+  }
   if (options_.modality == "language_only") {
     if (o.candidates.defined()) o.candidates = torch::zeros_like(o.candidates);
     o.rgb = torch::zeros_like(o.rgb);
@@ -142,11 +145,12 @@ void Policy::reset_rows(int64_t batch) {
 }
 
 void Policy::advance_rows(const torch::Tensor& active) {
-  row_steps_ = row_steps_ + active.to(torch::kLong);
+  row_steps_ = active.defined() ? row_steps_ + active.to(torch::kLong) : row_steps_ + 1;
   ++steps_;
 }
 
 torch::Tensor Policy::keep_inactive(const torch::Tensor& active, const torch::Tensor& updated, const torch::Tensor& old) {
+  if (!active.defined()) return updated;
   std::vector<int64_t> shape(static_cast<size_t>(updated.dim()), 1);
   shape[0] = active.size(0);
   return torch::where(active.view(shape), updated, old);

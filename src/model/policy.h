@@ -63,7 +63,7 @@ class Policy : public torch::nn::Module {
   LossOptions effective_loss() const;
   // Per-row step counters (decisions in the waypoint space): reset_rows at reset(), the counters of the
   // active rows as the step input of act(), then advance_rows. keep_inactive: the updated state for active
-  // rows, the old one for the others (state [B, ...]).
+  // rows, the old one for the others (state [B, ...]). An undefined `active` means every row acts.
   void reset_rows(int64_t batch);
   const torch::Tensor& row_steps() const { return row_steps_; }
   void advance_rows(const torch::Tensor& active);

@@ -18,10 +18,9 @@ struct WaypointRolloutAgent::SlotState {
   EgoMap map;
   TrajectoryRecord record;
   double d0 = -1;           // geodesic start → goal
-  bool decided = false;     // a decision was taken in this episode
   Vec3 last_position;       // where the last decision was taken
   double last_heading = 0;
-  int last_taken = -1;      // its action (0 STOP, 1 + i)
+  int last_taken = -1;      // its action (0 STOP, 1 + i); −1 before the first decision
   std::vector<int> reference_step;  // per decision: nearest reference point, as an expert step (spans)
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
@@ -33,6 +32,12 @@ std::array<float, 4> executed_move(const Vec3& from, double from_heading, const 
 }
 
 namespace {
+
+// The move executed since the slot's last decision, all zero before the first.
+std::array<float, 4> previous_move(const Vec3& last_position, double last_heading, int last_taken, const AgentState& now) {
+  if (last_taken < 0) return {0, 0, 0, 0};
+  return executed_move(last_position, last_heading, now.position, now.heading);
+}
 
 // Index of the reference point geodesically nearest `p` (the 8 nearest in a straight line are tried: the
 // nearest along the mesh is among them unless a wall separates p from all of them).
@@ -79,7 +84,6 @@ void WaypointRolloutAgent::on_reset(size_t slot, const EvalEpisode& episode) {
   s->episode = &episode;
   s->maps.reset();
   s->d0 = -1;
-  s->decided = false;
   s->last_taken = -1;
   s->reference_step.clear();
   if (policy_) {
@@ -112,12 +116,9 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
     const int64_t row = it - wave_.begin();
     rows[k] = row;
     const SlotState& s = *slots_.at(steps[k].slot);
-    const AgentState& st = *steps[k].state;
     set_observation_row(obs, row, steps[k], rgb[static_cast<int64_t>(k)], depth[static_cast<int64_t>(k)]);
-    if (s.decided) {
-      auto m = executed_move(s.last_position, s.last_heading, st.position, st.heading);
-      for (int i = 0; i < 4; ++i) obs.prev_move[row][i] = m[static_cast<size_t>(i)];
-    }
+    const auto m = previous_move(s.last_position, s.last_heading, s.last_taken, *steps[k].state);
+    for (int i = 0; i < 4; ++i) obs.prev_move[row][i] = m[static_cast<size_t>(i)];
     for (size_t c = 0; c < candidates[k].size(); ++c) {
       obs.candidates[row][static_cast<int64_t>(c)][0] = candidates[k][c].heading;
       obs.candidates[row][static_cast<int64_t>(c)][1] = candidates[k][c].distance;
@@ -157,8 +158,7 @@ void WaypointRolloutAgent::record_decision(SlotState& s, const AgentStep& step, 
   r.prev_action.push_back(static_cast<int8_t>(s.last_taken));
   r.expert_action.push_back(static_cast<int8_t>(teacher));
   r.taken_action.push_back(static_cast<int8_t>(taken));
-  const auto move = s.decided ? executed_move(s.last_position, s.last_heading, st.position, st.heading)
-                              : std::array<float, 4>{0, 0, 0, 0};
+  const auto move = previous_move(s.last_position, s.last_heading, s.last_taken, st);
   r.prev_move.insert(r.prev_move.end(), move.begin(), move.end());
   for (int c = 0; c < TrajectoryRecord::kCandidates; ++c) {
     const bool real = c < static_cast<int>(candidates.size());
@@ -206,7 +206,6 @@ void WaypointRolloutAgent::choose(const std::vector<AgentStep>& steps,
     });
   for (size_t k = 0; k < steps.size(); ++k) {
     SlotState& s = *slots_.at(steps[k].slot);
-    s.decided = true;
     s.last_position = steps[k].state->position;
     s.last_heading = steps[k].state->heading;
     s.last_taken = taken[k];
