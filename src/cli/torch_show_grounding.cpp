@@ -60,42 +60,20 @@ void print_report(const std::string& what, const GroundingReport& r) {
 void run(const GroundingArgs& a) {
   if (a.records < 1) fail("show grounding", "", "--records", "must be at least 1");
   std::string store_path = fs::exists(a.store) ? a.store : cli::store_path(a.data, a.store);
-  auto store = TrajectoryStore::open_for_read(store_path);
   // --key (or the first expert trajectory: DAgger rollouts carry no alignment), then the next aligned ones.
-  std::vector<TrajectoryRecord> recs;
-  if (!a.key.empty()) recs.push_back(store.get(a.key));
-  for (const auto& k : store.keys()) {
-    if (static_cast<int>(recs.size()) >= a.records) break;
-    if (k == a.key) continue;
-    TrajectoryRecord rec = store.get(k);
-    if (!rec.sub_instructions.empty()) recs.push_back(std::move(rec));
-  }
-  if (recs.empty()) fail(store_path, "", "sub_instructions", "no record has a sub-instruction alignment");
+  std::vector<TrajectoryRecord> recs = aligned_records(store_path, a.records, a.key);
   // Token ids back to words through the vocabulary of the split the store was collected from.
-  std::string split = store.producer().value("split", "train");
+  std::string split = TrajectoryStore::open_for_read(store_path).producer().value("split", "train");
   std::string episodes = (fs::path(cli::default_dataset_dir(a.data, TaskKind::kVln)) / split / (split + ".json.gz")).string();
   Vocab vocab = Vocab::from_json(load_vln_episodes(episodes).instruction_vocab, episodes);
   auto policy = model::load_checkpoint(a.checkpoint).policy;
   std::string out = a.out.empty() ? (fs::path(a.data) / "figures" / "grounding" / recs.front().episode_id).string() : a.out;
-  std::vector<GroundingReport> reports;
-  for (size_t i = 0; i < recs.size(); ++i) {
-    const auto& rec = recs[i];
-    std::vector<std::string> words;
-    for (int id : rec.instruction) words.push_back(vocab.word(id));
-    // Figures for the first record only; the rest are measured for the mean. The swap control takes the
-    // next record's instruction (records come in key order: usually another house).
-    const TrajectoryRecord* swap = recs.size() > 1 ? &recs[(i + 1) % recs.size()] : nullptr;
-    reports.push_back(draw_grounding_figures(*policy, rec, words, reports.empty() ? out : std::string(), swap));
-  }
-  print_report(recs.front().key, reports.front());
+  GroundingMeasurement m = measure_grounding(*policy, recs, vocab, out);
+  print_report(recs.front().key, m.first);
   std::printf("wrote %s/{word_weights.png, top_words.md, ego_map_t*.png, grounding.json}\n", out.c_str());
-  if (reports.size() > 1) {
-    GroundingReport m = mean_grounding(reports);
-    print_report("mean over " + std::to_string(reports.size()) + " records", m);
-    Json j = to_json(m);
-    j.erase("top_words");
-    j.erase("map_steps");
-    j["records"] = static_cast<int>(reports.size());
+  if (m.records > 1) {
+    print_report("mean over " + std::to_string(m.records) + " records", m.mean);
+    Json j = grounding_summary_json(m);
     j["checkpoint"] = a.checkpoint;
     write_json((fs::path(out) / "grounding_mean.json").string(), j, 2);
     std::printf("wrote %s/grounding_mean.json\n", out.c_str());

@@ -18,13 +18,17 @@
 #include "core/number_format.h"
 #include "core/rng.h"
 #include "core/threads.h"
+#include "eval/grounding_figure.h"
+#include "lang/vocab.h"
 #include "model/checkpoint.h"
 #include "model/policy.h"
 #include "task/agent.h"
+#include "task/episode.h"
 #include "task/evaluator.h"
 #include "task/instruction_swap.h"
 #include "task/paired_bootstrap.h"
 #include "task/waypoint_agent.h"
+#include "train/trajectory_record.h"
 #include "train/collector.h"
 #include "train/dagger.h"
 #include "train/frozen_encoders.h"
@@ -64,7 +68,7 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   check_keys(j,
              {"task", "preset", "store", "train_episodes", "stage1_epochs", "stage2_epochs", "batch", "lr",
               "dagger_iterations", "dagger_episodes", "dagger_epochs", "expert", "encoders", "eval_split",
-              "eval_episodes", "eval_batch", "eval_seed", "swap_control", "action_space"},
+              "eval_episodes", "eval_batch", "eval_seed", "swap_control", "action_space", "diagnostics_records"},
              file, "protocol");
   get(j, "task", p.task, file, "protocol");
   get(j, "preset", p.preset, file, "protocol");
@@ -85,6 +89,10 @@ ExperimentProtocol parse_protocol(const Json& j, const std::string& file) {
   get(j, "eval_seed", p.eval_seed, file, "protocol");
   get(j, "swap_control", p.swap_control, file, "protocol");
   get(j, "action_space", p.action_space, file, "protocol");
+  get(j, "diagnostics_records", p.diagnostics_records, file, "protocol");
+  check_range(file + ": protocol", "diagnostics_records", p.diagnostics_records, 0, 100000);
+  if (p.diagnostics_records > 0 && p.task != "vln")
+    fail(file, "protocol", "diagnostics_records", "are VLN diagnostics (ObjectNav has no instruction)");
   if (p.action_space != "low_level" && p.action_space != "waypoint")
     fail(file, "protocol", "action_space", "must be low_level or waypoint");
   if (p.action_space == "waypoint" && p.task != "vln") fail(file, "protocol", "action_space", "the waypoint space is VLN's");
@@ -138,8 +146,11 @@ ExperimentSpec load_experiment(const std::string& path) {
     if (run.name.empty()) fail(path, where, "name", "missing");
     check_plain_name(run.name, path, where, "name");
     if (!names.insert(run.name).second) fail(path, where, "name", "'" + run.name + "' appears twice");
-    if (!run.agent.empty() && run.agent != "random" && run.agent != "forward" && run.agent != "search")
-      fail(path, where, "agent", "must be random, forward or search (or absent for a trained policy)");
+    if (!run.agent.empty() && run.agent != "random" && run.agent != "forward" && run.agent != "search" &&
+        run.agent != "oracle-waypoint")
+      fail(path, where, "agent", "must be random, forward, search or oracle-waypoint (or absent for a trained policy)");
+    if (run.agent == "oracle-waypoint" && s.protocol.action_space != "waypoint")
+      fail(path, where, "agent", "oracle-waypoint is the teacher on predicted candidates: a waypoint-space agent");
     if (run.agent == "search" && s.protocol.task != "objectnav")
       fail(path, where, "agent", "the search expert is an ObjectNav agent");
     if (run.labels != "gold" && run.labels != "parser" && run.labels != "other")
@@ -177,6 +188,7 @@ struct Context {
   fs::path root;     // <work>/<name>/v<version>: checkpoints, stores, predictions (not kept)
   fs::path records;  // <out>/<name>/v<version>: one record per finished (run, seed), kept with the report
   Json fingerprint;  // what the records were measured on (data_fingerprint)
+  std::string diagnostics_store = {};  // protocol diagnostics_records: teacher trajectories of the first eval episodes
 };
 
 // The data every record is measured on. Scenes, episodes and encoders are regenerated from their seeds in
@@ -236,6 +248,7 @@ Json protocol_json(const ExperimentProtocol& p) {
   if (p.expert != ExperimentProtocol{}.expert) j["expert"] = p.expert;
   if (!p.encoders.empty()) j["encoders"] = p.encoders;
   if (p.swap_control) j["swap_control"] = true;
+  if (p.diagnostics_records > 0) j["diagnostics_records"] = p.diagnostics_records;
   if (p.action_space != ExperimentProtocol{}.action_space) j["action_space"] = p.action_space;
   return j;
 }
@@ -254,7 +267,8 @@ Json model_section(const ExperimentProtocol& p, const ExperimentRun& r) {
 // "all", Table 4's "scene" and Table 5's "gold" are the full model of Table 1, measured once.
 std::string run_key(const ExperimentSpec& spec, const ExperimentRun& r, uint64_t seed) {
   Json what{{"protocol", protocol_json(spec.protocol)}, {"labels", r.labels}, {"seed", seed}};
-  what["protocol"].erase("swap_control");  // an added evaluation, not another training
+  what["protocol"].erase("swap_control");  // added evaluations, not another training
+  what["protocol"].erase("diagnostics_records");
   if (!r.agent.empty()) {
     what["agent"] = r.agent;
     what.erase("labels");
@@ -369,6 +383,38 @@ bool add_swap_control(Context& c, const ExperimentRun& r, Json& record, const fs
   record["swapped_metrics"] = stats_json(result.aggregate);
   record["swapped_episodes"] = episode_stats_json(result.episodes);
   record["phases"]["swap_eval_s"] = since(t0);
+  Json kept = record;
+  kept.erase("record");
+  write_json(file.string(), kept);
+  return true;
+}
+
+// Whether a row has the heads the grounding diagnostics read: the ISR policy's progress tracker (W_t) over
+// a real instruction.
+bool has_grounding_diagnostics(const Context& c, const ExperimentRun& r) {
+  if (!r.agent.empty() || c.spec.protocol.diagnostics_records <= 0) return false;
+  model::PolicyOptions o = model::resolve_policy_options(model_section(c.spec.protocol, r), c.spec.file);
+  return o.type == "isr" && o.modality != "vision_only" && o.loss.pro;
+}
+
+// protocol diagnostics_records: show grounding's numbers for the record's checkpoint on the diagnostics
+// store, added to the record. False when the checkpoint is not on this machine.
+bool add_diagnostics(Context& c, const ExperimentRun& r, Json& record, const fs::path& file) {
+  const std::string checkpoint = record.value("phases", Json::object()).value("checkpoint", std::string());
+  if (checkpoint.empty() || !fs::exists(checkpoint)) {
+    spdlog::warn("experiment {}: run {} seed {}: checkpoint {} is not here; its diagnostics stay pending", c.spec.name,
+                 r.name, record.value("seed", 0), checkpoint.empty() ? "(none)" : checkpoint);
+    return false;
+  }
+  auto t0 = Clock::now();
+  const std::string& split = c.spec.protocol.eval_split;
+  const std::string episodes = (fs::path(c.opt.dataset_dir) / split / (split + ".json.gz")).string();
+  Vocab vocab = Vocab::from_json(load_vln_episodes(episodes).instruction_vocab, episodes);
+  auto policy = model::load_checkpoint(checkpoint).policy;
+  GroundingMeasurement m =
+      measure_grounding(*policy, aligned_records(c.diagnostics_store, c.spec.protocol.diagnostics_records), vocab);
+  record["diagnostics"] = grounding_summary_json(m);
+  record["phases"]["diagnostics_s"] = since(t0);
   Json kept = record;
   kept.erase("record");
   write_json(file.string(), kept);
@@ -540,6 +586,12 @@ Json build_report(const Context& c, const std::map<std::string, std::vector<Json
       }
       row["swap"] = swap;
     }
+    if (has_grounding_diagnostics(c, r)) {
+      Json diag = Json::array();
+      for (const auto& d : finished)
+        if (d.contains("diagnostics")) diag.push_back(Json{{"seed", d["seed"]}, {"diagnostics", d["diagnostics"]}});
+      row["diagnostics"] = diag;
+    }
     row["seconds_per_seed"] = finished.empty() ? 0.0 : secs / static_cast<double>(finished.size());
     row["seconds_total"] = secs;
     row["per_seed"] = per_seed;
@@ -644,6 +696,21 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     c.swapped_episodes = load_eval_episodes((c.root / "swapped").string(), split, task);
     if (c.swapped_episodes.size() > c.eval_episodes.size()) c.swapped_episodes.resize(c.eval_episodes.size());
   }
+  bool diagnosed = false;
+  for (const auto& r : spec.runs) diagnosed |= has_grounding_diagnostics(c, r);
+  if (diagnosed) {
+    // The same teacher trajectories for every row: the first N eval episodes, gold labels, the protocol's space.
+    const int n = spec.protocol.diagnostics_records;
+    c.diagnostics_store = (fs::path(opt.trajectories_dir) /
+                           (spec.protocol.store + "_" + spec.protocol.eval_split + std::to_string(n) + ".lmdb")).string();
+    CollectConfig cc = collect_config(c, ExperimentRun{});
+    cc.max_episodes = n;
+    Json producer = store_producer(c, ExperimentRun{});
+    producer["split"] = spec.protocol.eval_split;
+    spdlog::info("experiment {}: teacher trajectories of {} {} episodes for the grounding diagnostics", spec.name, n,
+                 spec.protocol.eval_split);
+    collect_trajectories(c.eval_episodes, c.sim, *c.encoders, c.diagnostics_store, cc, nullptr, producer);
+  }
   write_json((c.root / "experiment.json").string(), read_json(spec.file), 2);  // the spec these runs followed
 
   std::map<std::string, std::vector<Json>> done;
@@ -666,18 +733,22 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
     write_report(c, report);
   };
   refresh();
-  // The swap control of records finished before it was asked for (or whose evaluation was cut short).
-  auto swap_control = [&](const ExperimentRun& r, uint64_t seed) {
-    if (!spec.protocol.swap_control) return;
+  // The swap control and diagnostics of records finished before they were asked for (or cut short).
+  auto added_measurements = [&](const ExperimentRun& r, uint64_t seed) {
     const fs::path f = record_path(c, r.name, seed);
     Json d = read_json(f.string());
-    if (d.contains("swapped_episodes")) return;
-    spdlog::info("experiment {}: run {} seed {}: swap control", spec.name, r.name, seed);
-    if (add_swap_control(c, r, d, f)) refresh();
+    if (spec.protocol.swap_control && !d.contains("swapped_episodes")) {
+      spdlog::info("experiment {}: run {} seed {}: swap control", spec.name, r.name, seed);
+      if (add_swap_control(c, r, d, f)) refresh();
+    }
+    if (has_grounding_diagnostics(c, r) && !d.contains("diagnostics")) {
+      spdlog::info("experiment {}: run {} seed {}: grounding diagnostics", spec.name, r.name, seed);
+      if (add_diagnostics(c, r, d, f)) refresh();
+    }
   };
   for (const auto& r : spec.runs)
     for (uint64_t s : r.seeds)
-      if ((opt.only.empty() || r.name == opt.only) && fs::exists(record_path(c, r.name, s))) swap_control(r, s);
+      if ((opt.only.empty() || r.name == opt.only) && fs::exists(record_path(c, r.name, s))) added_measurements(r, s);
   // Records of other experiments (and versions) under the same report folder, by run key.
   std::map<std::string, std::string> measured_elsewhere;
   auto folders = [](const fs::path& p) {
@@ -729,7 +800,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
         spdlog::info("experiment {}: run {} seed {} is {} (same protocol, options and seed)", spec.name, r.name,
                      seed, shared->second);
         refresh();
-        swap_control(r, seed);
+        added_measurements(r, seed);
         continue;
       }
       if (opt.max_runs >= 0 && ran >= opt.max_runs) return report;
@@ -739,7 +810,7 @@ Json run_experiment(const ExperimentSpec& spec, const ExperimentOptions& opt) {
                    d.value("seconds", 0.0), 100 * d["metrics"].value("success", 0.0));
       ++ran;
       refresh();
-      swap_control(r, seed);
+      added_measurements(r, seed);
     }
   }
   return report;
@@ -757,6 +828,42 @@ std::string header_name(const std::string& k) {
                                                         {"oracle_success", "OSR"},      {"spl", "SPL"},
                                                         {"ndtw", "nDTW"},               {"distance_to_success", "DTS (m)"}};
   return names.at(k);
+}
+
+// protocol diagnostics_records: show grounding's numbers per (row, seed), the issue-20 checks beside each.
+std::string diagnostics_markdown(const Json& report) {
+  const int n = report["protocol"].value("diagnostics_records", 0);
+  if (n <= 0) return "";
+  std::string s =
+      "\nGrounding diagnostics (`rvinav show grounding --records " + std::to_string(n) +
+      "` on the teacher trajectories of the first " + std::to_string(n) +
+      " eval episodes, teacher-forced): W_t's weight inside the step's sub-instruction against uniform weights "
+      "(the check: ≥ 1.5×), the correlation of W_t's centre with t, the map head's mean per-class IoU against the "
+      "prior-only map (bootstrap over records of the difference), the grids' mean pairwise cosine, the affinity "
+      "rows' entropy (ln #grids when uniform), the cosine of two copies of a word, and the expert-action agreement "
+      "with the own and another record's instruction.\n\n| run | seed | W_t in span / uniform | centre ~ t | map mIoU / "
+      "prior [Δ 95%] | grid cosine | affinity entropy / max | repeated word cosine | agreement own / swapped |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  bool any = false;
+  for (const auto& r : report["rows"]) {
+    if (!r.contains("diagnostics")) continue;
+    any = true;
+    if (r["diagnostics"].empty()) s += "| " + r["run"].get<std::string>() + " | – | pending | | | | | | |\n";
+    for (const auto& one : r["diagnostics"]) {
+      const Json& g = one["diagnostics"];
+      auto num = [&](const char* k, int dec) { return fmt(g.value(k, 0.0), dec); };
+      auto pct = [&](const char* k) { return fmt(100 * g.value(k, 0.0), 1); };
+      const double u = g.value("uniform_mass", 0.0);
+      s += "| " + r["run"].get<std::string>() + " | " + one["seed"].dump() + " | " + pct("aligned_mass") + "% / " +
+           pct("uniform_mass") + "% (" + (u > 0 ? fmt(g.value("aligned_mass", 0.0) / u, 2) : std::string("–")) +
+           "×) | " + num("centroid_correlation", 2) + " | " + num("map_miou", 3) + " / " + num("prior_miou", 3) + " [" +
+           num("miou_diff_lo", 3) + ", " + num("miou_diff_hi", 3) + "] | " + num("grid_cosine_mean", 3) + " | " +
+           num("affinity_entropy", 2) + " / " + num("affinity_entropy_max", 2) + " | " +
+           (g.value("repeat_cosine", -2.0) > -2 ? num("repeat_cosine", 3) : std::string("–")) + " | " +
+           pct("action_agreement") + "% / " + pct("swapped_action_agreement") + "% |\n";
+    }
+  }
+  return any ? s : "";
 }
 
 // Per trained row: each loss term at the start and the end of stage 2 (stage 1 when it is the only
@@ -864,6 +971,7 @@ std::string experiment_markdown(const Json& report) {
            "] | " + (w["real"].get<bool>() ? "yes" : "no") + " |\n";
     }
   }
+  s += diagnostics_markdown(report);
   s += loss_trend_markdown(report);
   std::string shared;
   for (const auto& r : report["rows"])

@@ -46,11 +46,16 @@ struct ExperimentProtocol {
   // cost (own − swapped SR, paired bootstrap). Not part of a run's key: it adds an evaluation, it does not
   // change the training, so rows measured without it are shared and get their swap evaluation added.
   bool swap_control = false;
+  // VLN, > 0: every trained ISR row's grounding diagnostics (show grounding's numbers: W_t inside the aligned
+  // sub-instruction vs uniform, map head IoU vs the prior-only map, grid diversity, affinity entropy, word
+  // order, teacher-forced agreement with own vs swapped instruction) on the teacher trajectories of the first
+  // N eval episodes, collected once. An added measurement like swap_control: not part of a run's key.
+  int diagnostics_records = 0;
 };
 
 struct ExperimentRun {
   std::string name;
-  std::string agent;               // random | forward: a reference agent, not trained; empty: a policy
+  std::string agent;               // random | forward | search | oracle-waypoint: a reference agent; empty: a policy
   Json model = Json::object();     // overrides of the preset's policy options (type, modality, loss.*)
   std::string labels = "gold";     // instruction components of the trajectories: gold | parser | other
   std::vector<uint64_t> seeds{0};

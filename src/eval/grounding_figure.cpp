@@ -15,6 +15,8 @@
 #include "scene/mpcat40.h"
 #include "train/batch_builder.h"
 #include "train/trajectory_record.h"
+#include "train/trajectory_store.h"
+#include "lang/vocab.h"
 
 namespace rvinav {
 
@@ -438,6 +440,46 @@ GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
   for (const auto& r : reports) m.repeat_pairs += r.repeat_pairs;
   map_iou_against_prior(reports, m);
   return m;
+}
+
+}  // namespace rvinav
+
+namespace rvinav {
+
+std::vector<TrajectoryRecord> aligned_records(const std::string& store_path, int count, const std::string& first_key) {
+  auto store = TrajectoryStore::open_for_read(store_path);
+  std::vector<TrajectoryRecord> recs;
+  if (!first_key.empty()) recs.push_back(store.get(first_key));
+  for (const auto& k : store.keys()) {
+    if (static_cast<int>(recs.size()) >= count) break;
+    if (k == first_key) continue;
+    TrajectoryRecord rec = store.get(k);
+    if (!rec.sub_instructions.empty()) recs.push_back(std::move(rec));
+  }
+  if (recs.empty()) fail(store_path, "", "sub_instructions", "no record has a sub-instruction alignment");
+  return recs;
+}
+
+GroundingMeasurement measure_grounding(model::Policy& policy, const std::vector<TrajectoryRecord>& records,
+                                       const Vocab& vocab, const std::string& figures_dir) {
+  GroundingMeasurement m;
+  std::vector<GroundingReport> reports;
+  for (size_t i = 0; i < records.size(); ++i) {
+    std::vector<std::string> words;
+    for (int id : records[i].instruction) words.push_back(vocab.word(id));
+    const TrajectoryRecord* swap = records.size() > 1 ? &records[(i + 1) % records.size()] : nullptr;
+    reports.push_back(draw_grounding_figures(policy, records[i], words, i == 0 ? figures_dir : std::string(), swap));
+  }
+  m.records = static_cast<int>(reports.size());
+  if (!reports.empty()) m.first = reports.front(), m.mean = mean_grounding(reports);
+  return m;
+}
+
+Json grounding_summary_json(const GroundingMeasurement& m) {
+  Json j = to_json(m.mean);
+  for (const char* k : {"top_words", "map_steps", "map_inter", "map_union", "map_hist"}) j.erase(k);
+  j["records"] = m.records;
+  return j;
 }
 
 }  // namespace rvinav

@@ -16,6 +16,7 @@ namespace model {
 class Policy;
 }
 struct TrajectoryRecord;
+class Vocab;
 
 struct GroundingReport {
   int steps = 0;
@@ -70,5 +71,22 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
 // are too few to say whether a policy grounds its instruction); steps and aligned_steps are summed, the
 // per-step lists left empty, map_accuracy / map_free_share averaged over the records that have them.
 GroundingReport mean_grounding(const std::vector<GroundingReport>& reports);
+
+// The first `count` records of a store that carry a sub-instruction alignment (DAgger rollouts do not), in
+// key order, `first_key`'s first when given. Error naming the store when none has one.
+std::vector<TrajectoryRecord> aligned_records(const std::string& store_path, int count, const std::string& first_key = "");
+
+// Every record measured with the policy teacher-forced (the figures of the first into `figures_dir` unless it
+// is empty), each record's swap control taking the next record's instruction (key order: usually another
+// house), and their mean_grounding. `words` gives a record's tokens as text.
+struct GroundingMeasurement {
+  GroundingReport first, mean;
+  int records = 0;
+};
+GroundingMeasurement measure_grounding(model::Policy& policy, const std::vector<TrajectoryRecord>& records,
+                                       const Vocab& vocab, const std::string& figures_dir = "");
+
+// The numbers of a mean report an experiment record keeps (no per-step lists or per-class sums).
+Json grounding_summary_json(const GroundingMeasurement& m);
 
 }  // namespace rvinav
