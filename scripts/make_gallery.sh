@@ -44,7 +44,7 @@ for spec in "0:living room" "1:kitchen" "2:bedroom"; do
 done
 # One episode with the expert's path.
 "$bin" episodes generate --scenes "$work/scene_datasets/synth" --out "$work/datasets/r2r_synth" --per-scene 4 >/dev/null
-"$bin" eval --agent expert --data "$work" --dataset "$work/datasets/r2r_synth" --split val_unseen >/dev/null
+"$bin" eval --agent expert --action-space low_level --data "$work" --dataset "$work/datasets/r2r_synth" --split val_unseen >/dev/null
 "$bin" show --episodes "$work/datasets/r2r_synth/val_unseen/val_unseen.json.gz" --id 1 --data "$work" \
   --predictions "$work/results/expert/predictions_val_unseen.json" --out "$out/episode_val_unseen_1.png" >/dev/null
 ls "$out"

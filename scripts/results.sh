@@ -25,6 +25,9 @@ PHRASE_BANK=${PHRASE_BANK:-1}
 DAGGER_ITERATIONS=${DAGGER_ITERATIONS:-2}
 DAGGER_EPISODES=${DAGGER_EPISODES:-300}
 EXPERT=${EXPERT:-shortest}
+# These are the low-level numbers of RESULTS.md ("cpu preset, behaviour cloning and DAgger"); VLN's default
+# space is the waypoint space since issue 21.
+SPACE=(--action-space low_level)
 log() { echo "[$(date +%H:%M:%S)] $*"; }
 R="$B --threads $THREADS"
 
@@ -43,11 +46,11 @@ if [ "$EXPERT" != shortest ]; then P=${P}_$EXPERT; STORE=${STORE}_$EXPERT; fi
     --phrase-bank "$PHRASE_BANK"
 [ -f "$D/encoders/encoders.pt" ] || $R train encoders --data "$D"
 log collect; $R collect --data "$D" --task "$TASK" --split train --episodes "$TRAIN_EPISODES" --store "$STORE" \
-  --expert "$EXPERT"
+  --expert "$EXPERT" "${SPACE[@]}"
 refs="random forward"; [ "$EXPERT" = search ] && refs="$refs search"
 for agent in $refs; do
   [ -f "$D/results/$REF$agent/stats_ckpt_0_val_unseen.json" ] ||
-    $R eval --data "$D" --task "$TASK" --agent $agent --split val_unseen --run "$REF$agent"
+    $R eval --data "$D" --task "$TASK" --agent $agent --split val_unseen --run "$REF$agent" "${SPACE[@]}"
 done
 latest() { ls "$D/checkpoints/$1"/ckpt.[0-9]*.pt | sort -V | tail -1; }
 evaluate() {  # run checkpoint

@@ -33,6 +33,14 @@ TaskKind parse_task(const std::string& name) {
   fail("--task", "", "", "unknown task '" + name + "' (expected vln or objectnav)");
 }
 
+std::string resolve_action_space(const std::string& flag, TaskKind task) {
+  const std::string space = !flag.empty() ? flag : task == TaskKind::kVln ? "waypoint" : "low_level";
+  if (space != "low_level" && space != "waypoint")
+    fail("--action-space", "", "", "expected low_level or waypoint, got '" + space + "'");
+  if (space == "waypoint" && task != TaskKind::kVln) fail("--action-space", "", "", "the waypoint space is VLN's");
+  return space;
+}
+
 std::string default_dataset_dir(const std::string& data, TaskKind task) {
   return (std::filesystem::path(data) / "datasets" / (task == TaskKind::kVln ? "r2r_synth" : "objectnav_synth"))
       .string();

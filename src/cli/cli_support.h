@@ -15,6 +15,10 @@ namespace rvinav::cli {
 Config resolved_config();
 // "vln" | "objectnav"; Error naming --task otherwise.
 TaskKind parse_task(const std::string& name);
+// The action space of a task's commands when --action-space is not given (""): VLN decides over predicted
+// waypoints, the paper's setting (DESIGN §4a); ObjectNav stays low-level (its goal is searched for, and the
+// waypoint teacher needs a described goal). Error for an unknown space or waypoints for ObjectNav.
+std::string resolve_action_space(const std::string& flag, TaskKind task);
 // <data>/datasets/r2r_synth or <data>/datasets/objectnav_synth.
 std::string default_dataset_dir(const std::string& data, TaskKind task);
 // task_sim_config(task), then the config's `sim` section.

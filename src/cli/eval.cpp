@@ -21,7 +21,7 @@ struct EvalArgs {
   std::string run;      // default: the agent name
   std::string tag = "0";
   std::string encoders;  // default: the shipped models/encoders-v1.pt
-  std::string action_space = "low_level";
+  std::string action_space;  // default: the task's (cli::resolve_action_space)
   std::string predictor;  // default: the shipped models/cwp-v1.pt
   int episodes = -1;
   int batch = 16;
@@ -35,8 +35,11 @@ void run_eval(const EvalArgs& a) {
   SimConfig sim_cfg = cli::sim_config_for(task);
   Simulator sim(sim_cfg);
   std::string encoders = cli::encoders_or_shipped(a.encoders);
+  const std::string space = cli::resolve_action_space(a.action_space, task);
+  // The expert of the waypoint space is the teacher on the predicted candidates.
+  const std::string agent_name = space == "waypoint" && a.agent == "expert" ? "oracle-waypoint" : a.agent;
   // The agent first: a corrupt checkpoint or predictor fails before any data is read.
-  std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task, sim, encoders, a.action_space, a.predictor);
+  std::unique_ptr<Agent> agent = cli::make_agent(agent_name, task, sim, encoders, space, a.predictor);
   std::vector<EvalEpisode> episodes = load_eval_episodes(dataset, a.split, task);
   EvalConfig cfg;
   cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
@@ -46,7 +49,9 @@ void run_eval(const EvalArgs& a) {
   EvalResult r = evaluate(*agent, episodes, sim, cfg);
   std::string dir = (fs::path(a.data) / "results" / (a.run.empty() ? agent->name() : a.run)).string();
   write_eval_outputs(r, dir, a.tag, a.split, task);
-  Json resolved = {{"command", "eval"}, {"agent", a.agent}, {"action_space", a.action_space}, {"task", a.task}, {"split", a.split},
+  // A checkpoint decides in the space it was trained in, whatever the flag says.
+  const std::string executed = agent->waypoint_agent() ? "waypoint" : "low_level";
+  Json resolved = {{"command", "eval"}, {"agent", agent_name}, {"action_space", executed}, {"task", a.task}, {"split", a.split},
                    {"episodes_file", episodes_path}, {"num_episodes", r.episodes.size()}, {"seed", a.seed},
                    {"batch", a.batch}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
@@ -76,9 +81,9 @@ const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cmd->add_option("--run", a->run, "results go to <data>/results/<run> (default: the agent name)");
   cmd->add_option("--encoders", a->encoders, "frozen encoders of ckpt: agents (default: the shipped models/encoders-v1.pt)");
   cmd->add_option("--action-space", a->action_space,
-                  "low_level | waypoint (random and forward choose among predicted waypoints; oracle-waypoint and "
-                  "oracle-graph are always in it)")
-      ->capture_default_str();
+                  "low_level | waypoint (default: waypoint for VLN, low_level for ObjectNav; random and forward choose "
+                  "among predicted waypoints, expert is oracle-waypoint there; oracle-waypoint and oracle-graph are "
+                  "always in it; a checkpoint decides in the space it was trained in)");
   cmd->add_option("--predictor", a->predictor, "candidate waypoint predictor (default: the shipped models/cwp-v1.pt)");
   cmd->add_option("--tag", a->tag, "checkpoint tag N in stats_ckpt_<N>_<split>.json");
   cmd->add_option("--episodes", a->episodes, "evaluate only the first N episodes");

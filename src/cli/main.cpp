@@ -1,4 +1,5 @@
 // rvinav: one binary, one thin file per subcommand (see command_registry.h).
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -11,6 +12,11 @@
 int main(int argc, char** argv) {
   using namespace rvinav;
   cli::ensure_passive_wait_policy(argv);
+  // A peer that dies mid-write (a distributed rank, a closed pipe) must surface as an EPIPE error that the
+  // collective turns into a one-line error and exit 2, not as SIGPIPE killing this process without a word
+  // (Distributed.ADeadRankMakesTheOtherExitWithAnErrorInsteadOfHanging saw rank 0 die of signal 13 when its
+  // write to the killed rank's socket came first).
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"rvinav: vision-language navigation in continuous 3D indoor scenes, on a CPU"};
   app.require_subcommand(1);
   auto& g = cli::global_options();

@@ -38,6 +38,7 @@ void add_common(CLI::App* cmd, CommonArgs& a) {
 struct CollectArgs : CommonArgs {
   std::string split = "train";
   std::string store;  // default <task>_<split>
+  std::string action_space;  // default: the task's (cli::resolve_action_space)
   CollectConfig cfg;
 };
 
@@ -51,6 +52,7 @@ void run_collect(CollectArgs& a) {
   FrozenEncoders enc = FrozenEncoders::load(a.encoders_file());
   a.cfg.scenes_dir = cli::scenes_path(a.data);
   a.cfg.seed = a.seed;
+  a.cfg.action_space = cli::resolve_action_space(a.action_space, task);
   if (a.cfg.action_space == "waypoint" && a.cfg.predictor.empty()) a.cfg.predictor = cli::shipped_predictor_path();
   CollectSummary s = collect_trajectories(episodes, sim, enc, path, a.cfg, nullptr,
                                           Json{{"split", a.split}, {"task", a.task}, {"encoders_file", a.encoders_file()}});
@@ -170,10 +172,10 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   collect->add_option("--expert", ca->cfg.expert, "demonstrator: shortest | search (ObjectNav: finds the goal first)")
       ->check(CLI::IsMember({"shortest", "search"}))
       ->capture_default_str();
-  collect->add_option("--action-space", ca->cfg.action_space,
-                      "low_level | waypoint (one record step per decision over predicted waypoints)")
-      ->check(CLI::IsMember({"low_level", "waypoint"}))
-      ->capture_default_str();
+  collect->add_option("--action-space", ca->action_space,
+                      "low_level | waypoint (one record step per decision over predicted waypoints; the default for "
+                      "VLN, low_level for ObjectNav)")
+      ->check(CLI::IsMember({"low_level", "waypoint"}));
   collect->add_option("--predictor", ca->cfg.predictor, "waypoint: candidate waypoint predictor (default: the shipped models/cwp-v1.pt)");
   collect->callback([ca] { run_collect(*ca); });
 

@@ -43,6 +43,7 @@ TrajectoryBatch TrajectoryBatch::to(const torch::Device& dev) const {
   b.label_action = move(label_action, dev, f);
   b.label_orientation = move(label_orientation, dev, f);
   b.label_other = move(label_other, dev, f);
+  b.span_mask = move(span_mask, dev, f);
   b.query_step = move(query_step, dev, l);
   return b;
 }
@@ -93,6 +94,7 @@ void validate_batch(const TrajectoryBatch& b, int64_t rgb_dim, int64_t depth_dim
   check("label_action", b.label_action, {B, L}, false);
   check("label_orientation", b.label_orientation, {B, L}, false);
   check("label_other", b.label_other, {B, L}, false);
+  check("span_mask", b.span_mask, {B, T, L}, false);
 }
 
 }  // namespace rvinav::model

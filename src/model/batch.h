@@ -34,6 +34,9 @@ struct TrajectoryBatch {
   torch::Tensor label_action;       // [B, L]
   torch::Tensor label_orientation;  // [B, L]
   torch::Tensor label_other;        // [B, L]
+  // [B, T, L] 1 = a word of the gold sub-instruction the step executes (its span's step range), all 0 on
+  // the steps no span covers (L_Span's target; DESIGN §6.8)
+  torch::Tensor span_mask;
   torch::Tensor query_step;     // optional [B, T] int64 VI query t' per step; sampled when undefined
 
   int64_t batch_size() const { return rgb.size(0); }

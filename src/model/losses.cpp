@@ -13,7 +13,7 @@ const LossTerm* LossResult::find(const std::string& name) const {
   return nullptr;
 }
 
-std::vector<std::string> loss_switch_names() { return {"action", "con", "kl", "map", "sem", "pro", "pa", "sa"}; }
+std::vector<std::string> loss_switch_names() { return {"action", "con", "kl", "map", "sem", "pro", "pa", "sa", "span"}; }
 
 bool loss_enabled(const LossOptions& o, const std::string& name) {
   const bool stage2 = o.stage >= 2;
@@ -25,6 +25,7 @@ bool loss_enabled(const LossOptions& o, const std::string& name) {
   if (name == "pro") return o.pro && stage2;
   if (name == "pa") return o.pa && stage2;
   if (name == "sa") return o.sa && stage2;
+  if (name == "span") return o.span;  // opt-in supervision, in whichever stage it is asked for
   fail("", "model.loss", name, "unknown loss switch");
 }
 
@@ -191,6 +192,16 @@ LossResult compute_losses(const LossOptions& o, int64_t k, const TrajectoryBatch
     auto m = mask.to(out.progress.scalar_type());
     auto l = ((out.progress - b.progress).pow(2) * m).sum() / m.sum().clamp_min(1.0);
     add("pro", l);
+    lambda_sum = lambda_sum + l;
+  }
+  if (loss_enabled(o, "span") && out.word_weights.defined()) {
+    need("span_mask", b.span_mask);
+    auto w = out.word_weights;                                          // [B, T, L']
+    auto span = b.span_mask.narrow(2, 0, w.size(2)).to(w.scalar_type());  // the policy's words
+    auto share = (w * span).sum(-1) / w.sum(-1).clamp_min(1e-6);
+    auto rows = (mask & (span.sum(-1) > 0)).to(w.scalar_type());
+    auto l = (-torch::log(share.clamp_min(1e-6)) * rows).sum() / rows.sum().clamp_min(1.0);
+    add("span", l);
     lambda_sum = lambda_sum + l;
   }
   const bool pa = loss_enabled(o, "pa") && out.pa_logits.defined();

@@ -33,6 +33,7 @@ void to_json(Json& j, const LossOptions& o) {
            {"alg_priority", o.alg_priority}};
   // Written only when not the default (run keys of the records made before the switch stay the same).
   if (o.map_weighting != "mean") j["map_weighting"] = o.map_weighting;
+  if (o.span) j["span"] = true;
   if (!o.map_class_weights.empty()) j["map_class_weights"] = o.map_class_weights;
 }
 
@@ -47,6 +48,7 @@ void from_json(const Json& j, LossOptions& o) {
   read_field(j, "pro", o.pro, s);
   read_field(j, "pa", o.pa, s);
   read_field(j, "sa", o.sa, s);
+  read_field(j, "span", o.span, s);
   read_field(j, "beta", o.beta, s);
   read_field(j, "lambda", o.lambda, s);
   read_field(j, "gamma_iw", o.gamma_iw, s);

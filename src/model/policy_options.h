@@ -19,6 +19,9 @@ struct LossOptions {
   bool pro = true;          // L_Pro
   bool pa = true;           // L_PA
   bool sa = true;           // L_SA
+  // L_Span (issue 20's capacity check, not the paper's): −log of W_t's share inside the step's gold
+  // sub-instruction, on the steps a sub-instruction covers. Off by default; a λ term in either stage when on.
+  bool span = false;
   double beta = 0.3;
   double lambda = 0.5;
   double gamma_iw = 3.2;    // inflection weight of L_Action (VLN-CE R2R value)

@@ -65,6 +65,13 @@ TrajectoryBatch synthetic_batch(const PolicyOptions& o, const SyntheticBatchSpec
   b.label_action = label(2);
   b.label_orientation = label(3);
   b.label_other = label(4);
+  // Three sub-instructions per episode: its words and its steps in thirds, in order.
+  auto third = [](const torch::Tensor& n, const torch::Tensor& at) {  // [B] counts, [1, X] indices → [B, X] part
+    return (at * 3 / n.view({-1, 1}).clamp_min(1)).clamp_max(2);
+  };
+  auto word_part = third(words, pos).masked_fill(~valid, -1);                             // [B, L]
+  auto step_part = third(len, torch::arange(T, torch::kLong).view({1, T})).masked_fill(~b.step_mask, -2);  // [B, T]
+  b.span_mask = (step_part.unsqueeze(2) == word_part.unsqueeze(1)).to(torch::kFloat32);  // [B, T, L]
   if (o.action_space == "waypoint") add_synthetic_waypoints(b);
   return b;
 }

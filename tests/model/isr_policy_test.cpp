@@ -202,6 +202,53 @@ TEST(IsrPolicy, TinyModelOverfitsOneBatch) {
   EXPECT_LT(last_total, first_total);
 }
 
+// L_Span alone (issue 20's capacity check): W_t learns to put its weight on the words of the sub-instruction
+// each step executes, well above what uniform weights put there, for both the v2 and the v3 encoders.
+TEST(IsrPolicy, SpanLossAloneTeachesTheWordWeightsToFollowTheSubInstructions) {
+  for (bool v3 : {false, true}) {
+    torch::manual_seed(6);
+    auto o = tiny();
+    if (v3) {
+      apply_grounding_v3(o);
+      o.loss.map_class_weights.assign(static_cast<size_t>(o.map_classes), 1.0);
+    }
+    o.lr = 3e-3;
+    Json j = o.loss;
+    for (const auto& sw : loss_switch_names()) j[sw] = false;
+    j["span"] = true;
+    o.loss = j.get<LossOptions>();
+    auto policy = make_policy(o);
+    auto opt = make_optimizer(*policy);
+    auto batch = synthetic_batch(o, {4, 9, 9, 4, 12, 18, 7});
+    auto share = [&](bool uniform) {  // mean over the covered steps of the weight inside the step's span
+      policy->eval();
+      torch::NoGradGuard ng;
+      auto w = policy->forward_batch(batch).word_weights;
+      if (uniform) w = (batch.instruction != 0).to(torch::kFloat32).unsqueeze(1).expand_as(w);
+      auto span = batch.span_mask.narrow(2, 0, w.size(2));
+      auto rows = (batch.step_mask & (span.sum(-1) > 0)).to(torch::kFloat32);
+      auto s = (w * span).sum(-1) / w.sum(-1).clamp_min(1e-6);
+      return ((s * rows).sum() / rows.sum()).item<double>();
+    };
+    const double before = share(false), uniform = share(true);
+    policy->train();
+    double first = 0, last = 0;
+    for (int it = 0; it < 120; ++it) {
+      opt->zero_grad();
+      auto r = policy->forward_loss(batch);
+      ASSERT_NE(r.find("span"), nullptr);
+      EXPECT_EQ(r.find("action"), nullptr);
+      r.total.backward();
+      opt->step();
+      (it == 0 ? first : last) = r.find("span")->value;
+    }
+    const double after = share(false);
+    EXPECT_LT(last, first) << "v3 " << v3;
+    EXPECT_GT(after, 2.0 * uniform) << "v3 " << v3 << ": before " << before << ", uniform " << uniform;
+    EXPECT_GT(after, before) << "v3 " << v3;
+  }
+}
+
 TEST(IsrPolicy, BadInputsAreErrors) {
   auto o = tiny();
   auto policy = make_policy(o);

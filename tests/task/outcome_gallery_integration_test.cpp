@@ -36,10 +36,11 @@ TEST(OutcomeGallery, DrawsSuccessesAndFailuresOfARunWithTheirMetrics) {
                        log),
             0)
       << read_text(log);
+  // The low-level space (4 views are too few for the waypoint predictor, which reads 12).
   const std::string sim = "--set sim.num_views=4 ";
   // The expert succeeds everywhere; forward-only (36 steps, then stop) fails on most of these 4–8 m paths.
   for (const char* agent : {"expert", "forward"})
-    ASSERT_EQ(run_rvinav(sim + "eval --data " + R + " --agent " + agent + " --split train --episodes 6 --run " + agent, log), 0)
+    ASSERT_EQ(run_rvinav(sim + "eval --data " + R + " --agent " + agent + " --action-space low_level --split train --episodes 6 --run " + agent, log), 0)
         << read_text(log);
 
   ASSERT_EQ(run_rvinav("show outcomes --data " + R + " --results " + R + "/results/expert --split train --count 2", log), 0)

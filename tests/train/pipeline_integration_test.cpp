@@ -55,11 +55,11 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodes) {
   const std::string enc = " --encoders " + R + "/encoders/encoders.pt";
   run("train encoders --preset small --data " + R + " --scenes 2 --views-per-scene 40 --epochs 1 --probe-split none");
   const std::string sim = "--set sim.num_views=4 ";
-  run(sim + "collect --data " + R + " --split train --episodes 20 --store t20" + enc);
+  run(sim + "collect --data " + R + " --split train --episodes 20 --store t20 --action-space low_level" + enc);
   const std::string s2 = train_two_stages(R, "t20");
   ASSERT_FALSE(s2.empty());
   run(sim + "eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy" + enc);
-  run(sim + "eval --data " + R + " --agent forward --split train --episodes 20 --run forward");
+  run(sim + "eval --data " + R + " --agent forward --action-space low_level --split train --episodes 20 --run forward");
   double policy = success(root, "policy"), forward = success(root, "forward");
   std::printf("train-episode SR: policy %.1f%%, forward-only %.1f%%\n", 100 * policy, 100 * forward);
   EXPECT_GE(policy, 0.5);
@@ -73,11 +73,14 @@ TEST(TrainPipeline, TinyPolicyLearnsItsTwentyEpisodesOverWaypoints) {
   fs::path root = test::scratch_dir("pipeline_waypoint");
   std::string R = root.string();
   make_tiny_dataset(R);
-  run("collect --data " + R + " --split train --episodes 20 --store w20 --action-space waypoint");
+  // VLN's default action space is the waypoint space: collect and eval are not told.
+  run("collect --data " + R + " --split train --episodes 20 --store w20");
   const std::string s2 = train_two_stages(R, "w20");
   ASSERT_FALSE(s2.empty());
   run("eval --data " + R + " --agent ckpt:" + s2 + " --split train --episodes 20 --run policy");
-  run("eval --data " + R + " --agent forward --action-space waypoint --split train --episodes 20 --run forward");
+  run("eval --data " + R + " --agent forward --split train --episodes 20 --run forward");
+  for (const char* r : {"policy", "forward"})
+    EXPECT_EQ(read_json((root / "results" / r / "config_eval_train.json").string()).at("action_space"), "waypoint") << r;
   double policy = success(root, "policy"), forward = success(root, "forward");
   std::printf("train-episode SR over waypoints: policy %.1f%%, forward-only %.1f%%\n", 100 * policy, 100 * forward);
   EXPECT_GE(policy, 0.8);

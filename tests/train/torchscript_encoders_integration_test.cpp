@@ -57,7 +57,7 @@ TEST(TorchScriptEncoders, CollectTrainAndEvaluateThroughTheCli) {
   EXPECT_FALSE(fs::exists(R + "/bad.pt"));
 
   const std::string sim = "--set sim.num_views=4 ";
-  ASSERT_EQ(run(sim + "collect --data " + R + " --split train --episodes 2 --store ts --encoders " + enc), 0);
+  ASSERT_EQ(run(sim + "collect --data " + R + " --split train --episodes 2 --store ts --action-space low_level --encoders " + enc), 0);
   TrajectoryStore store = TrajectoryStore::open_for_read(R + "/trajectories/ts.lmdb");
   EXPECT_EQ(store.schema().rgb_dim, 48);
   EXPECT_EQ(store.schema().depth_dim, 24);
