@@ -1,4 +1,5 @@
-// The expert on generated houses, compared with the real VLN-CE val_unseen expert paths (shared data).
+// The expert on generated houses, compared with the real VLN-CE val_unseen expert paths (shared data): the
+// same geodesic slack, the same turning rate, stopping at least as close.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,9 +86,17 @@ TEST(ExpertFidelity, GeneratedHousesAgainstRealVlnCePaths) {
               "median final distance %.3f m, navmesh build %.0f ms/house\n",
               houses, ours.median_ratio(), double(ours.inflections) / ours.actions, ours.median_final(),
               1e3 * build_seconds / houses);
-  // The expert walks the geodesic: forward steps cover it with little slack, as in the real paths.
-  EXPECT_GT(ours.median_ratio(), 0.9);
-  EXPECT_LT(ours.median_ratio(), 1.1);
+  // Against the real expert's numbers, loaded above (their values as read today: 1.006, 0.308, 0.364 m).
+  const double real_ratio = real.median_ratio(), ours_ratio = ours.median_ratio();
+  const double real_turns = double(real.inflections) / real.actions, ours_turns = double(ours.inflections) / ours.actions;
+  EXPECT_NEAR(real_ratio, 1.006, 0.0005);  // the shared split is what this test was written against
+  // The expert walks the geodesic: forward steps cover it with as little slack as the real ones (0.981 here).
+  EXPECT_NEAR(ours_ratio, real_ratio, 0.05);
+  // It turns as often per action as VLN-CE's expert (0.308 both; a follower that zig-zags or cuts
+  // corners moves this by more than 0.05).
+  EXPECT_NEAR(ours_turns, real_turns, 0.05);
+  // And it stops at least as close to the goal (0.112 m against 0.364 m).
+  EXPECT_LE(ours.median_final(), real.median_final());
 }
 
 }  // namespace

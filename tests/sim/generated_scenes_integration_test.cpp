@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/rng.h"
 #include "scene/house_generator.h"
@@ -53,18 +54,26 @@ TEST(GeneratedScenes, EveryRoomReachableFromEveryOther) {
   }
 }
 
-TEST(GeneratedScenes, StatsAreComputedAndViewsShowFurniture) {
+// The realism targets `rvinav scenes stats` prints (README quotes 58 m², 84%, 1.46 and 92% over 30 houses),
+// on the first six default houses: navigable area, cross-room trip lengths like R2R's, detours, furniture in view.
+TEST(GeneratedScenes, SixDefaultHousesMeetTheRealismTargets) {
   HouseGenerator gen(HouseGeneratorConfig{});
-  auto model = SceneModel::from_scene(gen.generate(0), SimConfig{});
   SceneStatsOptions opt;
   opt.pairs_per_scene = 50;
   opt.views_per_scene = 40;
-  SceneStats s = compute_scene_stats(*model, opt);
-  EXPECT_EQ(s.unreachable_pairs, 0);
-  EXPECT_GT(s.navigable_area, 10.0);
-  EXPECT_GT(s.cross_room_pairs, 0);
-  EXPECT_GT(s.views_with_object, 0);
-  SceneSetStats all = aggregate_scene_stats({s});
-  EXPECT_DOUBLE_EQ(all.median_navigable_area, s.navigable_area);
-  EXPECT_GE(all.mean_geodesic_ratio, 1.0);
+  std::vector<SceneStats> per;
+  for (uint64_t i = 0; i < 6; ++i) {
+    auto model = SceneModel::from_scene(gen.generate(i), SimConfig{});
+    per.push_back(compute_scene_stats(*model, opt));
+    EXPECT_EQ(per.back().unreachable_pairs, 0) << per.back().scene_id;
+    EXPECT_EQ(per.back().views, opt.views_per_scene);
+  }
+  SceneSetStats all = aggregate_scene_stats(per);
+  EXPECT_GE(all.median_navigable_area, 50.0);
+  EXPECT_GE(all.share_pairs_4_to_14, 0.40);
+  EXPECT_GE(all.mean_geodesic_ratio, 1.2);
+  EXPECT_GE(all.share_views_with_object, 0.90);
+  std::printf("[ houses ] 6 houses: median %.1f m2, pairs 4-14 m %.1f%%, geodesic/Euclidean %.2f, views with furniture %.1f%%\n",
+              all.median_navigable_area, 100 * all.share_pairs_4_to_14, all.mean_geodesic_ratio,
+              100 * all.share_views_with_object);
 }

@@ -238,7 +238,7 @@ TEST(InstructionGenerator, DeterministicForASeedAndVaried) {
 // Phrase bank 1 must keep writing what it wrote when the recorded experiments' data was generated (their
 // records hold the episode files' hashes): a digest of 30 of its instructions and gold labels, taken from
 // this code, whose bank 1 regenerates the 40-house default data byte for byte (all eight files).
-TEST(InstructionGenerator, PhraseBankOneIsUnchanged) {
+TEST(InstructionGenerator, ChangeDetectorPhraseBankOneDigestIsUnchanged) {
   const SceneModel& m = house();
   InstructionGeneratorConfig cfg;
   cfg.phrase_bank = 1;

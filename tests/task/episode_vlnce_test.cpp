@@ -113,10 +113,11 @@ TEST(VlnceRealData, ExpertPathsHaveOneLocationPerForwardPlusTheStart) {
 
 TEST(VlnceRealData, ExpertPathsScoreAsExperts) {
   // With the Euclidean distance standing in for the geodesic (scenes are not here): the expert stops
-  // within 0.5 m of the goal in every episode, and its own path has nDTW 1.
+  // within 0.5 m of the goal in every episode, and nDTW scores a path 0.3 m off its reference as computed by hand.
   VlnEpisodeSet set = load_vln_episodes(vlnce_file("val_unseen.json.gz"));
   GroundTruthSet gt = load_ground_truth(vlnce_file("val_unseen_gt.json.gz"));
   std::vector<EpisodeMetrics> all;
+  int flat_episodes = 0;
   for (const auto& ep : set.episodes) {
     const GroundTruth& g = gt.at(ep.episode_id);
     EpisodeOutcome o;
@@ -130,13 +131,24 @@ TEST(VlnceRealData, ExpertPathsScoreAsExperts) {
     all.push_back(compute_metrics(o, [goal](const Vec3& p) { return distance(p, goal); }));
     ASSERT_FALSE(all.back().failed()) << ep.episode_id;
     EXPECT_LT(*all.back().distance_to_goal, 0.5) << ep.episode_id;
-    EXPECT_DOUBLE_EQ(*all.back().ndtw, 1.0) << ep.episode_id;
+    // nDTW against a path that differs by a known amount: the same points 0.3 m higher. On a path that stays
+    // on one floor every other pairing is farther than 0.3 m, so DTW = |R| · 0.3 and nDTW = exp(−0.3 / 3).
+    bool flat = true;
+    for (const Vec3& p : g.locations) flat &= std::abs(p.y - g.locations.front().y) < 1e-6;
+    if (flat) {
+      EpisodeOutcome raised = o;
+      for (Vec3& p : raised.path) p.y += 0.3;
+      auto m = compute_metrics(raised, [goal](const Vec3& p) { return distance(p, goal); });
+      EXPECT_NEAR(*m.ndtw, std::exp(-0.1), 1e-9) << ep.episode_id;
+      ++flat_episodes;
+    }
     // A forward step moves at most 0.25 m on the floor (less when sliding along a wall), plus height on stairs.
     EXPECT_GT(*all.back().path_length, 0.0) << ep.episode_id;
     EXPECT_LT(*all.back().path_length, 0.5 * g.forward_steps) << ep.episode_id;
   }
   auto agg = aggregate_metrics(all);
   EXPECT_EQ(agg.num_episodes, 1839);
+  EXPECT_EQ(flat_episodes, 807);  // the val_unseen paths that stay on one floor (the rest take stairs)
   EXPECT_DOUBLE_EQ(*agg.success, 1.0);
   EXPECT_TRUE(agg.failed.empty());
   // The dense expert against the sparse R2R reference path (6 or so viewpoints): values computed

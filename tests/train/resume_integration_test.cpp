@@ -50,9 +50,16 @@ TEST(TrainResume, SigkillThenResumeIsBitEqualToAnUninterruptedRun) {
   kill(pid, SIGKILL);
   ASSERT_EQ(test::wait_exit(pid), -SIGKILL) << "the run finished before it could be killed";
   std::string at_kill = latest_checkpoint(killed_dir.string());
+  ASSERT_FALSE(at_kill.empty()) << "no checkpoint within 120 s: a resume would start fresh and prove nothing";
   ASSERT_NE(fs::path(at_kill).filename(), fs::path(full).filename()) << "killed too late to test a resume";
 
-  ASSERT_EQ(test::wait_exit(test::spawn(train_args(root, "killed", true))), 0);
+  // The resumed run must start from that checkpoint (its log says which), not from scratch.
+  auto resume_args = train_args(root, "killed", true);
+  resume_args[4] = "info";  // --log-level
+  const fs::path resume_log = root / "resume_log.txt";
+  ASSERT_EQ(test::wait_exit(test::spawn(resume_args, {}, resume_log.string())), 0);
+  const std::string log = test::read_text(resume_log);
+  EXPECT_NE(log.find("resuming " + at_kill + " at update"), std::string::npos) << log;
   std::string resumed = latest_checkpoint(killed_dir.string());
   EXPECT_EQ(fs::path(resumed).filename(), fs::path(full).filename());
   auto a = model::load_checkpoint(full), b = model::load_checkpoint(resumed);

@@ -1,0 +1,201 @@
+// Every subcommand no other test runs, end to end on tiny data through the CLI (issue 26): each must exit 0
+// and its output must say what the subcommand is for (figures finite and positive, fields present, files
+// that hold what they should), not merely exist.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/config.h"
+#include "core/json_io.h"
+#include "test_support.h"
+
+using namespace rvinav;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run_rvinav(const std::string& args, const fs::path& log) {
+  std::string cmd = test::rvinav_binary() + " --log-level warn " + args + " > " + log.string() + " 2>&1";
+  return std::system(cmd.c_str());
+}
+
+// Finite and > 0.
+bool positive(const Json& j, const std::string& key) {
+  return j.contains(key) && j[key].is_number() && std::isfinite(j[key].get<double>()) && j[key].get<double>() > 0;
+}
+
+// A PNG's width and height from its IHDR chunk (0, 0 when the file is not a PNG).
+std::pair<int, int> png_size(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  unsigned char h[24] = {};
+  in.read(reinterpret_cast<char*>(h), 24);
+  const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in || !std::equal(sig, sig + 8, h)) return {0, 0};
+  auto be = [&](int o) { return (h[o] << 24) | (h[o + 1] << 16) | (h[o + 2] << 8) | h[o + 3]; };
+  return {be(16), be(20)};
+}
+
+// The ckpt.<N>.pt of `dir` with the largest N ("" when there is none).
+std::string newest_checkpoint(const fs::path& dir) {
+  std::string best;
+  long most = -1;
+  if (!fs::is_directory(dir)) return best;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("ckpt.", 0) != 0 || e.path().extension() != ".pt") continue;
+    const long n = std::strtol(f.c_str() + 5, nullptr, 10);
+    if (n > most) most = n, best = e.path().string();
+  }
+  return best;
+}
+
+void tiny_data(const std::string& R, const fs::path& log, int per_scene) {
+  ASSERT_EQ(run_rvinav("scenes generate --out " + R + "/scene_datasets/synth --count 3 --seed 0", log), 0) << test::read_text(log);
+  ASSERT_EQ(run_rvinav("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
+                           "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene " + std::to_string(per_scene),
+                       log),
+            0)
+      << test::read_text(log);
+}
+
+}  // namespace
+
+TEST(CliSmoke, BenchSubcommandsWriteFiniteFiguresWithTheirDocumentedFields) {
+  fs::path root = test::scratch_dir("cli_smoke_bench");
+  fs::path log = root / "log.txt";
+  ASSERT_EQ(run_rvinav("bench sim --seconds 0.2 --json " + (root / "sim.json").string(), log), 0) << test::read_text(log);
+  Json sim = read_json((root / "sim.json").string());
+  for (const char* k : {"sim_steps_per_s_physics", "sim_steps_per_s_observed_k12_64px", "geodesic_queries_per_s"})
+    EXPECT_TRUE(positive(sim, k)) << k << ": " << sim.dump();
+  EXPECT_TRUE(positive(sim.at("render"), "panoramas_per_s_64")) << sim.dump();
+
+  ASSERT_EQ(run_rvinav("bench encoders --panoramas 2 --batch 2 --out " + (root / "enc.json").string(), log), 0) << test::read_text(log);
+  Json enc = read_json((root / "enc.json").string());
+  for (const char* k : {"encode_views_per_s", "encode_panoramas_per_s", "render_panoramas_per_s", "render_and_encode_panoramas_per_s"})
+    EXPECT_TRUE(positive(enc, k)) << k << ": " << enc.dump();
+  EXPECT_EQ(enc.at("views_per_panorama").get<int>(), 12);
+  EXPECT_EQ(enc.at("fingerprint").get<std::string>().size(), 16u);
+
+  for (const char* space : {"low_level", "waypoint"}) {
+    const fs::path out = root / (std::string("train_") + space + ".json");
+    ASSERT_EQ(run_rvinav(std::string("bench train --preset tiny --steps 4 --min-steps 2 --iters 1 --action-space ") + space +
+                             " --out " + out.string(),
+                         log),
+              0)
+        << test::read_text(log);
+    Json t = read_json(out.string());
+    EXPECT_TRUE(positive(t, "steps_per_s")) << t.dump();
+    EXPECT_EQ(t.at("action_space"), space);
+    EXPECT_EQ(t.at("iterations").get<int>(), 1);
+  }
+
+  ASSERT_EQ(run_rvinav("bench policy --presets tiny --types isr cma --at 1 3 --views 4 --train-preset tiny --train-batch 2 "
+                       "--train-steps 4 --train-iters 1 --out " + (root / "policy.json").string(),
+                       log),
+            0)
+      << test::read_text(log);
+  Json pol = read_json((root / "policy.json").string());
+  ASSERT_EQ(pol.at("latency").size(), 2u) << pol.dump();  // one row per (preset, type)
+  for (const auto& row : pol["latency"]) {
+    EXPECT_TRUE(positive(row.at("ms_at"), "1")) << row.dump();
+    EXPECT_TRUE(positive(row.at("ms_at"), "3")) << row.dump();
+  }
+  EXPECT_TRUE(pol.at("train").at("last_terms").contains("action")) << pol.dump();
+}
+
+TEST(CliSmoke, SceneStatsSwapInstructionsCompareDaggerPlotAndShowGrounding) {
+  fs::path root = test::scratch_dir("cli_smoke_data");
+  const std::string R = root.string();
+  fs::path log = root / "log.txt";
+  tiny_data(R, log, 3);
+
+  // scenes stats: the realism figures of the three houses, as text and JSON.
+  ASSERT_EQ(run_rvinav("scenes stats " + R + "/scene_datasets/synth --pairs 20 --views 10 --json " + R + "/stats.json", log), 0)
+      << test::read_text(log);
+  EXPECT_NE(test::read_text(log).find("median navigable area"), std::string::npos) << test::read_text(log);
+  Json stats = read_json(R + "/stats.json");
+  EXPECT_EQ(stats.at("num_scenes").get<int>(), 3);
+  EXPECT_TRUE(positive(stats, "median_navigable_area_m2")) << stats.dump();
+  EXPECT_GE(stats.at("mean_geodesic_over_euclidean").get<double>(), 1.0) << stats.dump();
+  EXPECT_LE(stats.at("share_views_with_object").get<double>(), 1.0) << stats.dump();
+  EXPECT_EQ(stats.at("scenes").size(), 3u);
+
+  // episodes swap-instructions: the same episodes, each with another episode's instruction of its house.
+  ASSERT_EQ(run_rvinav("episodes swap-instructions --dataset " + R + "/datasets/r2r_synth --split train --out " + R + "/swapped", log), 0)
+      << test::read_text(log);
+  Json own = read_json(R + "/datasets/r2r_synth/train/train.json.gz").at("episodes");
+  Json other = read_json(R + "/swapped/train/train.json.gz").at("episodes");
+  ASSERT_EQ(own.size(), other.size());
+  ASSERT_GT(own.size(), 1u);
+  for (size_t i = 0; i < own.size(); ++i) {
+    EXPECT_EQ(own[i].at("episode_id"), other[i].at("episode_id"));
+    EXPECT_EQ(own[i].at("start_position"), other[i].at("start_position"));
+    EXPECT_EQ(own[i].at("goals"), other[i].at("goals"));
+    EXPECT_NE(own[i].at("instruction"), other[i].at("instruction")) << own[i].at("episode_id");
+  }
+  EXPECT_TRUE(fs::exists(R + "/swapped/train/train_gt.json.gz"));
+
+  // Low-level trajectories with the shipped encoders, a tiny stage 1 and stage 2, then train dagger (CLI).
+  ASSERT_EQ(run_rvinav("collect --data " + R + " --split train --episodes 6 --store t6 --action-space low_level", log), 0)
+      << test::read_text(log);
+  const std::string common = " --data " + R + " --store t6 --preset tiny --val-episodes 0 --batch 2";
+  ASSERT_EQ(run_rvinav("train bc --run s1 --stage 1 --epochs 2" + common, log), 0) << test::read_text(log);
+  const std::string s1 = newest_checkpoint(R + "/checkpoints/s1");
+  ASSERT_FALSE(s1.empty()) << test::read_text(log);
+  ASSERT_EQ(run_rvinav("train bc --run s2 --stage 2 --epochs 1 --init " + s1 + common, log), 0) << test::read_text(log);
+  const std::string s2 = newest_checkpoint(R + "/checkpoints/s2");
+  ASSERT_FALSE(s2.empty()) << test::read_text(log);
+  ASSERT_EQ(run_rvinav("train dagger --run dg --iterations 1 --episodes-per-iteration 2 --epochs 1 --init " + s2 + common, log), 0)
+      << test::read_text(log);
+  Json done = read_json(R + "/checkpoints/dg/iter1/done.json");
+  EXPECT_NE(done.dump().find("ckpt"), std::string::npos) << done.dump();
+  EXPECT_TRUE(fs::exists(R + "/trajectories/dg_rollouts.lmdb"));
+
+  // plot: the training curves of stage 1 as a PNG of the documented size class.
+  ASSERT_EQ(run_rvinav("plot --run " + R + "/checkpoints/s1", log), 0) << test::read_text(log);
+  auto [w, h] = png_size(R + "/checkpoints/s1/figures/training_curves.png");
+  EXPECT_GT(w, 200);
+  EXPECT_GT(h, 100);
+
+  // show grounding over two stored trajectories: the mean report with the issue-20 diagnostics.
+  ASSERT_EQ(run_rvinav("show grounding --data " + R + " --checkpoint " + s2 + " --store t6 --records 2 --out " + R + "/g", log), 0)
+      << test::read_text(log);
+  Json g = read_json(R + "/g/grounding_mean.json");
+  EXPECT_EQ(g.at("records").get<int>(), 2);
+  EXPECT_GT(g.at("uniform_mass").get<double>(), 0.0);
+  EXPECT_LT(g.at("uniform_mass").get<double>(), 1.0);
+  EXPECT_GT(g.at("affinity_entropy_max").get<double>(), 0.0);
+  EXPECT_EQ(png_size(R + "/g/word_weights.png").first > 0, true);
+
+  // compare: forward against random on the same episodes, one Markdown row with an interval.
+  for (const char* agent : {"forward", "random"})
+    ASSERT_EQ(run_rvinav(std::string("eval --data ") + R + " --agent " + agent + " --action-space low_level --split train --run " + agent, log), 0)
+        << test::read_text(log);
+  ASSERT_EQ(run_rvinav("compare --header --metric ndtw " + R + "/results/forward/stats_ep_ckpt_0_train.json " + R +
+                           "/results/random/stats_ep_ckpt_0_train.json",
+                       log),
+            0)
+      << test::read_text(log);
+  const std::string row = test::read_text(log);
+  EXPECT_NE(row.find("ndtw"), std::string::npos) << row;
+  EXPECT_NE(row.find("["), std::string::npos) << row;
+  // Different episode sets are refused, naming the files.
+  EXPECT_NE(run_rvinav("compare " + R + "/results/forward/stats_ep_ckpt_0_train.json " + R + "/stats.json", log), 0);
+}
+
+TEST(CliSmoke, DemoRunsEndToEndOnTinyData) {
+  fs::path root = test::scratch_dir("cli_smoke_demo");
+  fs::path log = root / "log.txt";
+  ASSERT_EQ(run_rvinav("demo --out " + root.string() + " --scenes 3 --per-scene 2 --preset tiny --stage1-epochs 1 "
+                       "--stage2-epochs 1 --figures 1",
+                       log),
+            0)
+      << test::read_text(log);
+  const std::string out = test::read_text(log);
+  for (const char* row : {"random", "forward", "oracle-waypoint"}) EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
+  EXPECT_NE(out.find("SR"), std::string::npos) << out;
+}
