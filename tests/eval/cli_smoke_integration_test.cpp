@@ -11,17 +11,13 @@
 
 #include "core/config.h"
 #include "core/json_io.h"
+#include "cli_runner.h"
 #include "test_support.h"
 
 using namespace rvinav;
 namespace fs = std::filesystem;
 
 namespace {
-
-int run_rvinav(const std::string& args, const fs::path& log) {
-  std::string cmd = test::rvinav_binary() + " --log-level warn " + args + " > " + log.string() + " 2>&1";
-  return std::system(cmd.c_str());
-}
 
 // Finite and > 0.
 bool positive(const Json& j, const std::string& key) {
@@ -53,27 +49,18 @@ std::string newest_checkpoint(const fs::path& dir) {
   return best;
 }
 
-void tiny_data(const std::string& R, const fs::path& log, int per_scene) {
-  ASSERT_EQ(run_rvinav("scenes generate --out " + R + "/scene_datasets/synth --count 3 --seed 0", log), 0) << test::read_text(log);
-  ASSERT_EQ(run_rvinav("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
-                           "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene " + std::to_string(per_scene),
-                       log),
-            0)
-      << test::read_text(log);
-}
-
 }  // namespace
 
 TEST(CliSmoke, BenchSubcommandsWriteFiniteFiguresWithTheirDocumentedFields) {
   fs::path root = test::scratch_dir("cli_smoke_bench");
   fs::path log = root / "log.txt";
-  ASSERT_EQ(run_rvinav("bench sim --seconds 0.2 --json " + (root / "sim.json").string(), log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli("bench sim --seconds 0.2 --json " + (root / "sim.json").string(), log), 0) << test::read_text(log);
   Json sim = read_json((root / "sim.json").string());
   for (const char* k : {"sim_steps_per_s_physics", "sim_steps_per_s_observed_k12_64px", "geodesic_queries_per_s"})
     EXPECT_TRUE(positive(sim, k)) << k << ": " << sim.dump();
   EXPECT_TRUE(positive(sim.at("render"), "panoramas_per_s_64")) << sim.dump();
 
-  ASSERT_EQ(run_rvinav("bench encoders --panoramas 2 --batch 2 --out " + (root / "enc.json").string(), log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli("bench encoders --panoramas 2 --batch 2 --out " + (root / "enc.json").string(), log), 0) << test::read_text(log);
   Json enc = read_json((root / "enc.json").string());
   for (const char* k : {"encode_views_per_s", "encode_panoramas_per_s", "render_panoramas_per_s", "render_and_encode_panoramas_per_s"})
     EXPECT_TRUE(positive(enc, k)) << k << ": " << enc.dump();
@@ -82,7 +69,7 @@ TEST(CliSmoke, BenchSubcommandsWriteFiniteFiguresWithTheirDocumentedFields) {
 
   for (const char* space : {"low_level", "waypoint"}) {
     const fs::path out = root / (std::string("train_") + space + ".json");
-    ASSERT_EQ(run_rvinav(std::string("bench train --preset tiny --steps 4 --min-steps 2 --iters 1 --action-space ") + space +
+    ASSERT_EQ(test::run_cli(std::string("bench train --preset tiny --steps 4 --min-steps 2 --iters 1 --action-space ") + space +
                              " --out " + out.string(),
                          log),
               0)
@@ -93,7 +80,7 @@ TEST(CliSmoke, BenchSubcommandsWriteFiniteFiguresWithTheirDocumentedFields) {
     EXPECT_EQ(t.at("iterations").get<int>(), 1);
   }
 
-  ASSERT_EQ(run_rvinav("bench policy --presets tiny --types isr cma --at 1 3 --views 4 --train-preset tiny --train-batch 2 "
+  ASSERT_EQ(test::run_cli("bench policy --presets tiny --types isr cma --at 1 3 --views 4 --train-preset tiny --train-batch 2 "
                        "--train-steps 4 --train-iters 1 --out " + (root / "policy.json").string(),
                        log),
             0)
@@ -111,10 +98,10 @@ TEST(CliSmoke, SceneStatsSwapInstructionsCompareDaggerPlotAndShowGrounding) {
   fs::path root = test::scratch_dir("cli_smoke_data");
   const std::string R = root.string();
   fs::path log = root / "log.txt";
-  tiny_data(R, log, 3);
+  ASSERT_TRUE(test::make_tiny_vln_data(R, log, 3, 3)) << test::read_text(log);
 
   // scenes stats: the realism figures of the three houses, as text and JSON.
-  ASSERT_EQ(run_rvinav("scenes stats " + R + "/scene_datasets/synth --pairs 20 --views 10 --json " + R + "/stats.json", log), 0)
+  ASSERT_EQ(test::run_cli("scenes stats " + R + "/scene_datasets/synth --pairs 20 --views 10 --json " + R + "/stats.json", log), 0)
       << test::read_text(log);
   EXPECT_NE(test::read_text(log).find("median navigable area"), std::string::npos) << test::read_text(log);
   Json stats = read_json(R + "/stats.json");
@@ -125,7 +112,7 @@ TEST(CliSmoke, SceneStatsSwapInstructionsCompareDaggerPlotAndShowGrounding) {
   EXPECT_EQ(stats.at("scenes").size(), 3u);
 
   // episodes swap-instructions: the same episodes, each with another episode's instruction of its house.
-  ASSERT_EQ(run_rvinav("episodes swap-instructions --dataset " + R + "/datasets/r2r_synth --split train --out " + R + "/swapped", log), 0)
+  ASSERT_EQ(test::run_cli("episodes swap-instructions --dataset " + R + "/datasets/r2r_synth --split train --out " + R + "/swapped", log), 0)
       << test::read_text(log);
   Json own = read_json(R + "/datasets/r2r_synth/train/train.json.gz").at("episodes");
   Json other = read_json(R + "/swapped/train/train.json.gz").at("episodes");
@@ -140,29 +127,29 @@ TEST(CliSmoke, SceneStatsSwapInstructionsCompareDaggerPlotAndShowGrounding) {
   EXPECT_TRUE(fs::exists(R + "/swapped/train/train_gt.json.gz"));
 
   // Low-level trajectories with the shipped encoders, a tiny stage 1 and stage 2, then train dagger (CLI).
-  ASSERT_EQ(run_rvinav("collect --data " + R + " --split train --episodes 6 --store t6 --action-space low_level", log), 0)
+  ASSERT_EQ(test::run_cli("collect --data " + R + " --split train --episodes 6 --store t6 --action-space low_level", log), 0)
       << test::read_text(log);
   const std::string common = " --data " + R + " --store t6 --preset tiny --val-episodes 0 --batch 2";
-  ASSERT_EQ(run_rvinav("train bc --run s1 --stage 1 --epochs 2" + common, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli("train bc --run s1 --stage 1 --epochs 2" + common, log), 0) << test::read_text(log);
   const std::string s1 = newest_checkpoint(R + "/checkpoints/s1");
   ASSERT_FALSE(s1.empty()) << test::read_text(log);
-  ASSERT_EQ(run_rvinav("train bc --run s2 --stage 2 --epochs 1 --init " + s1 + common, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli("train bc --run s2 --stage 2 --epochs 1 --init " + s1 + common, log), 0) << test::read_text(log);
   const std::string s2 = newest_checkpoint(R + "/checkpoints/s2");
   ASSERT_FALSE(s2.empty()) << test::read_text(log);
-  ASSERT_EQ(run_rvinav("train dagger --run dg --iterations 1 --episodes-per-iteration 2 --epochs 1 --init " + s2 + common, log), 0)
+  ASSERT_EQ(test::run_cli("train dagger --run dg --iterations 1 --episodes-per-iteration 2 --epochs 1 --init " + s2 + common, log), 0)
       << test::read_text(log);
   Json done = read_json(R + "/checkpoints/dg/iter1/done.json");
   EXPECT_NE(done.dump().find("ckpt"), std::string::npos) << done.dump();
   EXPECT_TRUE(fs::exists(R + "/trajectories/dg_rollouts.lmdb"));
 
   // plot: the training curves of stage 1 as a PNG of the documented size class.
-  ASSERT_EQ(run_rvinav("plot --run " + R + "/checkpoints/s1", log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli("plot --run " + R + "/checkpoints/s1", log), 0) << test::read_text(log);
   auto [w, h] = png_size(R + "/checkpoints/s1/figures/training_curves.png");
   EXPECT_GT(w, 200);
   EXPECT_GT(h, 100);
 
   // show grounding over two stored trajectories: the mean report with the issue-20 diagnostics.
-  ASSERT_EQ(run_rvinav("show grounding --data " + R + " --checkpoint " + s2 + " --store t6 --records 2 --out " + R + "/g", log), 0)
+  ASSERT_EQ(test::run_cli("show grounding --data " + R + " --checkpoint " + s2 + " --store t6 --records 2 --out " + R + "/g", log), 0)
       << test::read_text(log);
   Json g = read_json(R + "/g/grounding_mean.json");
   EXPECT_EQ(g.at("records").get<int>(), 2);
@@ -173,9 +160,9 @@ TEST(CliSmoke, SceneStatsSwapInstructionsCompareDaggerPlotAndShowGrounding) {
 
   // compare: forward against random on the same episodes, one Markdown row with an interval.
   for (const char* agent : {"forward", "random"})
-    ASSERT_EQ(run_rvinav(std::string("eval --data ") + R + " --agent " + agent + " --action-space low_level --split train --run " + agent, log), 0)
+    ASSERT_EQ(test::run_cli(std::string("eval --data ") + R + " --agent " + agent + " --action-space low_level --split train --run " + agent, log), 0)
         << test::read_text(log);
-  ASSERT_EQ(run_rvinav("compare --header --metric ndtw " + R + "/results/forward/stats_ep_ckpt_0_train.json " + R +
+  ASSERT_EQ(test::run_cli("compare --header --metric ndtw " + R + "/results/forward/stats_ep_ckpt_0_train.json " + R +
                            "/results/random/stats_ep_ckpt_0_train.json",
                        log),
             0)
@@ -184,13 +171,13 @@ TEST(CliSmoke, SceneStatsSwapInstructionsCompareDaggerPlotAndShowGrounding) {
   EXPECT_NE(row.find("ndtw"), std::string::npos) << row;
   EXPECT_NE(row.find("["), std::string::npos) << row;
   // Different episode sets are refused, naming the files.
-  EXPECT_NE(run_rvinav("compare " + R + "/results/forward/stats_ep_ckpt_0_train.json " + R + "/stats.json", log), 0);
+  EXPECT_NE(test::run_cli("compare " + R + "/results/forward/stats_ep_ckpt_0_train.json " + R + "/stats.json", log), 0);
 }
 
 TEST(CliSmoke, DemoRunsEndToEndOnTinyData) {
   fs::path root = test::scratch_dir("cli_smoke_demo");
   fs::path log = root / "log.txt";
-  ASSERT_EQ(run_rvinav("demo --out " + root.string() + " --scenes 3 --per-scene 2 --preset tiny --stage1-epochs 1 "
+  ASSERT_EQ(test::run_cli("demo --out " + root.string() + " --scenes 3 --per-scene 2 --preset tiny --stage1-epochs 1 "
                        "--stage2-epochs 1 --figures 1",
                        log),
             0)

@@ -9,30 +9,17 @@
 
 #include "core/config.h"
 #include "core/json_io.h"
+#include "cli_runner.h"
 #include "test_support.h"
 
 using namespace rvinav;
 namespace fs = std::filesystem;
 
-namespace {
-
-int run_rvinav(const std::string& args, const fs::path& log) {
-  std::string cmd = test::rvinav_binary() + " --log-level warn " + args + " > " + log.string() + " 2>&1";
-  return std::system(cmd.c_str());
-}
-
-}  // namespace
-
 TEST(ExperimentDiagnostics, AWaypointRowTrainsWithDaggerAndItsRecordCarriesSwapCostAndGroundingDiagnostics) {
   fs::path root = test::scratch_dir("experiment_diagnostics");
   const std::string R = root.string();
   fs::path log = root / "log.txt";
-  ASSERT_EQ(run_rvinav("scenes generate --out " + R + "/scene_datasets/synth --count 3 --seed 0", log), 0) << test::read_text(log);
-  ASSERT_EQ(run_rvinav("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
-                           "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 3",
-                       log),
-            0)
-      << test::read_text(log);
+  ASSERT_TRUE(test::make_tiny_vln_data(R, log, 3, 3)) << test::read_text(log);
   fs::create_directories(root / "specs");
   Json protocol{{"task", "vln"},          {"preset", "tiny"},        {"store", "d6"},
                 {"train_episodes", 6},     {"stage1_epochs", 1},      {"stage2_epochs", 1},
@@ -49,7 +36,7 @@ TEST(ExperimentDiagnostics, AWaypointRowTrainsWithDaggerAndItsRecordCarriesSwapC
                                   Json{{"name", "oracle"}, {"agent", "oracle-waypoint"}}})}};
   write_json((root / "specs" / "diag.json").string(), spec, 2);
   const std::string cmd = "experiment diag --data " + R + " --experiments " + R + "/specs --out " + R + "/results";
-  ASSERT_EQ(run_rvinav(cmd, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli(cmd, log), 0) << test::read_text(log);
 
   Json full = read_json((root / "results" / "diag" / "v1" / "full.seed0.json").string());
   // DAgger ran over waypoints: its iteration is a phase of the row, and its rollouts were stored.
@@ -82,6 +69,6 @@ TEST(ExperimentDiagnostics, AWaypointRowTrainsWithDaggerAndItsRecordCarriesSwapC
   // An oracle outside the waypoint space is refused when the spec is read.
   spec["protocol"].erase("action_space");
   write_json((root / "specs" / "diag.json").string(), spec, 2);
-  EXPECT_NE(run_rvinav(cmd, log), 0);
+  EXPECT_NE(test::run_cli(cmd, log), 0);
   EXPECT_NE(test::read_text(log).find("oracle-waypoint"), std::string::npos) << test::read_text(log);
 }

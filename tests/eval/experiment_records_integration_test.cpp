@@ -10,30 +10,17 @@
 
 #include "core/config.h"
 #include "core/json_io.h"
+#include "cli_runner.h"
 #include "test_support.h"
 
 using namespace rvinav;
 namespace fs = std::filesystem;
 
-namespace {
-
-int run_rvinav(const std::string& args, const fs::path& log) {
-  std::string cmd = test::rvinav_binary() + " --log-level warn " + args + " > " + log.string() + " 2>&1";
-  return std::system(cmd.c_str());
-}
-
-}  // namespace
-
 TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheDataDiffers) {
   fs::path root = test::scratch_dir("experiment_records");
   const std::string R = root.string();
   fs::path log = root / "log.txt";
-  ASSERT_EQ(run_rvinav("scenes generate --out " + R + "/scene_datasets/synth --count 3 --seed 0", log), 0) << test::read_text(log);
-  ASSERT_EQ(run_rvinav("--set episodes.min_geodesic=3 --set episodes.max_geodesic=6 episodes generate --scenes " + R +
-                       "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 3",
-                   log),
-            0)
-      << test::read_text(log);
+  ASSERT_TRUE(test::make_tiny_vln_data(R, log, 3, 3)) << test::read_text(log);
   fs::create_directories(root / "specs");
   Json spec{{"name", "floor"},
             {"version", 1},
@@ -45,7 +32,7 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   write_json((root / "specs" / "floor.json").string(), spec, 2);
   const std::string cmd = "--set sim.num_views=4 experiment floor --data " + R + " --experiments " + R +
                           "/specs --out " + R + "/results";
-  ASSERT_EQ(run_rvinav(cmd, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli(cmd, log), 0) << test::read_text(log);
 
   fs::path record = root / "results" / "floor" / "v1" / "forward.seed0.json";
   ASSERT_TRUE(fs::exists(record));
@@ -62,7 +49,7 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   fs::remove_all(root / "experiments");
   fs::remove(root / "results" / "floor.md");
   auto before = fs::last_write_time(record);
-  ASSERT_EQ(run_rvinav(cmd, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli(cmd, log), 0) << test::read_text(log);
   EXPECT_EQ(fs::last_write_time(record), before);
   EXPECT_TRUE(fs::exists(root / "results" / "floor.md"));
   EXPECT_EQ(read_json((root / "results" / "floor.json").string()).at("comparisons"), report.at("comparisons"));
@@ -74,7 +61,7 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   write_json((root / "specs" / "floor2.json").string(), spec2, 2);
   std::string cmd2 = cmd;
   cmd2.replace(cmd2.find("experiment floor"), 16, "experiment floor2");
-  ASSERT_EQ(run_rvinav(cmd2, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli(cmd2, log), 0) << test::read_text(log);
   Json shared = read_json((root / "results" / "floor2" / "v1" / "fwd.seed0.json").string());
   EXPECT_NE(shared.value("shared_from", std::string()).find("forward.seed0.json"), std::string::npos) << shared.dump();
   EXPECT_EQ(shared.at("episodes"), r.at("episodes"));
@@ -89,7 +76,7 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   write_json((root / "specs" / "floor3.json").string(), spec3, 2);
   std::string cmd3 = cmd;
   cmd3.replace(cmd3.find("experiment floor"), 16, "experiment floor3");
-  ASSERT_EQ(run_rvinav(cmd3, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli(cmd3, log), 0) << test::read_text(log);
   Json swapped = read_json((root / "results" / "floor3" / "v1" / "fwd.seed0.json").string());
   EXPECT_NE(swapped.value("shared_from", std::string()).find("forward.seed0.json"), std::string::npos);
   ASSERT_TRUE(swapped.contains("swapped_episodes")) << swapped.dump();
@@ -106,7 +93,7 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   // A record measured on other episodes is an error naming the record and the field, not a silent mix.
   r["fingerprint"]["episodes_train"] = "0000000000000000";
   write_json(record.string(), r);
-  EXPECT_NE(run_rvinav(cmd, log), 0);
+  EXPECT_NE(test::run_cli(cmd, log), 0);
   std::string err = test::read_text(log);
   EXPECT_NE(err.find("forward.seed0.json"), std::string::npos) << err;
   EXPECT_NE(err.find("fingerprint"), std::string::npos) << err;
@@ -118,7 +105,7 @@ TEST(ExperimentRecords, AreKeptBesideTheReportReusedOnRerunAndRefusedWhenTheData
   write_json((root / "specs" / "floor4.json").string(), spec4, 2);
   std::string cmd4 = cmd;
   cmd4.replace(cmd4.find("experiment floor"), 16, "experiment floor4");
-  ASSERT_EQ(run_rvinav(cmd4, log), 0) << test::read_text(log);
+  ASSERT_EQ(test::run_cli(cmd4, log), 0) << test::read_text(log);
   Json fresh = read_json((root / "results" / "floor4" / "v1" / "fwd.seed0.json").string());
   EXPECT_FALSE(fresh.contains("shared_from")) << fresh.dump();
   EXPECT_EQ(fresh.at("episodes"), shared.at("episodes"));  // the same agent on the same episodes
