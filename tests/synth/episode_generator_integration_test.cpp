@@ -74,7 +74,7 @@ TEST(EpisodeGeneratorIntegration, PathLengthsNearR2RCE) {
 // The diversity target on exactly the default dataset of README's setup (`scenes generate --count
 // 40 --seed 0`, `episodes generate --task vln --per-scene 90 --seed 0`): >= 400 distinct words over its
 // 2,520 train instructions. Phrase bank 1, which the recorded experiments were measured on, has 254; bank
-// 2 (the default) 414.
+// 2 (the default) 413.
 TEST(EpisodeGeneratorIntegration, DefaultTrainSplitHas400DistinctWords) {
   fs::path scenes = test::scratch_dir("episodes_default_scenes") / "synth";
   fs::create_directories(scenes);

@@ -108,6 +108,36 @@ TEST(Evaluator, WritesVlnceResultFiles) {
   EXPECT_EQ(static_cast<double>(p1.size() - 1), *r.episodes[0].steps_taken);
   EXPECT_TRUE(p1.back().stop);
   EXPECT_TRUE(fs::exists(dir / "results_val_unseen.md"));
+
+  // The files against the schema VLN-CE's own evaluation writes (jacobkrantz/VLN-CE,
+  // vlnce_baselines/common/base_il_trainer.py: `stats_ckpt_<N>_<split>.json` is the mean of every measure of
+  // habitat_extensions/config/vlnce_task.yaml; `inference` writes episode id → list of
+  // environments.py's get_info(): {"position": [x, y, z], "heading": float, "stop": bool}, the start first),
+  // read as plain JSON rather than through rvinav's own reader.
+  for (const char* measure :
+       {"distance_to_goal", "success", "spl", "ndtw", "path_length", "oracle_success", "steps_taken"}) {
+    ASSERT_TRUE(stats.contains(measure)) << measure << " missing: " << stats.dump();
+    EXPECT_TRUE(stats[measure].is_number_float() || stats[measure].is_number()) << measure;
+    for (const auto& [id, ep] : per_ep.items()) EXPECT_TRUE(ep.contains(measure) && ep[measure].is_number()) << id << " " << measure;
+  }
+  Json raw = read_json((dir / "predictions_val_unseen.json").string());
+  ASSERT_TRUE(raw.is_object());
+  for (const auto& [id, steps] : raw.items()) {
+    ASSERT_TRUE(steps.is_array() && !steps.empty()) << id;
+    for (const auto& st : steps) {
+      ASSERT_TRUE(st.is_object()) << id;
+      ASSERT_TRUE(st.contains("position") && st["position"].is_array() && st["position"].size() == 3) << st.dump();
+      for (const auto& x : st["position"]) EXPECT_TRUE(x.is_number()) << st.dump();
+      EXPECT_TRUE(st.contains("heading") && st["heading"].is_number()) << st.dump();
+      EXPECT_TRUE(st.contains("stop") && st["stop"].is_boolean()) << st.dump();
+    }
+    EXPECT_FALSE(steps.front()["stop"].get<bool>()) << id;  // the start state
+  }
+  // The start entry is the episode's start, in habitat's frame (y up).
+  const auto& start = raw.at("1").front().at("position");
+  const Vec3 s0 = fixture().episodes[0].start_position;
+  EXPECT_NEAR(start[0].get<double>(), s0.x, 1e-4);
+  EXPECT_NEAR(start[2].get<double>(), s0.z, 1e-4);
 }
 
 TEST(EpisodeFigure, DrawsPlanPathsAndCaption) {
