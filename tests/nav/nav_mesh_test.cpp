@@ -481,11 +481,15 @@ TEST(NavMesh, BenchGeodesicReportsThroughput) {
   EXPECT_EQ(r.reachable, 200);  // one island
   EXPECT_GT(r.queries_per_second, 0);
   EXPECT_GT(r.mean_distance, 1.0);
-  // Throughput on the 20 x 20 m house, printed for the record (never asserted).
+  // Throughput on the 20 x 20 m house, printed for the record (never asserted); the threads answer the
+  // same seeded queries, so the mean distance must not depend on how many ran them.
   NavMesh big = NavMesh::build(test::big_house());
+  double mean_one_thread = -1;
   for (int threads : {1, 2}) {
     GeodesicBench b = bench_geodesic(big, 20000, 2, threads);
     EXPECT_EQ(b.reachable, b.queries);
+    if (threads == 1) mean_one_thread = b.mean_distance;
+    else EXPECT_NEAR(b.mean_distance, mean_one_thread, 1e-9 * mean_one_thread);
     std::printf("[ bench    ] geodesic 20x20 m house (%d polygons), %d thread(s): %.0f queries/s, mean %.2f m\n",
                 big.num_polygons(), threads, b.queries_per_second, b.mean_distance);
   }
