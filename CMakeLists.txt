@@ -33,6 +33,8 @@ find_package(TinyGLTF REQUIRED)
 pkg_check_modules(LINKGRAMMAR REQUIRED IMPORTED_TARGET link-grammar)
 pkg_check_modules(LMDB REQUIRED IMPORTED_TARGET lmdb)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# stb_image decodes glTF base-colour images (PNG, JPEG) and stb_image_write encodes the exporter's (libstb-dev).
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 if(RVINAV_WITH_TORCH)
   find_package(Torch REQUIRED)
   # CBLAS (libblas-dev; at run time the libblas.so.3 alternative, OpenBLAS, the one LibTorch uses) for the
@@ -64,7 +66,7 @@ function(rvinav_layer name)
 endfunction()
 
 rvinav_layer(core DEPS nlohmann_json::nlohmann_json spdlog::spdlog ZLIB::ZLIB PNG::PNG Threads::Threads)
-rvinav_layer(scene DEPS rvinav_core PRIVATE_DEPS TinyGLTF::TinyGLTF)
+rvinav_layer(scene DEPS rvinav_core PRIVATE_DEPS TinyGLTF::TinyGLTF PkgConfig::STB)
 rvinav_layer(nav DEPS rvinav_scene PRIVATE_DEPS Recast Detour)
 rvinav_layer(render DEPS rvinav_scene PkgConfig::CAIRO PRIVATE_DEPS embree)
 rvinav_layer(sim DEPS rvinav_nav rvinav_render)

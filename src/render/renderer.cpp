@@ -18,6 +18,8 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/threads.h"
+#include "render/detail/sampled_shading.h"
+#include "scene/pattern_texture.h"
 
 namespace rvinav {
 namespace {
@@ -27,6 +29,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // Shading constants: ambient + headlight (view-aligned Lambert) + one fixed "sun" direction, mild distance
 // falloff. The sun makes differently oriented walls differ in brightness so corners read in RGB.
 constexpr float kAmbient = 0.32f, kHeadlight = 0.50f, kSun = 0.38f, kFalloff = 0.045f;
+const Vec3 kSunDirection{0.35, 0.85, 0.40};  // normalised where used
 constexpr float kSkyR = 0.55f, kSkyG = 0.62f, kSkyB = 0.72f;  // colour where a ray leaves the scene
 
 // Flattened per-triangle shading record, read once per pixel (one cache line).
@@ -37,70 +40,18 @@ struct alignas(64) TriShade {
   float sun_front, sun_back;  // directional term for the two sides
   int32_t texture;            // offset of the pattern's kTexSize^2 factors in the texture array
   float gain[3];              // 255 * sqrt(albedo): output channel = gain * sqrt(intensity) (gamma 2)
+  int32_t sampled;            // Shading::kSampled: index into Impl::sampled; -1: procedural (the fields above)
 };
 static_assert(sizeof(TriShade) == 64, "one cache line per shading record");
 
 // Patterns are baked once into periodic textures of one pattern period, so that shading is one texel load
 // whatever the pattern. Output encoding is gamma 2 (a square root), so that sqrt(albedo) is baked per
 // shading record and a pixel costs one square root.
-constexpr int kTexSize = 64;          // texels per pattern period (power of two)
+constexpr int kTexSize = kPatternTexels;  // texels per pattern period (power of two)
 
 inline int fast_floor(float x) {
   int i = static_cast<int>(x);
   return i - (x < static_cast<float>(i));
-}
-
-inline uint32_t hash2(int a, int b) {
-  uint32_t h = static_cast<uint32_t>(a) * 0x8da6b343u ^ static_cast<uint32_t>(b) * 0xd8163841u;
-  h ^= h >> 13;
-  h *= 0x85ebca6bu;
-  h ^= h >> 16;
-  return h;
-}
-inline float rand01(uint32_t h) { return static_cast<float>(h & 0xffffu) * (1.0f / 65535.0f); }
-inline float tri_wave(float x) { return std::fabs(2.0f * (x - std::floor(x)) - 1.0f); }
-inline int wrap(int i, int n) { return ((i % n) + n) % n; }
-
-// Multiplicative texture factor of a pattern at (u, v) in [0, 1)^2 (one period); integer cell indices wrap
-// so that the texture tiles seamlessly.
-float pattern_factor(Pattern pattern, float u, float v) {
-  switch (pattern) {
-    case Pattern::kWoodPlanks: {
-      // Four planks across v, each one period long along u, staggered per row.
-      float rowf = v * 4.0f;
-      int row = static_cast<int>(std::floor(rowf));
-      float fr = rowf - static_cast<float>(row);
-      float uu = u + 0.25f * static_cast<float>(row % 4) + 0.1f * rand01(hash2(row, 17));
-      int seg = static_cast<int>(std::floor(uu));
-      float fu = uu - static_cast<float>(seg);
-      uint32_t id = hash2(wrap(row, 4), wrap(seg, 1) + 3 * row);
-      if (fr < 0.07f || fu < 0.015f) return 0.55f;
-      return (0.80f + 0.32f * rand01(id)) * (0.9f + 0.1f * tri_wave(fr * 2.0f + uu * 0.3f + rand01(id >> 7)));
-    }
-    case Pattern::kTiles: {
-      // 2 x 2 tiles per period with grout lines.
-      float su = u * 2.0f, sv = v * 2.0f;
-      int iu = static_cast<int>(std::floor(su)), iv = static_cast<int>(std::floor(sv));
-      float fu = su - static_cast<float>(iu), fv = sv - static_cast<float>(iv);
-      if (fu < 0.05f || fv < 0.05f) return 0.62f;
-      return 0.93f + 0.14f * rand01(hash2(iu, iv + 11));
-    }
-    case Pattern::kCarpet: {
-      float fine = rand01(hash2(wrap(static_cast<int>(u * 32.0f), 32), wrap(static_cast<int>(v * 32.0f), 32)));
-      float coarse = rand01(hash2(wrap(static_cast<int>(u * 4.0f), 4) + 7919, wrap(static_cast<int>(v * 4.0f), 4)));
-      return (0.84f + 0.28f * fine) * (0.93f + 0.1f * coarse);
-    }
-    case Pattern::kStripes:
-      return u < 0.5f ? 1.05f : 0.68f;
-    case Pattern::kFabric: {
-      int iu = static_cast<int>(u * 32.0f), iv = static_cast<int>(v * 32.0f);
-      float weave = ((iu + iv) & 1) ? 0.9f : 1.02f;
-      return weave * (0.94f + 0.1f * rand01(hash2(wrap(static_cast<int>(u * 4.0f), 4), wrap(static_cast<int>(v * 4.0f), 4))));
-    }
-    case Pattern::kPlain:
-    default:
-      return 1.0f;
-  }
 }
 
 // Embree's packet calls load the valid mask (and we load directions) with aligned SIMD loads.
@@ -385,6 +336,9 @@ struct Renderer::Impl {
   // One Embree geometry per shading record, so that geomID is the record; primID indexes its triangles.
   std::vector<std::vector<uint32_t>> shade_triangles;
   std::vector<float> textures;      // kTexSize^2 per Pattern value
+  detail::SampledTables sampled;    // Shading::kSampled surfaces (imported meshes)
+  std::vector<uint8_t> is_sampled;  // per shading record: 1 when kSampled (gates the AVX-512 tile path)
+  std::array<float, 3> sun_dir{};   // unit
   bool avx512 = false;
   int native_packet = 8;
   mutable std::mutex table_mu;
@@ -405,6 +359,35 @@ struct Renderer::Impl {
     return *tables.back();
   }
 
+  template <class RH>
+  bool any_sampled(const RH& rh, int P) const {
+    for (int i = 0; i < P; ++i)
+      if (rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID && is_sampled[rh.hit.geomID[i]]) return true;
+    return false;
+  }
+  // Packed colour of a kSampled hit: the procedural path's lighting with the hit triangle's normal, times the
+  // sampled base colour (texture, vertex colour).
+  uint32_t shade_sampled(const TriShade& ts, uint32_t geom, uint32_t prim, float bu, float bv, float z, float dx, float dy,
+                         float dz, float inv_len, float pixel_angle) const {
+    const uint32_t tri = shade_triangles[geom][prim];
+    const float* n = &sampled.normal[3 * static_cast<size_t>(tri)];
+    const float ndd = n[0] * dx + n[1] * dy + n[2] * dz;
+    const float head = std::fabs(ndd) * inv_len;
+    const float ns = n[0] * sun_dir[0] + n[1] * sun_dir[1] + n[2] * sun_dir[2];
+    const float sun = ndd < 0.f ? std::max(0.f, ns) : std::max(0.f, -ns);
+    const float light = (kAmbient + kHeadlight * head + kSun * sun) / (1.0f + kFalloff * z);
+    // Footprint of the pixel on the surface: distance x pixel angle, stretched by the grazing angle (the
+    // geometric mean of the two axes, for an isotropic mip level).
+    const float dist = z / inv_len;
+    const float footprint = dist * pixel_angle / std::sqrt(std::max(head, 1.0f / 64.0f));
+    float rgb[3];
+    detail::sampled_colour(sampled, ts.sampled, tri, bu, bv, footprint, rgb);
+    uint32_t c = 0;
+    for (int ch = 0; ch < 3; ++ch)
+      c |= static_cast<uint32_t>(std::min(255.f, 255.f * std::sqrt(light * rgb[ch]) + 0.5f)) << (8 * ch);
+    return c;
+  }
+
   template <int P>
   void render_packets(const RayTable& t, const CamPose& cp, const CameraSpec& cam, const RenderFlags& f,
                       Frame& out) const;
@@ -421,6 +404,8 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   const float dmin = static_cast<float>(cam.min_depth), dmax = static_cast<float>(cam.max_depth);
+  // Width of one pixel at unit distance on the optical axis (radians, small-angle): the texture footprint.
+  const float pixel_angle = static_cast<float>(2.0 * std::tan(cam.hfov_deg * kPi / 360.0) / cam.width);
   uint8_t* rgb = f.rgb ? out.rgb.data.data() : nullptr;
   float* depth = f.depth ? out.depth.data.data() : nullptr;
   uint8_t* sem = f.semantic ? out.semantic.data.data() : nullptr;
@@ -446,7 +431,7 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
     Packet<P>::intersect(&t.valid[base], rtc_scene, &ctx, &rh);
 #ifdef RVINAV_HAVE_AVX512_KERNEL
     if constexpr (P == 16) {
-      if (avx512 && t.pixel[base + P - 1] >= 0) {
+      if (avx512 && t.pixel[base + P - 1] >= 0 && !(sampled.any() && any_sampled(rh, P))) {
         tile16_avx512(rh, cp, tables, &t.inv_len[base], &t.pixel[base], dmin, dmax, images);
         continue;
       }
@@ -462,6 +447,11 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
         const TriShade& ts = tri_table[tri[i]];
         const float z = dep[i];
         const float dxw = rh.ray.dir_x[i], dyw = rh.ray.dir_y[i], dzw = rh.ray.dir_z[i];
+        if (ts.sampled >= 0) {
+          col[i] = shade_sampled(ts, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i], z, dxw, dyw, dzw,
+                                 t.inv_len[base + i], pixel_angle);
+          continue;
+        }
         const float px = cp.ox + z * dxw, py = cp.oy + z * dyw, pz = cp.oz + z * dzw;
         const int u = fast_floor(ts.a[0] * px + ts.a[1] * py + ts.a[2] * pz) & (kTexSize - 1);
         const int v = fast_floor(ts.b[0] * px + ts.b[1] * py + ts.b[2] * pz) & (kTexSize - 1);
@@ -571,16 +561,10 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     if (scene.indices[i] >= scene.vertices.size())
       fail(src, "triangle " + std::to_string(i / 3), "indices", "vertex index out of range");
 
-  // Pattern textures, one per Pattern value.
-  constexpr int kNumPatterns = 6;
-  m.textures.resize(static_cast<size_t>(kNumPatterns) * kTexSize * kTexSize);
-  for (int pat = 0; pat < kNumPatterns; ++pat)
-    for (int y = 0; y < kTexSize; ++y)
-      for (int x = 0; x < kTexSize; ++x) {
-        float fac = pattern_factor(static_cast<Pattern>(pat), (x + 0.5f) / kTexSize, (y + 0.5f) / kTexSize);
-        m.textures[(static_cast<size_t>(pat) * kTexSize + y) * kTexSize + x] = fac;
-      }
-  const Vec3 sun_dir = Vec3{0.35, 0.85, 0.40}.normalized();
+  m.textures = pattern_textures();
+  detail::build_sampled_tables(scene, m.sampled);
+  const Vec3 sun_dir = kSunDirection.normalized();
+  m.sun_dir = {static_cast<float>(sun_dir.x), static_cast<float>(sun_dir.y), static_cast<float>(sun_dir.z)};
   std::map<std::array<int64_t, 4>, uint32_t> shade_ids;  // (surface, normal in 1e-5 steps) -> shade
   for (size_t t = 0; t < ntri; ++t) {
     uint32_t si = scene.triangle_surface[t];
@@ -600,16 +584,25 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     const Vec3& c = scene.vertices[scene.indices[3 * t + 2]];
     Vec3 n = (b - a).cross(c - a).normalized();
     if (n.norm() == 0) n = {0, 1, 0};
-    std::array<int64_t, 4> key{si, std::llround(n.x * 1e5), std::llround(n.y * 1e5), std::llround(n.z * 1e5)};
+    const bool sampled = mat.shading == Shading::kSampled;
+    if (sampled)
+      for (int k = 0; k < 3; ++k) m.sampled.normal[3 * t + k] = static_cast<float>(k == 0 ? n.x : k == 1 ? n.y : n.z);
+    // A sampled surface is one record (its normal is read per hit): a scan has a plane per triangle.
+    std::array<int64_t, 4> key{si, sampled ? INT64_MIN : std::llround(n.x * 1e5), sampled ? 0 : std::llround(n.y * 1e5),
+                               sampled ? 0 : std::llround(n.z * 1e5)};
     auto found = shade_ids.find(key);
     if (found != shade_ids.end()) {
       m.shade_triangles[found->second].push_back(static_cast<uint32_t>(t));
+      if (sampled) detail::set_triangle_density(m.sampled, t, m.shades[found->second].sampled);
       continue;
     }
     shade_ids.emplace(key, static_cast<uint32_t>(m.shades.size()));
     m.shade_triangles.push_back({static_cast<uint32_t>(t)});
     m.shades.emplace_back();
     TriShade& ts = m.shades.back();
+    ts.sampled = sampled ? detail::add_sampled_record(m.sampled, mat, src) : -1;
+    m.is_sampled.push_back(sampled ? 1 : 0);
+    if (sampled) detail::set_triangle_density(m.sampled, t, ts.sampled);
     ts.n[0] = static_cast<float>(n.x);
     ts.n[1] = static_cast<float>(n.y);
     ts.n[2] = static_cast<float>(n.z);
@@ -646,6 +639,8 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
   m.sky_shade = static_cast<uint32_t>(m.shades.size());
   m.shades.emplace_back();
   TriShade& sky_ts = m.shades.back();
+  sky_ts.sampled = -1;
+  m.is_sampled.push_back(0);
   // Missing rays shade with zero normal and depth: intensity kAmbient, plain texture (factor 1).
   sky_ts.texture = static_cast<int>(Pattern::kPlain) * kTexSize * kTexSize;
   const float sky[3] = {kSkyR, kSkyG, kSkyB};

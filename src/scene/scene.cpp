@@ -1,5 +1,7 @@
 #include "scene/scene.h"
 
+#include "core/error.h"
+
 namespace rvinav {
 
 Aabb Scene::bounds() const {
@@ -51,6 +53,12 @@ size_t Scene::add_box(Surface s, const Aabb& b) {
     tris.insert(tris.end(), {c[q[0]], c[q[1]], c[q[2]], c[q[0]], c[q[2]], c[q[3]]});
   }
   return add_surface(std::move(s), tris);
+}
+
+void require_labels(const Scene& scene, const std::string& what) {
+  if (scene.labelled) return;
+  fail("scene " + scene.id, "", "semantics",
+       what + " needs semantic labels, but the scene was loaded without semantic files (its semantic images are 0 = void)");
 }
 
 }  // namespace rvinav

@@ -17,11 +17,29 @@ namespace rvinav {
 // carry information in RGB.
 enum class Pattern : uint8_t { kPlain = 0, kWoodPlanks = 1, kTiles = 2, kCarpet = 3, kStripes = 4, kFabric = 5 };
 
+// How the renderer colours a surface. Generated houses use kProcedural: albedo times the pattern, one
+// shading record per plane. Imported meshes (glTF scans) use kSampled: albedo times the base-colour texture
+// at the hit's UV times the interpolated vertex colour, with the normal of the hit triangle, because a scan
+// has a different plane for nearly every triangle.
+enum class Shading : uint8_t { kProcedural = 0, kSampled = 1 };
+
 struct Material {
   std::string name;                // "oak floor", "white tiles", "gray fabric"
   std::array<float, 3> albedo{};   // linear RGB in [0, 1]
   Pattern pattern = Pattern::kPlain;
   float pattern_scale = 0.5f;      // metres per pattern period
+  Shading shading = Shading::kProcedural;
+  int base_color_texture = -1;     // kSampled: index into Scene::textures, -1 for none
+};
+
+// A decoded base-colour image (PNG or JPEG in the file), 8-bit RGBA as stored, row 0 at UV v = 0
+// (glTF's convention). Texels are sRGB-encoded; the renderer decodes them with its own gamma 2.
+enum class TextureWrap : uint8_t { kRepeat = 0, kClamp = 1, kMirror = 2 };
+struct Texture {
+  std::string name;
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4
+  TextureWrap wrap_s = TextureWrap::kRepeat, wrap_t = TextureWrap::kRepeat;
 };
 
 // A group of triangles that form one thing: a room's floor, a wall segment, an object.
@@ -70,6 +88,13 @@ struct Scene {
   std::vector<Room> rooms;
   std::vector<Object> objects;
   std::vector<Doorway> doorways;
+  // Per-vertex attributes of imported meshes: empty, or one entry per vertex.
+  std::vector<std::array<float, 2>> uvs;     // TEXCOORD_0 (u, v)
+  std::vector<std::array<float, 3>> colors;  // COLOR_0, linear RGB in [0, 1]
+  std::vector<Texture> textures;
+  // False for a scan loaded without semantic files: every surface is category 0 (void), there are no
+  // rooms or objects, and tools that need labels must refuse it (require_labels).
+  bool labelled = true;
   Json generator_params = Json::object();  // what produced the scene (seed, generator version, config)
 
   size_t num_triangles() const { return indices.size() / 3; }
@@ -87,5 +112,9 @@ struct Scene {
   // Convenience: an axis-aligned box (12 triangles, outward faces) as one surface.
   size_t add_box(Surface s, const Aabb& box);
 };
+
+// Error "<scene id>: <what> needs semantic labels, but the scene was loaded without them (...)" when
+// !scene.labelled: ego maps, VSP labels, ObjectNav goals and generated instructions would silently be void.
+void require_labels(const Scene& scene, const std::string& what);
 
 }  // namespace rvinav

@@ -9,13 +9,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "scene/gltf_import.h"
 
-// The Debian header needs neither stb_image nor file-system image access: scenes carry no textures.
-#define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "scene/detail/tiny_gltf_model.h"
 
 namespace rvinav {
 namespace {
@@ -326,7 +322,13 @@ std::string save_scene(const Scene& scene, const std::string& dir) {
 Scene load_scene(const std::string& glb_path) {
   const std::string side_path = scene_sidecar_path(glb_path);
   if (!std::filesystem::exists(glb_path)) fail(glb_path, "", "", "scene file not found");
-  if (!std::filesystem::exists(side_path)) fail(side_path, "", "", "scene sidecar not found");
+  // Without rvinav's sidecar the file is a scan (MP3D, HM3D, any glTF), loaded as habitat-sim loads a stage.
+  if (!std::filesystem::exists(side_path)) {
+    Scene scan = import_gltf(glb_path, scene_frame_for(glb_path));
+    // rvinav's own scenes keep their labels in the sidecar: without it they would load as void.
+    if (scan.generator_params.value("generator", "") == "rvinav") fail(side_path, "", "", "scene sidecar not found");
+    return scan;
+  }
 
   // --- sidecar ---
   Json j;

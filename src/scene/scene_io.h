@@ -14,8 +14,9 @@ namespace rvinav {
 // surfaces that do not tile the triangle list, a vertex that is not float32-representable).
 std::string save_scene(const Scene& scene, const std::string& dir);
 
-// Reads a .glb and its sidecar `<stem>.scene.json` beside it. Missing, corrupt or mismatching files throw
-// Error naming the file and the field.
+// Reads a .glb and its sidecar `<stem>.scene.json` beside it; a .glb or .gltf without a sidecar is a scan,
+// read by import_gltf (scene/gltf_import.h) in the frame scene_frame_for finds. Missing, corrupt or
+// mismatching files throw Error naming the file and the field.
 Scene load_scene(const std::string& glb_path);
 
 // "<dir>/<id>/<id>.glb"
