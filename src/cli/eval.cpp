@@ -18,6 +18,7 @@ struct EvalArgs {
   std::string split = "val_unseen";
   std::string data = "data";
   std::string dataset;  // default: <data>/datasets/r2r_synth or objectnav_synth
+  std::string scenes;   // default: <data>/scene_datasets
   std::string run;      // default: the agent name
   std::string tag = "0";
   std::string encoders;  // default: the shipped models/encoders-v1.pt
@@ -31,15 +32,15 @@ struct EvalArgs {
 void run_eval(const EvalArgs& a) {
   TaskKind task = cli::parse_task(a.task);
   std::string dataset = !a.dataset.empty() ? a.dataset : cli::default_dataset_dir(a.data, task);
-  std::string episodes_path = (fs::path(dataset) / a.split / (a.split + ".json.gz")).string();
+  std::string episodes_path = episodes_file_for(dataset, a.split);
   SimConfig sim_cfg = cli::sim_config_for(task);
   Simulator sim(sim_cfg);
   std::string encoders = cli::encoders_or_shipped(a.encoders);
   // The agent first: a corrupt checkpoint or predictor fails before any data is read.
   std::unique_ptr<Agent> agent = cli::make_agent(a.agent, task, sim, encoders, a.action_space, a.predictor);
-  std::vector<EvalEpisode> episodes = load_eval_episodes(dataset, a.split, task);
+  std::vector<EvalEpisode> episodes = load_eval_episodes_file(episodes_path, task);
   EvalConfig cfg;
-  cfg.scenes_dir = (fs::path(a.data) / "scene_datasets").string();
+  cfg.scenes_dir = !a.scenes.empty() ? a.scenes : (fs::path(a.data) / "scene_datasets").string();
   cfg.batch_size = a.batch;
   cfg.max_episodes = a.episodes;
   cfg.seed = a.seed;
@@ -72,7 +73,9 @@ const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cmd->add_option("--task", a->task, "vln | objectnav");
   cmd->add_option("--split", a->split, "train | val_seen | val_unseen | test");
   cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, results/)");
-  cmd->add_option("--dataset", a->dataset, "dataset folder holding <split>/<split>.json.gz");
+  cmd->add_option("--dataset", a->dataset, "dataset folder holding <split>/<split>.json.gz (or <split>.json.gz), or an episode file");
+  cmd->add_option("--scenes", a->scenes,
+                  "scene datasets folder that episode scene_ids are relative to, as VLN-CE's SCENES_DIR (default: <data>/scene_datasets)");
   cmd->add_option("--run", a->run, "results go to <data>/results/<run> (default: the agent name)");
   cmd->add_option("--encoders", a->encoders, "frozen encoders of ckpt: agents (default: the shipped models/encoders-v1.pt)");
   cmd->add_option("--action-space", a->action_space,

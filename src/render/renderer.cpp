@@ -328,6 +328,7 @@ struct Renderer::Impl {
   const Scene& scene;
   RTCDevice device = nullptr;
   RTCScene rtc_scene = nullptr;
+  RTCScene semantic_scene = nullptr;  // Scene::semantic_mesh when the scan has one
   // Shading records deduplicated over triangles that share a surface and a plane (the two triangles of
   // a quad), so that a packet inside one face is "uniform" and takes the SIMD path.
   std::vector<TriShade> shades;
@@ -347,6 +348,7 @@ struct Renderer::Impl {
   explicit Impl(const Scene& s) : scene(s) {}
   ~Impl() {
     if (rtc_scene) rtcReleaseScene(rtc_scene);
+    if (semantic_scene) rtcReleaseScene(semantic_scene);
     if (device) rtcReleaseDevice(device);
   }
 
@@ -502,6 +504,23 @@ void Renderer::Impl::render_packets(const RayTable& t, const CamPose& cp, const 
         rgb[3 * pix] = static_cast<uint8_t>(col[i]);
         rgb[3 * pix + 1] = static_cast<uint8_t>(col[i] >> 8);
         rgb[3 * pix + 2] = static_cast<uint8_t>(col[i] >> 16);
+      }
+    }
+  }
+  if (semantic_scene && (sem || inst)) {
+    // A scan's labels live on its own semantic mesh: the same rays, a second BVH, overwriting the
+    // render mesh's (void) labels.
+    const SemanticMesh& sm = scene.semantic_mesh;
+    for (int p = 0; p < t.num_packets; ++p) {
+      const size_t base = static_cast<size_t>(p) * P;
+      fill_packet(rh, cp, &t.dx[base], &t.dy[base], P);
+      Packet<P>::intersect(&t.valid[base], semantic_scene, &ctx, &rh);
+      for (int i = 0; i < P; ++i) {
+        const int pix = t.pixel[base + i];
+        if (pix < 0) continue;
+        const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+        if (sem) sem[pix] = hit ? static_cast<uint8_t>(sm.category[rh.hit.primID[i]]) : 0;
+        if (inst) inst[pix] = hit ? sm.instance[rh.hit.primID[i]] : -1;
       }
     }
   }
@@ -690,6 +709,33 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     rtcReleaseBuffer(vbuf);
   }
   rtcCommitScene(m.rtc_scene);
+  const SemanticMesh& sm = scene.semantic_mesh;
+  if (!sm.indices.empty()) {
+    if (sm.indices.size() % 3 != 0 || sm.category.size() != sm.num_triangles() || sm.instance.size() != sm.num_triangles())
+      fail(src, "semantic mesh", "category", "per-triangle labels do not match the triangles");
+    for (size_t i = 0; i < sm.indices.size(); ++i)
+      if (sm.indices[i] >= sm.vertices.size()) fail(src, "semantic mesh triangle " + std::to_string(i / 3), "indices", "vertex index out of range");
+    for (int32_t c : sm.category)
+      if (c < 0 || c >= 256) fail(src, "semantic mesh", "category", "out of range");
+    m.semantic_scene = rtcNewScene(m.device);
+    rtcSetSceneBuildQuality(m.semantic_scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // Padded by one float: Embree reads 16 bytes past the last vertex.
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                           sm.vertices.size() + 1));
+    for (size_t i = 0; i < sm.vertices.size(); ++i) {
+      vb[3 * i] = static_cast<float>(sm.vertices[i].x);
+      vb[3 * i + 1] = static_cast<float>(sm.vertices[i].y);
+      vb[3 * i + 2] = static_cast<float>(sm.vertices[i].z);
+    }
+    auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                              3 * sizeof(uint32_t), sm.num_triangles()));
+    std::copy(sm.indices.begin(), sm.indices.end(), ib);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(m.semantic_scene, geom, 0);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(m.semantic_scene);
+  }
   RTCError err = rtcGetDeviceError(m.device);
   if (err != RTC_ERROR_NONE) fail(src, "", "embree", "BVH build failed (error " + std::to_string(err) + ")");
 }

@@ -78,6 +78,17 @@ struct Doorway {
   double width = 0.9;             // metres
 };
 
+// A scan's semantic mesh (HM3D `.semantic.glb` + `.semantic.txt`): a separate triangle soup, not labels of
+// the render mesh, whose triangles carry the mpcat40 category and object instance id they belong to. When
+// present, semantic and instance images are rendered from it (a second BVH), as habitat-sim does.
+struct SemanticMesh {
+  std::vector<Vec3> vertices;            // habitat world, metres
+  std::vector<uint32_t> indices;         // 3 per triangle
+  std::vector<int32_t> category;         // per triangle, mpcat40 index (0: void)
+  std::vector<int32_t> instance;         // per triangle, object id (-1: none)
+  size_t num_triangles() const { return indices.size() / 3; }
+};
+
 struct Scene {
   std::string id;                      // "synth_000012"
   std::vector<Vec3> vertices;          // habitat world, metres
@@ -92,8 +103,10 @@ struct Scene {
   std::vector<std::array<float, 2>> uvs;     // TEXCOORD_0 (u, v)
   std::vector<std::array<float, 3>> colors;  // COLOR_0, linear RGB in [0, 1]
   std::vector<Texture> textures;
+  SemanticMesh semantic_mesh;  // empty unless the scan came with semantic files
   // False for a scan loaded without semantic files: every surface is category 0 (void), there are no
-  // rooms or objects, and tools that need labels must refuse it (require_labels).
+  // rooms or objects, and tools that need labels must refuse it (require_labels). A scan with semantic
+  // files is labelled through semantic_mesh and objects (its rooms may still be empty).
   bool labelled = true;
   Json generator_params = Json::object();  // what produced the scene (seed, generator version, config)
 

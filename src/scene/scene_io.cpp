@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "scene/gltf_import.h"
+#include "scene/hm3d_semantics.h"
 
 #include "scene/detail/tiny_gltf_model.h"
 
@@ -327,6 +328,11 @@ Scene load_scene(const std::string& glb_path) {
     Scene scan = import_gltf(glb_path, scene_frame_for(glb_path));
     // rvinav's own scenes keep their labels in the sidecar: without it they would load as void.
     if (scan.generator_params.value("generator", "") == "rvinav") fail(side_path, "", "", "scene sidecar not found");
+    const std::string sem_glb = hm3d_semantic_glb_path(glb_path), sem_txt = hm3d_semantic_txt_path(glb_path);
+    const bool has_glb = std::filesystem::exists(sem_glb), has_txt = std::filesystem::exists(sem_txt);
+    if (has_glb != has_txt)
+      fail(has_glb ? sem_txt : sem_glb, "", "", "HM3D semantics need both .semantic.glb and .semantic.txt; this one is missing");
+    if (has_glb) load_hm3d_semantics(scan, sem_glb, sem_txt, scene_frame_for(glb_path));
     return scan;
   }
 

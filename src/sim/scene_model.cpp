@@ -8,7 +8,10 @@
 namespace rvinav {
 
 std::string navmesh_path_for(const std::string& glb_path) {
-  return std::filesystem::path(glb_path).replace_extension(".navmesh").string();
+  // A scan's <scan>.navmesh is habitat's file (another format): rvinav keeps its own beside it, so that
+  // rebuilding never overwrites what habitat users computed their numbers on.
+  const char* ext = std::filesystem::exists(scene_sidecar_path(glb_path)) ? ".navmesh" : ".rvinav.navmesh";
+  return std::filesystem::path(glb_path).replace_extension(ext).string();
 }
 
 void SceneModel::init(std::unique_ptr<Scene> scene, NavMesh mesh, const SimConfig& cfg, std::string source) {

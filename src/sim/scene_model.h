@@ -17,7 +17,8 @@ namespace rvinav {
 
 class SceneModel {
  public:
-  // Loads <dir>/<id>.glb + .scene.json and the navmesh beside it (<id>.navmesh), building and saving the
+  // Loads <dir>/<id>.glb + .scene.json (or a scan, scene_io.h) and the navmesh beside it
+  // (navmesh_path_for), building and saving the
   // navmesh when it is missing or stale — and then its navigation graph (<id>.navgraph.json) with it.
   // Errors name the file.
   static std::shared_ptr<const SceneModel> load(const std::string& glb_path, const SimConfig& cfg);
@@ -51,7 +52,8 @@ class SceneModel {
   mutable std::unique_ptr<NavGraph> graph_;
 };
 
-// "data/scene_datasets/synth/synth_000001/synth_000001.glb" -> same path with ".navmesh".
+// "data/scene_datasets/synth/synth_000001/synth_000001.glb" -> same path with ".navmesh"; a scan without an
+// rvinav sidecar ("mp3d/<scan>/<scan>.glb") -> "<scan>.rvinav.navmesh", leaving habitat's "<scan>.navmesh" alone.
 std::string navmesh_path_for(const std::string& glb_path);
 
 }  // namespace rvinav

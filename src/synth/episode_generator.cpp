@@ -385,6 +385,7 @@ GenerationSummary generate_episodes(const EpisodeGeneratorConfig& cfg, const std
         const SceneJob& job = jobs[k];
         // One scene in memory per worker; the renderer's BVH build runs single-threaded inside a worker.
         auto model = SceneModel::load(job.glb, cfg.sim);
+        require_labels(model->scene(), "episode generation (rooms, objects and instructions)");
         const std::string scene_id = dataset + "/" + job.id + "/" + job.id + ".glb";
         SceneResult& r = results[k];
         if (!vln) r.goals = objectnav_goals(*model, cfg);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -84,9 +85,35 @@ std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
   return out;
 }
 
-std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task) {
+std::string episodes_file_for(const std::string& dataset, const std::string& split) {
   namespace fs = std::filesystem;
-  return load_eval_episodes_file((fs::path(dataset_dir) / split / (split + ".json.gz")).string(), task);
+  if (fs::is_regular_file(dataset)) return dataset;
+  const fs::path nested = fs::path(dataset) / split / (split + ".json.gz");
+  const fs::path flat = fs::path(dataset) / (split + ".json.gz");
+  return !fs::exists(nested) && fs::exists(flat) ? flat.string() : nested.string();
+}
+
+std::string scene_file_for(const std::string& scenes_dir, const std::string& scene_id, const std::string& record) {
+  // habitat's PointNav/VLN-CE loaders strip this prefix and join the rest to SCENES_DIR.
+  static const std::string kHabitatPrefix = "data/scene_datasets/";
+  const std::string id = scene_id.rfind(kHabitatPrefix, 0) == 0 ? scene_id.substr(kHabitatPrefix.size()) : scene_id;
+  return resolve_under(scenes_dir, id, scenes_dir, record, "scene_id");
+}
+
+void check_scenes_present(const std::vector<EvalEpisode>& episodes, const std::string& scenes_dir, size_t count) {
+  std::set<std::string> seen;
+  for (size_t i = 0; i < std::min(count, episodes.size()); ++i) {
+    const EvalEpisode& ep = episodes[i];
+    if (!seen.insert(ep.scene_id).second) continue;
+    const std::string path = scene_file_for(scenes_dir, ep.scene_id, "episode " + ep.episode_id);
+    if (!std::filesystem::is_regular_file(path))
+      fail(path, "episode " + ep.episode_id, "scene_id",
+           "scene not found ('" + ep.scene_id + "' under --scenes " + scenes_dir + "; rvinav ships no scans, see README)");
+  }
+}
+
+std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task) {
+  return load_eval_episodes_file(episodes_file_for(dataset_dir, split), task);
 }
 
 std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKind task) {
@@ -100,7 +127,7 @@ std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKi
 
 std::string SceneCache::path_of(const std::string& scene_id) const {
   // Scene ids come from episode files: refused when they would leave the scenes folder.
-  return resolve_under(dir_, scene_id, dir_, "scene " + scene_id, "scene_id");
+  return scene_file_for(dir_, scene_id, "scene " + scene_id);
 }
 
 std::shared_ptr<const SceneModel> SceneCache::get(const std::string& scene_id) {
@@ -131,6 +158,8 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
   auto start_time = std::chrono::steady_clock::now();
   size_t n = input.size();
   if (cfg.max_episodes >= 0) n = std::min(n, static_cast<size_t>(cfg.max_episodes));
+  // Every scene must be there before the first episode runs: a missing scan stops the run in one line.
+  check_scenes_present(input, cfg.scenes_dir, n);
   // Run episodes grouped by scene so that few scene models are in memory at once; results keep input order.
   std::vector<size_t> order(n);
   for (size_t i = 0; i < n; ++i) order[i] = i;

@@ -44,7 +44,20 @@ std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTru
                                        const std::string& gt_source = "ground truth");
 std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set);
 
-// The episodes of <dataset_dir>/<split>/<split>.json.gz (VLN: with the _gt file's dense paths when present).
+// The episode file of a split: `dataset` itself when it is a file, else <dataset>/<split>/<split>.json.gz
+// (VLN-CE's layout), else <dataset>/<split>.json.gz when only that exists (a split folder given directly).
+std::string episodes_file_for(const std::string& dataset, const std::string& split);
+
+// Where an episode's scene_id points, as habitat's dataset loader resolves it: under `scenes_dir`, after
+// dropping habitat's "data/scene_datasets/" prefix when the id carries it; ids that would leave the folder
+// are an Error naming `record`.
+std::string scene_file_for(const std::string& scenes_dir, const std::string& scene_id, const std::string& record);
+
+// Error "<scene path>: episode <id>: scene_id: scene not found ..." for the first episode (in order) whose
+// scene file is missing, so that an evaluation stops before it runs or writes anything.
+void check_scenes_present(const std::vector<EvalEpisode>& episodes, const std::string& scenes_dir, size_t count);
+
+// The episodes of episodes_file_for(dataset_dir, split) (VLN: with the _gt file's dense paths when present).
 std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, const std::string& split, TaskKind task);
 // The same for an episode file named directly (<name>.json[.gz]; VLN: <name>_gt.json[.gz] beside it).
 std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKind task);

@@ -106,7 +106,7 @@ OutcomeGallery draw_outcome_gallery(const OutcomeGalleryConfig& cfg) {
       if (it == episodes.end())
         fail(stats, "episode " + m->episode_id, "", "not an episode of " + cfg.dataset_dir + "/" + cfg.split);
       const EvalEpisode& ep = it->second;
-      Scene scene = load_scene(resolve_under(cfg.scenes_dir, ep.scene_id, stats, "episode " + ep.episode_id, "scene_id"));
+      Scene scene = load_scene(scene_file_for(cfg.scenes_dir, ep.scene_id, "episode " + ep.episode_id));
       EpisodeFigure fig = episode_figure_of(ep, scene.id, cfg.task);
       add_agent_path(fig, preds, pred_file, ep.episode_id);
       fig.agent_label = agent_label;

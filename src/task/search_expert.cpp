@@ -16,6 +16,7 @@ constexpr double kLookPointSnap = 2.0;
 SearchExpert::SearchExpert(const SceneModel& scene, int goal_category, std::vector<Vec3> goals, SearchExpertConfig cfg)
     : scene_(scene), category_(goal_category), goals_(std::move(goals)), cfg_(cfg) {
   if (goals_.empty()) fail("search expert", "", "goals", "an ObjectNav episode needs at least one view point");
+  require_labels(scene.scene(), "the search expert (rooms and goal categories in view)");
   if (cfg_.seen_fraction <= 0 || cfg_.seen_fraction > 1)
     fail("search expert", "", "seen_fraction", "must be in (0, 1]");
   const double turn = scene.expert().config().turn_angle_deg;

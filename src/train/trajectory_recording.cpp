@@ -9,6 +9,7 @@
 #include "lang/decoupler.h"
 #include "render/vsp_labels.h"
 #include "sim/agent_state.h"
+#include "sim/scene_model.h"
 
 namespace rvinav {
 
@@ -78,6 +79,8 @@ TrajectoryRecord start_record(const EvalEpisode& episode, const std::string& key
 void append_observation(TrajectoryRecord& r, EgoMapBuilder& maps, EgoMap& map, const AgentStep& step,
                         const torch::Tensor& rgb, const torch::Tensor& depth, const CameraSpec& camera) {
   const AgentState& st = *step.state;
+  // The ego-map and VSP targets come from semantic images: a scan without semantic files has none.
+  if (st.scene) require_labels(st.scene->scene(), "trajectory recording (ego-map and VSP targets)");
   const Panorama& pano = step.observation->panorama;
   append_half(r.rgb, rgb);
   append_half(r.depth, depth);

@@ -127,3 +127,31 @@ TEST(SampledShading, AFarCheckerboardIsFilteredToGrayNotAliased) {
 
 }  // namespace
 }  // namespace rvinav
+
+namespace rvinav {
+namespace {
+
+TEST(SemanticMesh, SemanticAndInstanceImagesComeFromTheSecondMesh) {
+  const fs::path dir = test::scratch_dir("semantic_mesh");
+  const std::string png = test::wall_png((dir / "w.png").string());
+  test::GltfParts p = test::two_quads(5123, png, "");
+  const std::string glb = test::glb_bytes(p.json, p.bin);
+  test::write_bytes((dir / "scan.glb").string(), glb);
+  test::write_bytes((dir / "scan.semantic.glb").string(), glb);
+  test::write_bytes((dir / "scan.semantic.txt").string(),
+                    "HM3D Semantic Annotations\n4,FFFFFF,\"wall\",0\n9,FF8040,\"couch\",0\n");
+  const Scene s = load_scene((dir / "scan.glb").string());
+  Renderer r(s);
+  Frame f;
+  r.render({0, 0, 0}, kPi / 2, cam(32), kAll, f);
+  EXPECT_EQ(f.semantic.at(16, 16), 1);  // the wall
+  EXPECT_EQ(f.instance.at(16, 16), 4);
+  EXPECT_EQ(f.semantic.at(2, 2), 0);  // beside the wall: nothing
+  EXPECT_EQ(f.instance.at(2, 2), -1);
+  r.render({-0.5, 0, 2}, kPi / 2, cam(32), kAll, f);
+  EXPECT_EQ(f.semantic.at(16, 24), 10);  // the floor quad, annotated as a couch
+  EXPECT_EQ(f.instance.at(16, 24), 9);
+}
+
+}  // namespace
+}  // namespace rvinav

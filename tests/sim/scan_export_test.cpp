@@ -1,0 +1,100 @@
+// Procedural houses exported in the real scan format (scene/scene_export.h) and read back through the
+// generic glTF importer: what the loader makes of a whole house, against the native scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/rng.h"
+#include "nav/nav_mesh.h"
+#include "render/renderer.h"
+#include "scene/house_generator.h"
+#include "scene/scene_export.h"
+#include "scene/scene_io.h"
+#include "test_support.h"
+
+namespace rvinav {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(ScanExport, FiveExportedHousesMatchTheNativeOnesInSemanticsGeodesicsAndDepthWithRgbPsnrReported) {
+  const fs::path root = test::scratch_dir("scan_export");
+  HouseGenerator gen(HouseGeneratorConfig{});
+  CameraSpec cam;  // 64 x 64, HFOV 90: the `cpu` view size
+  const RenderFlags flags{true, true, true, true};
+  double sq_err = 0;
+  size_t samples = 0;
+  double worst_geodesic = 0;
+  for (uint64_t h = 0; h < 5; ++h) {
+    const Scene native = gen.generate(h);
+    const std::string path = mp3d_scan_path(root.string(), native.id);
+    export_gltf_scan(native, path);
+    EXPECT_FALSE(load_scene(path).labelled);  // the render mesh alone has no labels
+    export_hm3d_semantics(native, path);
+    const Scene scan = load_scene(path);  // now with <stem>.semantic.glb + .semantic.txt beside it
+    EXPECT_TRUE(scan.labelled);
+    EXPECT_EQ(scan.semantic_mesh.num_triangles(), native.num_triangles());
+    // Every native object is an annotated object of the scan with its category (structure adds more).
+    ASSERT_GT(scan.objects.size(), native.objects.size());
+    for (const Object& o : native.objects) {
+      const Object* found = scan.object(o.instance_id);
+      ASSERT_NE(found, nullptr) << native.id << " object " << o.instance_id;
+      EXPECT_EQ(found->category, o.category);
+    }
+    // The same triangles, in habitat's frame, after the z-up file's rotation.
+    ASSERT_EQ(scan.num_triangles(), native.num_triangles());
+    for (size_t t = 0; t < native.num_triangles(); ++t)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_TRUE(scan.vertices[scan.indices[3 * t + k]] == native.vertices[native.indices[3 * t + k]])
+            << native.id << " triangle " << t;
+    const NavMesh nav_native = NavMesh::build(native), nav_scan = NavMesh::build(scan);
+    const Renderer r_native(native), r_scan(scan);
+    Rng rng(1000 + h);
+    Frame fa, fb;
+    for (int pose = 0; pose < 20; ++pose) {
+      const Vec3 a = nav_native.random_point(rng), b = nav_native.random_point(rng);
+      const double heading = rng.uniform(-kPi, kPi);
+      const double ga = nav_native.geodesic_distance(a, b), gb = nav_scan.geodesic_distance(a, b);
+      ASSERT_EQ(std::isfinite(ga), std::isfinite(gb)) << native.id << " pose " << pose;
+      if (std::isfinite(ga)) {
+        EXPECT_NEAR(ga, gb, 0.01) << native.id << " pose " << pose;
+        worst_geodesic = std::max(worst_geodesic, std::fabs(ga - gb));
+      }
+      r_native.render(a, heading, cam, flags, fa);
+      r_scan.render(a, heading, cam, flags, fb);
+      for (size_t i = 0; i < fa.depth.data.size(); ++i)
+        ASSERT_NEAR(fa.depth.data[i], fb.depth.data[i], 1e-3) << native.id << " pose " << pose << " pixel " << i;
+      ASSERT_EQ(fa.semantic.data, fb.semantic.data) << native.id << " pose " << pose;
+      // Objects keep their instance ids; structure (-1 natively) is an HM3D object of its own.
+      for (size_t i = 0; i < fa.instance.data.size(); ++i)
+        if (fa.instance.data[i] >= 0) ASSERT_EQ(fa.instance.data[i], fb.instance.data[i]) << native.id << " pixel " << i;
+      for (size_t i = 0; i < fa.rgb.data.size(); ++i) {
+        const double d = static_cast<double>(fa.rgb.data[i]) - fb.rgb.data[i];
+        sq_err += d * d;
+      }
+      samples += fa.rgb.data.size();
+    }
+  }
+  const double mse = sq_err / static_cast<double>(samples);
+  const double psnr = 10.0 * std::log10(255.0 * 255.0 / std::max(mse, 1e-12));
+  std::printf("scan export round trip, 5 houses x 20 poses, 64x64: RGB PSNR %.2f dB (MSE %.2f), worst geodesic |diff| %.6f m\n",
+              psnr, mse, worst_geodesic);
+  RecordProperty("rgb_psnr_db", std::to_string(psnr));
+  // Bilinear and mip filtering of the baked patterns against the native nearest-texel patterns: close,
+  // not equal. A misread texture axis or colour encoding falls far below this.
+  EXPECT_GT(psnr, 25.0);
+}
+
+TEST(ScanExport, ExportIsByteIdenticalForTheSameHouse) {
+  const fs::path root = test::scratch_dir("scan_export_bytes");
+  HouseGenerator gen(HouseGeneratorConfig{});
+  export_gltf_scan(gen.generate(2), (root / "a.glb").string());
+  export_gltf_scan(gen.generate(2), (root / "b.glb").string());
+  EXPECT_EQ(test::read_text(root / "a.glb"), test::read_text(root / "b.glb"));
+  EXPECT_GT(test::read_text(root / "a.glb").size(), 1000u);
+}
+
+}  // namespace
+}  // namespace rvinav
