@@ -633,20 +633,10 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
     ts.texture = pattern * kTexSize * kTexSize;
     std::array<float, 3> albedo = scene.materials.empty() ? std::array<float, 3>{0.7f, 0.7f, 0.7f} : mat.albedo;
     for (int k = 0; k < 3; ++k) ts.gain[k] = static_cast<float>(255.0 * std::sqrt(std::clamp(albedo[k], 0.f, 1.f)));
-    // Pattern plane: the two world axes most parallel to the surface, in texels.
+    // Pattern plane, in texels.
     double inv = kTexSize / std::max(1e-3, static_cast<double>(mat.pattern_scale));
-    double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
     Vec3 ua, va;
-    if (ay >= ax && ay >= az) {
-      ua = {1, 0, 0};
-      va = {0, 0, 1};
-    } else if (ax >= az) {
-      ua = {0, 0, 1};
-      va = {0, 1, 0};
-    } else {
-      ua = {1, 0, 0};
-      va = {0, 1, 0};
-    }
+    pattern_plane_axes(n, ua, va);
     ts.a[0] = static_cast<float>(ua.x * inv);
     ts.a[1] = static_cast<float>(ua.y * inv);
     ts.a[2] = static_cast<float>(ua.z * inv);

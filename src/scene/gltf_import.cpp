@@ -96,13 +96,14 @@ Mat4 node_matrix(const tinygltf::Node& n, const std::string& file, const std::st
     fail(file, rec, "matrix", "expected 16 numbers");
   } else {
     Mat4 t = Mat4::identity(), q = Mat4::identity(), s = Mat4::identity();
-    if (n.translation.size() == 3) {
-      t.m[12] = n.translation[0];
-      t.m[13] = n.translation[1];
-      t.m[14] = n.translation[2];
-    } else if (!n.translation.empty()) {
-      fail(file, rec, "translation", "expected 3 numbers");
-    }
+    // translation -> column 3, scale -> the diagonal; absent means identity.
+    auto put3 = [&](const std::vector<double>& v, const char* field, Mat4& out, int stride, int first) {
+      if (v.empty()) return;
+      if (v.size() != 3) fail(file, rec, field, "expected 3 numbers");
+      for (int k = 0; k < 3; ++k) out.m[first + k * stride] = v[static_cast<size_t>(k)];
+    };
+    put3(n.translation, "translation", t, 1, 12);
+    put3(n.scale, "scale", s, 5, 0);
     if (n.rotation.size() == 4) {
       const double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
       const double len = std::sqrt(x * x + y * y + z * z + w * w);
@@ -119,13 +120,6 @@ Mat4 node_matrix(const tinygltf::Node& n, const std::string& file, const std::st
       q.m[10] = 1 - 2 * (a * a + b * b);
     } else if (!n.rotation.empty()) {
       fail(file, rec, "rotation", "expected 4 numbers");
-    }
-    if (n.scale.size() == 3) {
-      s.m[0] = n.scale[0];
-      s.m[5] = n.scale[1];
-      s.m[10] = n.scale[2];
-    } else if (!n.scale.empty()) {
-      fail(file, rec, "scale", "expected 3 numbers");
     }
     r = t * q * s;
   }

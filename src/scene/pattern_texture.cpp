@@ -71,6 +71,20 @@ std::vector<float> bake() {
 
 }  // namespace
 
+void pattern_plane_axes(const Vec3& n, Vec3& ua, Vec3& va) {
+  const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+  if (ay >= ax && ay >= az) {
+    ua = {1, 0, 0};
+    va = {0, 0, 1};
+  } else if (ax >= az) {
+    ua = {0, 0, 1};
+    va = {0, 1, 0};
+  } else {
+    ua = {1, 0, 0};
+    va = {0, 1, 0};
+  }
+}
+
 const std::vector<float>& pattern_textures() {
   static const std::vector<float> textures = bake();
   return textures;

@@ -15,4 +15,9 @@ constexpr int kNumPatterns = 6;     // Pattern values 0 .. kFabric
 // at (p * kPatternTexels + y) * kPatternTexels + x and samples the pattern at ((x + 0.5) / N, (y + 0.5) / N).
 const std::vector<float>& pattern_textures();
 
+// The plane a pattern is laid in on a face of unit normal n: the two world axes most parallel to the face
+// (a floor gets x and z, a wall facing x gets z and y, a wall facing z gets x and y); texture coordinate
+// u = ua . p / pattern_scale periods, v likewise.
+void pattern_plane_axes(const Vec3& n, Vec3& ua, Vec3& va);
+
 }  // namespace rvinav

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "scene/detail/byte_buffer.h"
 #include "scene/detail/tiny_gltf_model.h"
 #include "scene/hm3d_semantics.h"
 #include "scene/mpcat40.h"
@@ -17,13 +18,6 @@
 
 namespace rvinav {
 namespace {
-
-template <class T>
-void append(std::vector<unsigned char>& buf, const T& value) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &value, sizeof(T));
-  buf.insert(buf.end(), b, b + sizeof(T));
-}
 
 // One period of the material's pattern times its albedo, encoded with the renderer's gamma 2 (255 sqrt),
 // so that a texel decoded and lit as the procedural path lights it gives the same value.
@@ -46,21 +40,6 @@ tinygltf::Image bake_material(const Material& m) {
     img.image[4 * i + 3] = 255;
   }
   return img;
-}
-
-// The renderer's pattern plane for a triangle of normal n: the two world axes most parallel to it.
-void pattern_axes(const Vec3& n, Vec3& ua, Vec3& va) {
-  const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
-  if (ay >= ax && ay >= az) {
-    ua = {1, 0, 0};
-    va = {0, 0, 1};
-  } else if (ax >= az) {
-    ua = {0, 0, 1};
-    va = {0, 1, 0};
-  } else {
-    ua = {1, 0, 0};
-    va = {0, 1, 0};
-  }
 }
 
 }  // namespace
@@ -136,14 +115,14 @@ void export_gltf_scan(const Scene& s, const std::string& glb_path, const SceneFr
       Vec3 n = (b - a).cross(c - a).normalized();
       if (n.norm() == 0) n = {0, 1, 0};
       Vec3 ua, va;
-      pattern_axes(n, ua, va);
+      pattern_plane_axes(n, ua, va);
       for (const Vec3* p : {&a, &b, &c}) {
         // habitat -> file axes: the transpose of frame_rotation's rows.
         const Vec3 w = rot[0] * p->x + rot[1] * p->y + rot[2] * p->z;
         box.extend(w);
-        append(buffer.data, static_cast<float>(w.x));
-        append(buffer.data, static_cast<float>(w.y));
-        append(buffer.data, static_cast<float>(w.z));
+        detail::append_bytes(buffer.data, static_cast<float>(w.x));
+        detail::append_bytes(buffer.data, static_cast<float>(w.y));
+        detail::append_bytes(buffer.data, static_cast<float>(w.z));
         uvs.push_back(static_cast<float>(ua.dot(*p) * inv_scale));
         uvs.push_back(static_cast<float>(va.dot(*p) * inv_scale));
       }
@@ -157,14 +136,14 @@ void export_gltf_scan(const Scene& s, const std::string& glb_path, const SceneFr
     pos.minValues = {box.lo.x, box.lo.y, box.lo.z};
     pos.maxValues = {box.hi.x, box.hi.y, box.hi.z};
     const size_t uv_off = buffer.data.size();
-    for (float u : uvs) append(buffer.data, u);
+    for (float u : uvs) detail::append_bytes(buffer.data, u);
     tinygltf::Accessor uv;
     uv.bufferView = add_view(uv_off, TINYGLTF_TARGET_ARRAY_BUFFER);
     uv.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
     uv.type = TINYGLTF_TYPE_VEC2;
     uv.count = count;
     const size_t idx_off = buffer.data.size();
-    for (uint32_t i = 0; i < count; ++i) append(buffer.data, i);
+    for (uint32_t i = 0; i < count; ++i) detail::append_bytes(buffer.data, i);
     tinygltf::Accessor idx;
     idx.bufferView = add_view(idx_off, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     idx.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
@@ -231,9 +210,9 @@ void export_hm3d_semantics(const Scene& s, const std::string& glb_path, const Sc
     for (int k = 0; k < 3; ++k) {
       const Vec3& p = s.vertices[s.indices[3 * t + k]];
       const Vec3 w = rot[0] * p.x + rot[1] * p.y + rot[2] * p.z;
-      append(buffer.data, static_cast<float>(w.x));
-      append(buffer.data, static_cast<float>(w.y));
-      append(buffer.data, static_cast<float>(w.z));
+      detail::append_bytes(buffer.data, static_cast<float>(w.x));
+      detail::append_bytes(buffer.data, static_cast<float>(w.y));
+      detail::append_bytes(buffer.data, static_cast<float>(w.z));
     }
   const size_t pos_bytes = buffer.data.size();
   for (size_t t = 0; t < s.num_triangles(); ++t) {

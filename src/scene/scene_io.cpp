@@ -12,6 +12,7 @@
 #include "scene/gltf_import.h"
 #include "scene/hm3d_semantics.h"
 
+#include "scene/detail/byte_buffer.h"
 #include "scene/detail/tiny_gltf_model.h"
 
 namespace rvinav {
@@ -166,12 +167,6 @@ void check_scene(const Scene& s) {
   }
 }
 
-template <class T>
-void append_bytes(std::vector<unsigned char>& buf, const T& value) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &value, sizeof(T));
-  buf.insert(buf.end(), b, b + sizeof(T));
-}
 
 tinygltf::Model build_model(const Scene& s) {
   tinygltf::Model m;
@@ -202,9 +197,9 @@ tinygltf::Model build_model(const Scene& s) {
   auto& data = buffer.data;
   data.reserve(s.vertices.size() * 12 + s.indices.size() * 4);
   for (const auto& v : s.vertices) {
-    append_bytes(data, static_cast<float>(v.x));
-    append_bytes(data, static_cast<float>(v.y));
-    append_bytes(data, static_cast<float>(v.z));
+    detail::append_bytes(data, static_cast<float>(v.x));
+    detail::append_bytes(data, static_cast<float>(v.y));
+    detail::append_bytes(data, static_cast<float>(v.z));
   }
   const size_t positions_bytes = data.size();
   for (const auto& f : s.surfaces) {
@@ -213,7 +208,7 @@ tinygltf::Model build_model(const Scene& s) {
     for (size_t i = f.first_triangle * 3ull; i < (f.first_triangle + f.triangle_count) * 3ull; ++i)
       lo = std::min(lo, s.indices[i]);
     for (size_t i = f.first_triangle * 3ull; i < (f.first_triangle + f.triangle_count) * 3ull; ++i)
-      append_bytes(data, static_cast<uint32_t>(s.indices[i] - lo));
+      detail::append_bytes(data, static_cast<uint32_t>(s.indices[i] - lo));
   }
   m.buffers.push_back(std::move(buffer));
 

@@ -1,0 +1,73 @@
+// `rvinav eval` over the real VLN-CE val_unseen split (shared/data/vlnce) as a user without the licensed
+// scans runs it: one line naming the first missing scan and nothing written; then over stand-in houses
+// exported under the split's scan names (`rvinav scenes export --names-from`), where every scene_id
+// resolves and the scans load.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run_rvinav(const std::string& args, const fs::path& log) {
+  std::string cmd = rvinav::test::rvinav_binary() + " --log-level warn " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path split_dir() {
+  const fs::path dir = rvinav::test::shared_dir() / "data" / "vlnce";
+  EXPECT_TRUE(fs::exists(dir / "val_unseen.json.gz")) << "the real VLN-CE split is missing at " << dir;
+  return dir;
+}
+
+}  // namespace
+
+TEST(RealScenesCli, EvalWithoutScansStopsInOneLineNamingTheFirstMissingScanAndWritesNothing) {
+  const fs::path root = rvinav::test::scratch_dir("real_cli_missing");
+  fs::create_directories(root / "scenes");
+  const fs::path log = root / "eval.log";
+  const int rc = run_rvinav("eval --agent expert --dataset " + split_dir().string() + " --split val_unseen --scenes " +
+                                (root / "scenes").string() + " --data " + (root / "data").string(),
+                            log);
+  EXPECT_EQ(rc, 2);
+  const std::string out = rvinav::test::read_text(log);
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << out;  // exactly one line
+  EXPECT_NE(out.find((root / "scenes" / "mp3d" / "zsNo4HB9uLZ" / "zsNo4HB9uLZ.glb").string() + ": episode 1: scene_id"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(root / "data")) << "nothing may be written";
+}
+
+TEST(RealScenesCli, ExportedStandInsUnderTheRealScanNamesAreFoundAndLoaded) {
+  const fs::path root = rvinav::test::scratch_dir("real_cli_stand_ins");
+  const fs::path split = split_dir();
+  ASSERT_EQ(run_rvinav("scenes generate --out " + (root / "synth").string() + " --count 11", root / "gen.log"), 0)
+      << rvinav::test::read_text(root / "gen.log");
+  ASSERT_EQ(run_rvinav("scenes export --scenes " + (root / "synth").string() + " --out " + (root / "scenes").string() +
+                           " --names-from " + (split / "val_unseen.json.gz").string(),
+                       root / "export.log"),
+            0)
+      << rvinav::test::read_text(root / "export.log");
+  for (const char* scan : {"2azQ1b91cZZ", "8194nk5LbLH", "EU6Fwq7SyZv", "QUCTc6BB5sX", "TbHJrupSAjP", "X7HyMhZNoso",
+                           "Z6MFQCViBuw", "oLBMNvg9in8", "pLe4wQe7qrG", "x8F5xyUWy9e", "zsNo4HB9uLZ"})
+    EXPECT_TRUE(fs::is_regular_file(root / "scenes" / "mp3d" / scan / (std::string(scan) + ".glb"))) << scan;
+  // Every scene_id resolves, so the run gets past the scene check and loads the first scan of the sorted
+  // order; the real start poses are not on a stand-in house, which is where it stops, naming the pose.
+  const fs::path log = root / "eval.log";
+  const int rc = run_rvinav("eval --agent forward --dataset " + split.string() + " --scenes " + (root / "scenes").string() +
+                                " --data " + (root / "data").string(),
+                            log);
+  const std::string out = rvinav::test::read_text(log);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_EQ(out.find("scene not found"), std::string::npos) << out;
+  EXPECT_NE(out.find("is not on the navmesh"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(root / "scenes" / "mp3d" / "2azQ1b91cZZ" / "2azQ1b91cZZ.rvinav.navmesh"));
+  EXPECT_FALSE(fs::exists(root / "scenes" / "mp3d" / "2azQ1b91cZZ" / "2azQ1b91cZZ.navmesh"));
+}
