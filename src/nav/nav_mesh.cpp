@@ -582,6 +582,51 @@ NavMesh NavMesh::load(const std::string& path, const std::optional<NavMeshSettin
   return NavMesh(std::move(impl));
 }
 
+namespace {
+// habitat-sim's navmesh files (after the Recast demo's 'MSET' sets), as PathFinder::saveNavMesh writes them.
+constexpr uint32_t kHabitatMagic = 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T';
+constexpr uint32_t kHabitatVersion = 1;
+constexpr size_t kHabitatHeaderBytes = 12 + 7 * 4;  // magic, version, tiles; dtNavMeshParams
+constexpr size_t kHabitatTileHeaderBytes = 8;       // 32-bit dtTileRef, int32 byte count
+
+uint32_t get_u32(const std::string& b, size_t at) {
+  uint32_t v = 0;
+  for (int i = 3; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(b[at + static_cast<size_t>(i)]);
+  return v;
+}
+}  // namespace
+
+bool NavMesh::is_habitat_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[4];
+  return in.read(head, 4) && get_u32(std::string(head, 4), 0) == kHabitatMagic;
+}
+
+NavMesh NavMesh::load_habitat(const std::string& path, const std::string& scene_id) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", "", "cannot open navmesh file");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < kHabitatHeaderBytes) fail(path, "header", "", "truncated: " + std::to_string(bytes.size()) + " bytes");
+  if (get_u32(bytes, 0) != kHabitatMagic) fail(path, "header", "magic", "not a habitat navmesh ('MSET')");
+  if (get_u32(bytes, 4) != kHabitatVersion)
+    fail(path, "header", "version", std::to_string(get_u32(bytes, 4)) + " (this build reads version 1)");
+  const uint32_t tiles = get_u32(bytes, 8);
+  if (tiles != 1) fail(path, "header", "numTiles", std::to_string(tiles) + " tiles; habitat's scenes have one and so does rvinav's loader");
+  size_t at = kHabitatHeaderBytes;
+  if (bytes.size() - at < kHabitatTileHeaderBytes) fail(path, "tile 0", "", "truncated tile header");
+  const uint32_t size = get_u32(bytes, at + 4);
+  at += kHabitatTileHeaderBytes;
+  if (size == 0 || size > bytes.size() - at)
+    fail(path, "tile 0", "dataSize", std::to_string(size) + " bytes, but " + std::to_string(bytes.size() - at) + " follow (truncated?)");
+  if (size != bytes.size() - at) fail(path, "tile 0", "dataSize", "bytes follow the last tile");
+  auto impl = std::make_shared<Impl>();
+  impl->scene_id = scene_id;
+  std::vector<unsigned char> tile(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.end());
+  const std::string problem = impl->init(std::move(tile));
+  if (!problem.empty()) fail(path, "tile 0", "", "corrupt navmesh: " + problem);
+  return NavMesh(std::move(impl));
+}
+
 NavMesh NavMesh::load_or_build(const std::string& path, const Scene& scene, const NavMeshSettings& s, bool* built) {
   if (built) *built = false;
   if (std::filesystem::exists(path)) {

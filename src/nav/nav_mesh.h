@@ -59,6 +59,14 @@ class NavMesh {
   // format version, or (when given) built with other settings / for another scene id.
   static NavMesh load(const std::string& path, const std::optional<NavMeshSettings>& expected = std::nullopt,
                       const std::string& expected_scene_id = "");
+  // habitat-sim's saved navmesh (PathFinder::saveNavMesh): the header {int32 magic 'MSET', int32 version 1,
+  // int32 tile count, dtNavMeshParams (float origin[3], tile width, tile height; int32 max tiles, max
+  // polygons)} then per tile {uint32 tile ref, int32 byte count, the Detour tile}, little-endian. Habitat
+  // builds one tile per scene; more tiles, another version, a truncated or corrupt tile are an Error
+  // naming the file and the field. Its build settings are not in the file: settings() are the defaults.
+  static NavMesh load_habitat(const std::string& path, const std::string& scene_id = "");
+  // True when the file starts with habitat's 'MSET' magic (as opposed to rvinav's own format).
+  static bool is_habitat_file(const std::string& path);
   // Loads `path` when it exists and matches (settings, scene id, scene geometry hash); otherwise builds
   // from the scene and saves it there. A corrupt or stale file is rebuilt, never trusted.
   // `built` (when given) says whether it was built here.

@@ -26,9 +26,15 @@ std::shared_ptr<const SceneModel> SceneModel::load(const std::string& glb_path, 
   cfg.validate();
   auto scene = std::make_unique<Scene>(load_scene(glb_path));
   bool built = false;
-  NavMesh mesh = NavMesh::load_or_build(navmesh_path_for(glb_path), *scene, cfg.navmesh, &built);
+  // A scan with habitat's own <scan>.navmesh walks on it, so geodesics match habitat users' numbers;
+  // otherwise (and for rvinav's houses) Recast builds one with rvinav's settings.
+  const std::string habitat_navmesh = std::filesystem::path(glb_path).replace_extension(".navmesh").string();
+  const bool scan = navmesh_path_for(glb_path) != habitat_navmesh;
+  NavMesh mesh = scan && std::filesystem::exists(habitat_navmesh) && NavMesh::is_habitat_file(habitat_navmesh)
+                     ? NavMesh::load_habitat(habitat_navmesh, scene->id)
+                     : NavMesh::load_or_build(navmesh_path_for(glb_path), *scene, cfg.navmesh, &built);
   std::shared_ptr<SceneModel> model(new SceneModel());
-  if (built) {
+  if (built || !std::filesystem::exists(navgraph_path_for(glb_path))) {
     // A fresh navmesh gets its graph at once, so the two files on disk always belong together.
     auto graph = std::make_unique<NavGraph>(NavGraph::build(*scene, mesh));
     graph->save(navgraph_path_for(glb_path));
