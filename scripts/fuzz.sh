@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 
 TARGETS=(vln_episodes vln_episodes_gz ground_truth objectnav_episodes scene_json glb navmesh navgraph
-         external_labels config parse trajectory_record)
+         external_labels config parse trajectory_record scan_glb hm3d_semantic_txt habitat_navmesh)
 
 if [ "${1:-}" = "--list" ]; then
   printf '%s\n' "${TARGETS[@]}"
@@ -117,6 +117,26 @@ for i in range(6):
     scene_json) find "$houses" -name '*.scene.json' -exec cp {} "$corpus/$t/" \; ;;
     glb) find "$houses" -name '*.glb' -exec cp {} "$corpus/$t/" \; ;;
     navmesh) find "$houses" -name '*.navmesh' -exec cp {} "$corpus/$t/" \; ;;
+    scan_glb)
+      "$build/rvinav" scenes export --scenes "$houses" --out "$build/scans" >/dev/null
+      find "$build/scans" -name '*.glb' -exec cp {} "$corpus/$t/" \; ;;
+    hm3d_semantic_txt)
+      seed_python "$t" "
+put('objects.txt', 'HM3D Semantic Annotations\\n1,FFFFFF,\"wall\",0\\n2,FF8040,\"couch\",0\\n7,0A0B0C,\"kitchen cabinet, upper\",3\\n')
+" ;;
+    habitat_navmesh)
+      # rvinav's navmesh files hold one Detour tile: wrapped in habitat's 'MSET' header (nav_mesh.h).
+      find "$houses" -name '*.navmesh' | while read -r f; do
+        python3 - "$f" "$corpus/$t/$(basename "$f")" <<'EOF2'
+import struct, sys
+b = open(sys.argv[1], 'rb').read()
+hlen = struct.unpack_from('<Q', b, 8)[0]
+tlen = struct.unpack_from('<Q', b, 16 + hlen)[0]
+tile = b[24 + hlen:24 + hlen + tlen]
+head = struct.pack('<III5fII', 0x4D534554, 1, 1, 0, 0, 0, 100, 100, 1, 1024) + struct.pack('<Ii', 1, len(tile))
+open(sys.argv[2], 'wb').write(head + tile)
+EOF2
+      done ;;
     navgraph) find "$houses" -name '*.navgraph.json' -exec cp {} "$corpus/$t/" \; ;;
     config) cp fuzz/seeds/config/* "$corpus/$t/" ;;
     trajectory_record) cp fuzz/seeds/trajectory_record/* "$corpus/$t/" ;;
