@@ -128,27 +128,15 @@ void export_gltf_scan(const Scene& s, const std::string& glb_path, const SceneFr
       }
     }
     const size_t count = static_cast<size_t>(f.triangle_count) * 3;
-    tinygltf::Accessor pos;
-    pos.bufferView = add_view(pos_off, TINYGLTF_TARGET_ARRAY_BUFFER);
-    pos.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    pos.type = TINYGLTF_TYPE_VEC3;
-    pos.count = count;
-    pos.minValues = {box.lo.x, box.lo.y, box.lo.z};
-    pos.maxValues = {box.hi.x, box.hi.y, box.hi.z};
+    tinygltf::Accessor pos = detail::gltf_positions(add_view(pos_off, TINYGLTF_TARGET_ARRAY_BUFFER), count, box);
     const size_t uv_off = buffer.data.size();
     for (float u : uvs) detail::append_bytes(buffer.data, u);
-    tinygltf::Accessor uv;
-    uv.bufferView = add_view(uv_off, TINYGLTF_TARGET_ARRAY_BUFFER);
-    uv.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    uv.type = TINYGLTF_TYPE_VEC2;
-    uv.count = count;
+    tinygltf::Accessor uv = detail::gltf_accessor(add_view(uv_off, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                                  TINYGLTF_TYPE_VEC2, count);
     const size_t idx_off = buffer.data.size();
     for (uint32_t i = 0; i < count; ++i) detail::append_bytes(buffer.data, i);
-    tinygltf::Accessor idx;
-    idx.bufferView = add_view(idx_off, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    idx.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-    idx.type = TINYGLTF_TYPE_SCALAR;
-    idx.count = count;
+    tinygltf::Accessor idx = detail::gltf_accessor(add_view(idx_off, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, count);
     tinygltf::Primitive prim;
     prim.attributes["POSITION"] = static_cast<int>(m.accessors.size());
     m.accessors.push_back(std::move(pos));
@@ -234,26 +222,15 @@ void export_hm3d_semantics(const Scene& s, const std::string& glb_path, const Sc
     m.bufferViews.push_back(v);
   }
   m.buffers.push_back(std::move(buffer));
-  tinygltf::Accessor pos;
-  pos.bufferView = 0;
-  pos.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-  pos.type = TINYGLTF_TYPE_VEC3;
-  pos.count = count;
   Aabb box;
   for (size_t t = 0; t < s.num_triangles(); ++t)
     for (int k = 0; k < 3; ++k) {
       const Vec3& p = s.vertices[s.indices[3 * t + k]];
       box.extend(rot[0] * p.x + rot[1] * p.y + rot[2] * p.z);
     }
-  pos.minValues = {box.lo.x, box.lo.y, box.lo.z};
-  pos.maxValues = {box.hi.x, box.hi.y, box.hi.z};
-  tinygltf::Accessor col;
-  col.bufferView = 1;
-  col.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  tinygltf::Accessor col = detail::gltf_accessor(1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, count);
   col.normalized = true;
-  col.type = TINYGLTF_TYPE_VEC4;
-  col.count = count;
-  m.accessors = {pos, col};
+  m.accessors = {detail::gltf_positions(0, count, box), col};
   tinygltf::Primitive prim;
   prim.attributes["POSITION"] = 0;
   prim.attributes["COLOR_0"] = 1;

@@ -243,22 +243,11 @@ tinygltf::Model build_model(const Scene& s) {
         lo = std::min(lo, s.indices[i]);
         hi = std::max(hi, s.indices[i]);
       }
-      tinygltf::Accessor pos;
-      pos.bufferView = 0;
-      pos.byteOffset = static_cast<size_t>(lo) * 12;
-      pos.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-      pos.type = TINYGLTF_TYPE_VEC3;
-      pos.count = hi - lo + 1;
       Aabb b;
       for (uint32_t v = lo; v <= hi; ++v) b.extend(s.vertices[v]);
-      pos.minValues = {b.lo.x, b.lo.y, b.lo.z};
-      pos.maxValues = {b.hi.x, b.hi.y, b.hi.z};
-      tinygltf::Accessor idx;
-      idx.bufferView = 1;
-      idx.byteOffset = index_offset;
-      idx.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-      idx.type = TINYGLTF_TYPE_SCALAR;
-      idx.count = f.triangle_count * 3ull;
+      tinygltf::Accessor pos = detail::gltf_positions(0, hi - lo + 1, b, static_cast<size_t>(lo) * 12);
+      tinygltf::Accessor idx = detail::gltf_accessor(1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                                     f.triangle_count * 3ull, index_offset);
       index_offset += idx.count * 4;
 
       tinygltf::Primitive prim;
