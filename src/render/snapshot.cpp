@@ -69,6 +69,7 @@ void to_json(Json& j, const SnapshotOptions& o) {
 Json render_snapshot(const Renderer& renderer, const SnapshotOptions& opt, const std::string& out_dir) {
   opt.camera.validate("render camera");
   if (opt.views < 1 || opt.views > 360) fail("--views", "", "", "must be in [1, 360], got " + std::to_string(opt.views));
+  if (opt.map) require_labels(renderer.scene(), "the egocentric semantic map (--map)");
   const Vec3 position = floor_point(renderer, opt.pose.position());
   RenderFlags flags{true, true, true, false};
   Panorama pano = renderer.render_panorama(position, opt.pose.heading, opt.camera, opt.views, flags, opt.threads);
