@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "nav/nav_mesh.h"
+#include "habitat_navmesh_file.h"
 #include "nav_test_scenes.h"
 #include "test_support.h"
 
@@ -17,51 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void put32(std::string& b, uint32_t v) {
-  for (int i = 0; i < 4; ++i) b.push_back(static_cast<char>(v >> (8 * i) & 0xff));
-}
-void putf(std::string& b, float f) {
-  uint32_t v;
-  std::memcpy(&v, &f, 4);
-  put32(b, v);
-}
-uint64_t get64(const std::string& b, size_t at) {
-  uint64_t v = 0;
-  for (int i = 7; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(b[at + static_cast<size_t>(i)]);
-  return v;
-}
-
-// The Detour tile of an rvinav navmesh file (magic, u64 header length, header, u64 tile length, tile, u64 sum).
-std::string detour_tile(const NavMesh& m, const fs::path& dir) {
-  const fs::path p = dir / "rvinav.navmesh";
-  m.save(p.string());
-  const std::string f = test::read_text(p);
-  const uint64_t hlen = get64(f, 8);
-  const uint64_t tlen = get64(f, 16 + hlen);
-  return f.substr(24 + hlen, tlen);
-}
-
-std::string habitat_file(const std::string& tile, uint32_t magic = 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', uint32_t version = 1,
-                         uint32_t tiles = 1, int64_t size_delta = 0) {
-  std::string b;
-  put32(b, magic);
-  put32(b, version);
-  put32(b, tiles);
-  for (float f : {0.0f, 0.0f, 0.0f, 100.0f, 100.0f}) putf(b, f);  // dtNavMeshParams: orig, tile width, height
-  put32(b, 1);                                                      // maxTiles
-  put32(b, 1024);                                                   // maxPolys
-  put32(b, 1);                                                      // tileRef
-  put32(b, static_cast<uint32_t>(static_cast<int64_t>(tile.size()) + size_delta));
-  return b + tile;
-}
-
 void write(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
 
 TEST(HabitatNavMesh, AHandAssembledMsetFileGivesTheSameGeodesicsAsTheTileItWraps) {
   const fs::path dir = test::scratch_dir("habitat_navmesh");
   const NavMesh native = NavMesh::build(test::two_room_house());
   const fs::path p = dir / "scan.navmesh";
-  write(p, habitat_file(detour_tile(native, dir)));
+  write(p, test::habitat_file(test::detour_tile(native, dir)));
   ASSERT_TRUE(NavMesh::is_habitat_file(p.string()));
   EXPECT_FALSE(NavMesh::is_habitat_file((dir / "rvinav.navmesh").string()));
   const NavMesh h = NavMesh::load_habitat(p.string(), "scan");
@@ -84,7 +47,7 @@ TEST(HabitatNavMesh, AHandAssembledMsetFileGivesTheSameGeodesicsAsTheTileItWraps
 
 TEST(HabitatNavMesh, CorruptOrUnsupportedFilesAreOneLineErrorsNamingTheField) {
   const fs::path dir = test::scratch_dir("habitat_navmesh_bad");
-  const std::string tile = detour_tile(NavMesh::build(test::two_room_house()), dir);
+  const std::string tile = test::detour_tile(NavMesh::build(test::two_room_house()), dir);
   auto error = [&](const std::string& bytes) {
     write(dir / "bad.navmesh", bytes);
     const std::string e = test::error_of([&] { NavMesh::load_habitat((dir / "bad.navmesh").string()); });
@@ -92,11 +55,11 @@ TEST(HabitatNavMesh, CorruptOrUnsupportedFilesAreOneLineErrorsNamingTheField) {
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
     return e;
   };
-  EXPECT_NE(error(habitat_file(tile, 0x12345678)).find("magic"), std::string::npos);
-  EXPECT_NE(error(habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 2)).find("version"), std::string::npos);
-  EXPECT_NE(error(habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 1, 2)).find("numTiles"), std::string::npos);
-  EXPECT_NE(error(habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 1, 1, 100)).find("dataSize"), std::string::npos);
-  const std::string whole = habitat_file(tile);
+  EXPECT_NE(error(test::habitat_file(tile, 0x12345678)).find("magic"), std::string::npos);
+  EXPECT_NE(error(test::habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 2)).find("version"), std::string::npos);
+  EXPECT_NE(error(test::habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 1, 2)).find("numTiles"), std::string::npos);
+  EXPECT_NE(error(test::habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 1, 1, 100)).find("dataSize"), std::string::npos);
+  const std::string whole = test::habitat_file(tile);
   EXPECT_NE(error(whole.substr(0, whole.size() / 2)).find("dataSize"), std::string::npos);
   EXPECT_NE(error(whole.substr(0, 20)).find("truncated"), std::string::npos);
   std::string garbled = whole;

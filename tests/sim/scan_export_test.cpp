@@ -5,13 +5,16 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "core/rng.h"
+#include "habitat_navmesh_file.h"
 #include "nav/nav_mesh.h"
 #include "render/renderer.h"
 #include "scene/house_generator.h"
 #include "scene/scene_export.h"
 #include "scene/scene_io.h"
+#include "sim/scene_model.h"
 #include "test_support.h"
 
 namespace rvinav {
@@ -85,6 +88,32 @@ TEST(ScanExport, FiveExportedHousesMatchTheNativeOnesInSemanticsGeodesicsAndDept
   // Bilinear and mip filtering of the baked patterns against the native nearest-texel patterns: close,
   // not equal. A misread texture axis or colour encoding falls far below this.
   EXPECT_GT(psnr, 25.0);
+}
+
+TEST(ScanExport, AScanWalksOnHabitatsNavmeshBesideItAndBuildsItsOwnOnlyWithoutOne) {
+  const fs::path root = test::scratch_dir("scan_export_navmesh");
+  const Scene native = HouseGenerator(HouseGeneratorConfig{}).generate(1);
+  const std::string path = mp3d_scan_path(root.string(), "scanA");
+  export_gltf_scan(native, path);
+  const fs::path dir = fs::path(path).parent_path();
+  // habitat's file around a tile built with other settings (a wider agent), so that using it shows.
+  NavMeshSettings wide;
+  wide.agent_radius = 0.3;
+  const NavMesh habitat_mesh = NavMesh::build(native, wide);
+  const std::string tile = test::detour_tile(habitat_mesh, root);
+  std::ofstream(dir / "scanA.navmesh", std::ios::binary) << test::habitat_file(tile);
+  auto model = SceneModel::load(path, SimConfig{});
+  EXPECT_FALSE(fs::exists(dir / "scanA.rvinav.navmesh"));
+  Rng rng(7);
+  for (int i = 0; i < 10; ++i) {
+    const Vec3 a = habitat_mesh.random_point(rng), b = habitat_mesh.random_point(rng);
+    EXPECT_EQ(model->navmesh().geodesic_distance(a, b), habitat_mesh.geodesic_distance(a, b));
+  }
+  // Without habitat's file, rvinav builds its own beside it and leaves the name habitat uses free.
+  fs::remove(dir / "scanA.navmesh");
+  auto built = SceneModel::load(path, SimConfig{});
+  EXPECT_TRUE(fs::exists(dir / "scanA.rvinav.navmesh"));
+  EXPECT_FALSE(fs::exists(dir / "scanA.navmesh"));
 }
 
 TEST(ScanExport, ExportIsByteIdenticalForTheSameHouse) {
