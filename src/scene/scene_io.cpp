@@ -9,13 +9,11 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "scene/gltf_import.h"
+#include "scene/hm3d_semantics.h"
 
-// The Debian header needs neither stb_image nor file-system image access: scenes carry no textures.
-#define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#include <tiny_gltf.h>
+#include "scene/detail/byte_buffer.h"
+#include "scene/detail/tiny_gltf_model.h"
 
 namespace rvinav {
 namespace {
@@ -169,12 +167,6 @@ void check_scene(const Scene& s) {
   }
 }
 
-template <class T>
-void append_bytes(std::vector<unsigned char>& buf, const T& value) {
-  unsigned char b[sizeof(T)];
-  std::memcpy(b, &value, sizeof(T));
-  buf.insert(buf.end(), b, b + sizeof(T));
-}
 
 tinygltf::Model build_model(const Scene& s) {
   tinygltf::Model m;
@@ -205,9 +197,9 @@ tinygltf::Model build_model(const Scene& s) {
   auto& data = buffer.data;
   data.reserve(s.vertices.size() * 12 + s.indices.size() * 4);
   for (const auto& v : s.vertices) {
-    append_bytes(data, static_cast<float>(v.x));
-    append_bytes(data, static_cast<float>(v.y));
-    append_bytes(data, static_cast<float>(v.z));
+    detail::append_bytes(data, static_cast<float>(v.x));
+    detail::append_bytes(data, static_cast<float>(v.y));
+    detail::append_bytes(data, static_cast<float>(v.z));
   }
   const size_t positions_bytes = data.size();
   for (const auto& f : s.surfaces) {
@@ -216,7 +208,7 @@ tinygltf::Model build_model(const Scene& s) {
     for (size_t i = f.first_triangle * 3ull; i < (f.first_triangle + f.triangle_count) * 3ull; ++i)
       lo = std::min(lo, s.indices[i]);
     for (size_t i = f.first_triangle * 3ull; i < (f.first_triangle + f.triangle_count) * 3ull; ++i)
-      append_bytes(data, static_cast<uint32_t>(s.indices[i] - lo));
+      detail::append_bytes(data, static_cast<uint32_t>(s.indices[i] - lo));
   }
   m.buffers.push_back(std::move(buffer));
 
@@ -251,22 +243,11 @@ tinygltf::Model build_model(const Scene& s) {
         lo = std::min(lo, s.indices[i]);
         hi = std::max(hi, s.indices[i]);
       }
-      tinygltf::Accessor pos;
-      pos.bufferView = 0;
-      pos.byteOffset = static_cast<size_t>(lo) * 12;
-      pos.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-      pos.type = TINYGLTF_TYPE_VEC3;
-      pos.count = hi - lo + 1;
       Aabb b;
       for (uint32_t v = lo; v <= hi; ++v) b.extend(s.vertices[v]);
-      pos.minValues = {b.lo.x, b.lo.y, b.lo.z};
-      pos.maxValues = {b.hi.x, b.hi.y, b.hi.z};
-      tinygltf::Accessor idx;
-      idx.bufferView = 1;
-      idx.byteOffset = index_offset;
-      idx.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-      idx.type = TINYGLTF_TYPE_SCALAR;
-      idx.count = f.triangle_count * 3ull;
+      tinygltf::Accessor pos = detail::gltf_positions(0, hi - lo + 1, b, static_cast<size_t>(lo) * 12);
+      tinygltf::Accessor idx = detail::gltf_accessor(1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                                     f.triangle_count * 3ull, index_offset);
       index_offset += idx.count * 4;
 
       tinygltf::Primitive prim;
@@ -326,7 +307,18 @@ std::string save_scene(const Scene& scene, const std::string& dir) {
 Scene load_scene(const std::string& glb_path) {
   const std::string side_path = scene_sidecar_path(glb_path);
   if (!std::filesystem::exists(glb_path)) fail(glb_path, "", "", "scene file not found");
-  if (!std::filesystem::exists(side_path)) fail(side_path, "", "", "scene sidecar not found");
+  // Without rvinav's sidecar the file is a scan (MP3D, HM3D, any glTF), loaded as habitat-sim loads a stage.
+  if (!std::filesystem::exists(side_path)) {
+    Scene scan = import_gltf(glb_path, scene_frame_for(glb_path));
+    // rvinav's own scenes keep their labels in the sidecar: without it they would load as void.
+    if (scan.generator_params.value("generator", "") == "rvinav") fail(side_path, "", "", "scene sidecar not found");
+    const std::string sem_glb = hm3d_semantic_glb_path(glb_path), sem_txt = hm3d_semantic_txt_path(glb_path);
+    const bool has_glb = std::filesystem::exists(sem_glb), has_txt = std::filesystem::exists(sem_txt);
+    if (has_glb != has_txt)
+      fail(has_glb ? sem_txt : sem_glb, "", "", "HM3D semantics need both .semantic.glb and .semantic.txt; this one is missing");
+    if (has_glb) load_hm3d_semantics(scan, sem_glb, sem_txt, scene_frame_for(glb_path));
+    return scan;
+  }
 
   // --- sidecar ---
   Json j;
