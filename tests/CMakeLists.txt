@@ -46,4 +46,5 @@ if(RVINAV_WITH_TORCH)
   # The distributed test finds free ports and drives `rvinav launch` through the CLI's launcher.
   rvinav_tests(train DEPS rvinav_train EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp ${CMAKE_SOURCE_DIR}/src/cli/launcher.cpp)
   rvinav_tests(eval DEPS rvinav_eval EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
+  rvinav_tests(serve DEPS rvinav_serve EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/serve/viewer_fixture.cpp)
 endif()

@@ -26,6 +26,7 @@ struct EvalArgs {
   int episodes = -1;
   int batch = 16;
   uint64_t seed = 0;
+  bool record_steps = false;
 };
 
 void run_eval(const EvalArgs& a) {
@@ -43,12 +44,13 @@ void run_eval(const EvalArgs& a) {
   cfg.batch_size = a.batch;
   cfg.max_episodes = a.episodes;
   cfg.seed = a.seed;
+  cfg.record_steps = a.record_steps;
   EvalResult r = evaluate(*agent, episodes, sim, cfg);
   std::string dir = (fs::path(a.data) / "results" / (a.run.empty() ? agent->name() : a.run)).string();
   write_eval_outputs(r, dir, a.tag, a.split, task);
   Json resolved = {{"command", "eval"}, {"agent", a.agent}, {"action_space", a.action_space}, {"task", a.task}, {"split", a.split},
                    {"episodes_file", episodes_path}, {"num_episodes", r.episodes.size()}, {"seed", a.seed},
-                   {"batch", a.batch}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
+                   {"batch", a.batch}, {"record_steps", a.record_steps}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
   std::printf("%s", metrics_markdown_table({{agent->name(), r.aggregate}}, task).c_str());
   if (const WaypointAgent* w = agent->waypoint_agent()) {
@@ -84,6 +86,9 @@ const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cmd->add_option("--episodes", a->episodes, "evaluate only the first N episodes");
   cmd->add_option("--batch", a->batch, "episodes in flight")->check(CLI::Range(1, 4096));
   cmd->add_option("--seed", a->seed, "evaluation seed (randomness is per (seed, episode_id))");
+  cmd->add_flag("--record-steps", a->record_steps,
+                "also write steps_<split>.json: every action with its pose and what the agent tells about it "
+                "(for `rvinav serve`'s step slider)");
   cmd->require_subcommand(0, 1);  // `eval waypoints` (torch_waypoints.cpp) scores a waypoint predictor instead
   cmd->callback([a, cmd] {
     if (cmd->get_subcommands().empty()) run_eval(*a);

@@ -29,6 +29,20 @@ std::string resolve_under(const std::string& root, const std::string& relative, 
   return (fs::path(root) / relative).string();
 }
 
+std::optional<std::string> existing_path_under(const std::string& root, const std::string& relative) {
+  if (relative.find('\0') != std::string::npos || !stays_under(relative)) return std::nullopt;
+  std::error_code ec;
+  const fs::path base = fs::canonical(root, ec);
+  if (ec) return std::nullopt;
+  const fs::path target = fs::canonical(base / relative, ec);
+  if (ec) return std::nullopt;
+  // Component-wise prefix: "/data2/x" is not under "/data".
+  auto b = base.begin(), t = target.begin();
+  for (; b != base.end(); ++b, ++t)
+    if (t == target.end() || *b != *t) return std::nullopt;
+  return target.string();
+}
+
 std::string safe_file_name(const std::string& id) {
   std::string out;
   out.reserve(id.size());

@@ -4,6 +4,7 @@
 // hostile dataset cannot make rvinav read or write elsewhere. The root itself may be a symlink (VLN-CE
 // users link data/scene_datasets/mp3d to where the scans live): the root is taken as it is and only the
 // part that came from the data is checked (lexically: no absolute path, no `..` component).
+#include <optional>
 #include <string>
 
 namespace rvinav {
@@ -15,6 +16,11 @@ std::string resolve_under(const std::string& root, const std::string& relative, 
 
 // True when `relative` is non-empty, not absolute and has no `..` component.
 bool stays_under(const std::string& relative);
+
+// For serving a tree read-only (`rvinav serve`), where the links inside it are not trusted: the existing
+// file or folder root / relative when `relative` passes stays_under and its canonical path (every symlink
+// followed) is inside the canonical root; nullopt otherwise (missing included). Never throws.
+std::optional<std::string> existing_path_under(const std::string& root, const std::string& relative);
 
 // An id made safe to use as one file name: every byte outside [A-Za-z0-9._-] becomes '_', and a name
 // of only dots gets a leading '_' (so "a/b" and "../x" stay inside the folder they are written to).

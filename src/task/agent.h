@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "core/rng.h"
 #include "sim/agent_state.h"
 #include "sim/simulator.h"
@@ -62,6 +63,9 @@ class Agent {
   // The episode in `slot` has ended (STOP or the step limit) with these metrics; called before the slot
   // is reused. Recording agents (trajectory collection, DAgger) finalise the episode's record here.
   virtual void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) {}
+  // What the agent can tell about its last act() for the episode in `slot`, for per-step records
+  // (`eval --record-steps`): an object, empty when it has nothing to add.
+  virtual Json step_details(size_t slot) const { return Json::object(); }
   // The waypoint-space agent behind this one (its decisions and stats), or null in the low-level space.
   virtual const WaypointAgent* waypoint_agent() const { return nullptr; }
   // True: the evaluator starts new episodes only once every slot is free, so that all episodes in flight

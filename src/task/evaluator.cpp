@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_io.h"
 #include "core/path_guard.h"
 #include "core/progress.h"
 #include "core/threads.h"
@@ -123,6 +124,7 @@ struct Slot {
   Observation obs;
   Rng rng{0};
   std::vector<PredictionStep> trace;
+  std::vector<StepRecord> steps;  // with EvalConfig::record_steps
 };
 
 }  // namespace
@@ -167,6 +169,8 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
     agent.finish(static_cast<size_t>(&s - slots.data()), s.state, result.episodes[s.episode]);
     result.predictions[ep.episode_id] = std::move(s.trace);
     s.trace.clear();
+    if (cfg.record_steps) result.steps[ep.episode_id] = std::move(s.steps);
+    s.steps.clear();
     s.active = false;
     if (--remaining[ep.scene_id] == 0) cache.release(ep.scene_id);
     s.scene.reset();
@@ -212,6 +216,8 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
     for (size_t k = 0; k < active.size(); ++k) {
       Slot& s = slots[active[k]];
       s.trace.push_back(PredictionStep{s.state.position, s.state.heading, s.state.stopped});
+      if (cfg.record_steps)
+        s.steps.push_back({actions[k], s.state.position, s.state.heading, s.state.collided, agent.step_details(active[k])});
       if (s.state.done) finish(s);
     }
   }
@@ -266,6 +272,7 @@ void write_eval_outputs(const EvalResult& r, const std::string& dir, const std::
   write_stats((fs::path(dir) / ("stats_ckpt_" + tag + "_" + split + ".json")).string(), r.aggregate);
   write_episode_stats((fs::path(dir) / ("stats_ep_ckpt_" + tag + "_" + split + ".json")).string(), r.episodes);
   write_predictions((fs::path(dir) / ("predictions_" + split + ".json")).string(), r.predictions);
+  if (!r.steps.empty()) write_json((fs::path(dir) / ("steps_" + split + ".json")).string(), step_records_json(r.steps));
   std::string md = "# " + r.agent + " on " + split + "\n\n" + metrics_markdown_table({{r.agent, r.aggregate}}, task);
   if (!r.aggregate.failed.empty()) {
     md += "\nEpisodes whose metrics could not be computed (counted as failures):\n\n";

@@ -13,6 +13,7 @@
 #include "task/episode.h"
 #include "task/metrics.h"
 #include "task/objectnav_episode.h"
+#include "task/step_record.h"
 
 namespace rvinav {
 
@@ -23,6 +24,7 @@ struct EvalConfig {
   uint64_t seed = 0;
   int threads = 0;        // 0: num_threads()
   bool progress = true;
+  bool record_steps = false;  // fill EvalResult::steps
 };
 
 struct EvalResult {
@@ -30,6 +32,7 @@ struct EvalResult {
   std::vector<EpisodeMetrics> episodes;  // in input order
   AggregateMetrics aggregate;
   Predictions predictions;
+  StepRecords steps;  // only with EvalConfig::record_steps
   double seconds = 0;
 };
 
@@ -53,7 +56,8 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& episodes, cons
                     const EvalConfig& cfg);
 
 // Writes, into `dir`: stats_ckpt_<tag>_<split>.json, stats_ep_ckpt_<tag>_<split>.json,
-// predictions_<split>.json and results_<split>.md (a Markdown table), all atomically.
+// predictions_<split>.json and results_<split>.md (a Markdown table), and with recorded steps
+// steps_<split>.json (task/step_record.h), all atomically.
 void write_eval_outputs(const EvalResult& r, const std::string& dir, const std::string& tag, const std::string& split,
                         TaskKind task);
 // One Markdown table row set (header + a row per result) over the metrics of `task`.

@@ -69,6 +69,7 @@ void WaypointAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& a
   std::vector<size_t> where;
   for (size_t k = 0; k < steps.size(); ++k) {
     SlotState& s = slot_state(steps[k].slot);
+    s.decided = false;
     if (!s.pending.empty()) {
       actions[k] = s.pending.front();
       s.pending.pop_front();
@@ -95,12 +96,18 @@ void WaypointAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& a
     ++stats_.decisions;
     if (cands[i].empty()) ++stats_.blocked;
     s.decisions.push_back({deciding[i].state->position, deciding[i].state->heading, cands[i], c});
+    s.decided = true;
     if (c == kWaypointStop) continue;  // actions[k] is STOP already
     const std::vector<int> plan = waypoint_actions(cands[i][static_cast<size_t>(c)], sim_.config());
     if (plan.empty()) continue;  // a waypoint at the agent's feet: nothing to execute, so STOP
     s.pending.assign(plan.begin() + 1, plan.end());
     actions[where[i]] = plan.front();
   }
+}
+
+Json WaypointAgent::step_details(size_t slot) const {
+  if (slot >= slots_.size() || !slots_[slot].decided) return Json::object();
+  return {{"decision", slots_[slot].decisions.size() - 1}};
 }
 
 void WaypointAgent::finish(size_t slot, const AgentState&, const EpisodeMetrics&) {

@@ -62,6 +62,8 @@ class WaypointAgent : public Agent {
   void reset(size_t slot, const EvalEpisode& episode) final;
   void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) final;
   void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
+  // {"decision": i} when the last act() took decision i (an index into decisions(slot)) for this slot.
+  Json step_details(size_t slot) const override;
 
   const WaypointRunStats& stats() const { return stats_; }
   // The decisions of the episode last run in `slot` (until the slot is reset).
@@ -87,6 +89,7 @@ class WaypointAgent : public Agent {
     std::vector<WaypointDecision> decisions;
     std::string episode_id;
     bool limit_hit = false;
+    bool decided = false;  // the last act() took a decision (the last of `decisions`)
   };
   SlotState& slot_state(size_t slot);
 

@@ -55,6 +55,7 @@ class CheckpointAgent final : public Agent {
   void reset(size_t slot, const EvalEpisode& e) override { inner_->reset(slot, e); }
   void act(const std::vector<AgentStep>& s, std::vector<int>& a) override { inner_->act(s, a); }
   void finish(size_t slot, const AgentState& st, const EpisodeMetrics& m) override { inner_->finish(slot, st, m); }
+  Json step_details(size_t slot) const override { return inner_->step_details(slot); }
   const WaypointAgent* waypoint_agent() const override { return waypoint_.get(); }
 
  private:

@@ -59,9 +59,13 @@ TEST(WaypointAgents, OracleGraphReachesTheGoalAndCountsItsDecisions) {
   Rng rng(1);
   oracle.reset(0, ep);
   EXPECT_FALSE(oracle.needs_observations());
+  std::vector<size_t> decided;  // step_details' decision indices (what `eval --record-steps` writes), in order
   for (int t = 0; t < cfg.max_steps && !s.done; ++t) {
     std::vector<int> a;
     oracle.act({AgentStep{0, &s, nullptr, &ep, &rng}}, a);
+    const Json details = oracle.step_details(0);
+    if (details.contains("decision")) decided.push_back(details["decision"].get<size_t>());
+    else EXPECT_TRUE(details.empty()) << details.dump();
     sim.step(s, a[0]);
   }
   EXPECT_TRUE(s.stopped);
@@ -71,6 +75,8 @@ TEST(WaypointAgents, OracleGraphReachesTheGoalAndCountsItsDecisions) {
   EXPECT_LE(d.size(), 20u);
   EXPECT_EQ(d.back().choice, kWaypointStop);
   for (size_t i = 0; i + 1 < d.size(); ++i) EXPECT_GE(d[i].choice, 0);
+  ASSERT_EQ(decided.size(), d.size());  // every decision named once, at the step it was taken
+  for (size_t i = 0; i < decided.size(); ++i) EXPECT_EQ(decided[i], i);
 }
 
 TEST(WaypointAgents, DecisionLimitEndsTheEpisodeAndEmptyCandidatesLeaveOnlyStop) {

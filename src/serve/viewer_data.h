@@ -1,0 +1,68 @@
+#pragma once
+// What `rvinav serve` shows, read from the files rvinav already writes under one data folder and returned
+// as JSON for the page's scripts: the training runs (train_log.jsonl, parsed by eval's training_plot),
+// the evaluations (`rvinav eval`'s result folders), one evaluation's episodes, one episode (its map, the
+// reference and agent paths, the waypoint decisions and per-step records when they were written) and the
+// Markdown reports. Every path a request names is relative to the data folder and goes through
+// existing_path_under (core/path_guard.h): no `..`, no absolute path, no link out of the tree.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/config.h"
+
+namespace rvinav {
+
+// A request the data cannot answer: 400 (a malformed parameter) or 404 (nothing there). Errors in the
+// files themselves stay rvinav::Error (the server answers 500 with their one-line message).
+struct ViewerRequestError {
+  int status = 400;
+  std::string message;
+};
+
+struct ViewerLimits {
+  uintmax_t max_file_bytes = 256ull << 20;  // a result file larger than this is refused (413), not read
+  int max_curve_points = 2000;              // train points per run after striding (validation: all)
+  int max_scan_entries = 20000;             // folder entries visited per listing
+  int max_scan_depth = 7;
+};
+
+class ViewerData {
+ public:
+  explicit ViewerData(std::string data_root, std::string reports_root = "", ViewerLimits limits = {});
+
+  // {"training": [{"dir", "lines"}], "evaluations": [{"dir", "split", "tag", "episodes", "success", "spl",
+  //  "steps", "decisions"}], "reports": [{"path"}]}; dirs relative to the data folder.
+  Json index() const;
+  // {"dir", "train": [{"step", "stage", "dagger_iteration", "loss": {...}}], "val": [{"step", "stage",
+  //  "split", "episodes", "metrics": {...}}], "skips", "stride"}.
+  Json curves(const std::string& dir) const;
+  // {"dir", "split", "tag", "aggregate": the stats file, "episodes": [{"id", metrics...}], "steps", "decisions"}.
+  Json evaluation(const std::string& dir, const std::string& split, const std::string& tag) const;
+  // One episode: {"id", "metrics", "instruction", "scene", "map": {"rooms", "objects", "bounds"}, "start",
+  // "goals", "success_radius", "reference", "path": [{"x", "y", "heading", "stop"}], "decisions" (when
+  // the agent decided over waypoints: [{"step", "x", "y", "heading", "candidates": [{"x", "y",
+  // "distance", "score"}], "choice"}]), "steps" (with --record-steps: [{"action", "collided", ...}]),
+  // "video" (a relative path when one was written)}; planar metres (x, -z).
+  Json episode(const std::string& dir, const std::string& split, const std::string& tag, const std::string& id) const;
+  // The Markdown text of a report under the reports folder.
+  std::string report(const std::string& path) const;
+
+  // The file `relative` names under the data folder for /files/ (a regular file of a served type), or a
+  // ViewerRequestError.
+  std::string file(const std::string& relative) const;
+
+ private:
+  std::string under(const std::string& root, const std::string& relative, const char* what) const;
+  std::string read_bounded(const std::string& path) const;
+  Json read_json_bounded(const std::string& path) const;
+
+  std::string root_;
+  std::string reports_;
+  ViewerLimits limits_;
+};
+
+// Content type of a served file by its extension; empty for a type that is not served.
+std::string served_content_type(const std::string& path);
+
+}  // namespace rvinav

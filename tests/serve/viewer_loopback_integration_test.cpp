@@ -1,0 +1,88 @@
+// `rvinav serve` on a loopback socket over a generated run: the JSON an episode page reads, files with
+// ranges, and the binary itself binding 127.0.0.1 by default.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include "core/json_io.h"
+#include "test_support.h"
+#include "viewer_fixture.h"
+
+namespace fs = std::filesystem;
+using namespace rvinav;
+
+TEST(ViewerLoopback, AnEpisodeCarriesItsMapPathsDecisionsAndSteps) {
+  test::ServedViewer v(test::viewer_run());
+  const std::string id = test::viewer_episode_id();
+  const std::string r = test::http_get(v.port(), "/api/episode?dir=results/oracle-graph&split=train&tag=0&id=" + id);
+  ASSERT_EQ(test::http_status(r), 200) << r.substr(0, 400);
+  const Json ep = Json::parse(test::http_body(r));
+  EXPECT_FALSE(ep["instruction"].get<std::string>().empty());
+  EXPECT_GE(ep["map"]["rooms"].size(), 2u);
+  EXPECT_GE(ep["map"]["objects"].size(), 1u);
+  EXPECT_GE(ep["reference"].size(), 2u);
+  ASSERT_EQ(ep["goals"].size(), 1u);
+  // One step record per action; the decisions they name are those of the decisions file, in order.
+  const size_t actions = ep["path"].size() - 1;
+  ASSERT_GE(actions, 1u);
+  ASSERT_EQ(ep["steps"].size(), actions);
+  std::vector<size_t> named;
+  for (const Json& s : ep["steps"]) {
+    EXPECT_TRUE(s["action"].is_number_integer());
+    if (s.contains("decision")) named.push_back(s["decision"].get<size_t>());
+  }
+  ASSERT_FALSE(ep["decisions"].empty());
+  ASSERT_EQ(named.size(), ep["decisions"].size());
+  for (size_t i = 0; i < named.size(); ++i) EXPECT_EQ(named[i], i);
+  // The path's poses are those of VLN-CE's predictions file (the same numbers, converted to planar).
+  const Json preds = read_json((test::viewer_run() / "results" / "oracle-graph" / "predictions_train.json").string());
+  ASSERT_EQ(preds[id].size(), ep["path"].size());
+  EXPECT_NEAR(ep["path"][0]["x"].get<double>(), preds[id][0]["position"][0].get<double>(), 1e-9);
+  EXPECT_NEAR(ep["path"][0]["y"].get<double>(), -preds[id][0]["position"][2].get<double>(), 1e-9);
+  EXPECT_FALSE(ep.contains("video"));  // none was written: none is shown
+}
+
+TEST(ViewerLoopback, FilesComeInRangesAndImpossibleRangesAre416) {
+  test::ServedViewer v(test::viewer_run());
+  const fs::path file = test::viewer_run() / "results" / "oracle-graph" / "steps_train.json";
+  const std::string whole = test::read_text(file);
+  const std::string target = "/files/results/oracle-graph/steps_train.json";
+  std::string r = test::http_get(v.port(), target);
+  ASSERT_EQ(test::http_status(r), 200);
+  EXPECT_EQ(test::http_body(r), whole);
+  r = test::http_get(v.port(), target, "Range: bytes=2-11\r\n");
+  ASSERT_EQ(test::http_status(r), 206) << r.substr(0, 300);
+  EXPECT_EQ(test::http_body(r), whole.substr(2, 10));
+  for (const std::string& bad : std::vector<std::string>{"bytes=99999999999-", "bytes=5-2", "bytes=abc", "bytes=-0",
+                                "bytes=0-1,2-3,4-5,6-7,8-9,10-11,12-13,14-15,16-17",
+                                "bytes=0-18446744073709551615000"})
+    EXPECT_EQ(test::http_status(test::http_get(v.port(), target, "Range: " + bad + "\r\n")), 416) << bad;
+  // A HEAD gets the headers only.
+  r = test::http_exchange(v.port(), "HEAD " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(test::http_status(r), 200);
+  EXPECT_TRUE(test::http_body(r).empty());
+}
+
+TEST(ViewerLoopback, TheBinaryServesOnLoopbackByDefault) {
+  const fs::path out = test::scratch_dir("viewer_binary") / "out.txt";
+  const pid_t pid = test::spawn({test::rvinav_binary(), "serve", "--data", test::viewer_run().string(), "--port", "0"}, {},
+                                out.string());
+  std::string line;
+  for (int i = 0; i < 600 && line.find("http://") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    line = test::read_text(out);
+  }
+  ASSERT_NE(line.find("at http://127.0.0.1:"), std::string::npos) << line;
+  const int port = std::atoi(line.c_str() + line.find("127.0.0.1:") + 10);
+  const std::string r = test::http_get(port, "/api/index");
+  EXPECT_EQ(test::http_status(r), 200) << r;
+  EXPECT_NE(r.find("results/oracle-graph"), std::string::npos);
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(test::wait_exit_within(pid, 30), -SIGTERM);
+  // A data folder that is not there: one line, exit 2.
+  const pid_t bad = test::spawn({test::rvinav_binary(), "serve", "--data", "/nonexistent/rvinav", "--port", "0"}, {}, out.string());
+  EXPECT_EQ(test::wait_exit_within(bad, 60), 2);
+  EXPECT_NE(test::read_text(out).find("/nonexistent/rvinav: --data: not a folder"), std::string::npos) << test::read_text(out);
+}
