@@ -23,6 +23,9 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev  # scripts/fuzz.sh (libFuzzer) and scripts/sanitize.sh (ASan + UBSan)
   fonts-dejavu-core  # cairo draws figure text with it
+  libcpp-httplib-dev  # `rvinav serve` (src/serve/http_server.cpp)
+  libavcodec-dev libavformat-dev libswscale-dev  # `rvinav eval --video`: H.264 (libx264) in MP4
+  ffmpeg chromium  # tests: ffprobe reads the videos back; headless Chromium loads the viewer's pages
 )
 
 if [ "$install" = 1 ]; then

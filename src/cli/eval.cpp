@@ -1,10 +1,12 @@
 // `rvinav eval`: evaluates an agent on a split and writes VLN-CE's result files.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/command_registry.h"
 #include "cli/cli_support.h"
 #include "core/json_io.h"
+#include "task/episode_video.h"
 #include "task/evaluator.h"
 #include "task/waypoint_agent.h"
 
@@ -27,6 +29,9 @@ struct EvalArgs {
   int batch = 16;
   uint64_t seed = 0;
   bool record_steps = false;
+  std::string video_dir;                // --video: MP4s of chosen episodes go here
+  int video_episodes = 3;
+  std::vector<std::string> video_ids;
 };
 
 void run_eval(const EvalArgs& a) {
@@ -44,7 +49,13 @@ void run_eval(const EvalArgs& a) {
   cfg.batch_size = a.batch;
   cfg.max_episodes = a.episodes;
   cfg.seed = a.seed;
-  cfg.record_steps = a.record_steps;
+  cfg.record_steps = a.record_steps || !a.video_dir.empty();  // videos are drawn from the step records
+  if (!a.video_dir.empty()) {  // a wrong --video-ids fails before the evaluation, not after it
+    std::vector<std::string> ids;
+    for (size_t i = 0; i < episodes.size() && (a.episodes < 0 || static_cast<int>(i) < a.episodes); ++i)
+      ids.push_back(episodes[i].episode_id);
+    chosen_video_episodes(VideoSelection{a.video_ids, a.video_episodes}, ids);
+  }
   EvalResult r = evaluate(*agent, episodes, sim, cfg);
   std::string dir = (fs::path(a.data) / "results" / (a.run.empty() ? agent->name() : a.run)).string();
   write_eval_outputs(r, dir, a.tag, a.split, task);
@@ -52,6 +63,18 @@ void run_eval(const EvalArgs& a) {
                    {"episodes_file", episodes_path}, {"num_episodes", r.episodes.size()}, {"seed", a.seed},
                    {"batch", a.batch}, {"record_steps", a.record_steps}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
+  if (!a.video_dir.empty()) {
+    static const std::map<std::string, std::vector<WaypointDecision>> no_decisions;
+    const WaypointAgent* w = agent->waypoint_agent();
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::map<std::string, std::string> videos =
+        write_episode_videos(r, episodes, w ? w->episode_decisions() : no_decisions, sim_cfg, cfg.scenes_dir, a.video_dir,
+                             VideoSelection{a.video_ids, a.video_episodes});
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    resolved["videos"] = {{"dir", a.video_dir}, {"files", videos}, {"seconds", s}};
+    write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
+    std::printf("%zu videos in %s (%.1f s)\n", videos.size(), a.video_dir.c_str(), s);
+  }
   std::printf("%s", metrics_markdown_table({{agent->name(), r.aggregate}}, task).c_str());
   if (const WaypointAgent* w = agent->waypoint_agent()) {
     const WaypointRunStats& st = w->stats();
@@ -89,6 +112,14 @@ const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cmd->add_flag("--record-steps", a->record_steps,
                 "also write steps_<split>.json: every action with its pose and what the agent tells about it "
                 "(for `rvinav serve`'s step slider)");
+  auto* video = cmd->add_option("--video", a->video_dir,
+                                "write an MP4 per chosen episode into DIR (RGB, depth, map, instruction; H.264); implies "
+                                "--record-steps");
+  cmd->add_option("--video-episodes", a->video_episodes, "videos of the first N evaluated episodes")
+      ->check(CLI::Range(0, 100000))
+      ->needs(video)
+      ->capture_default_str();
+  cmd->add_option("--video-ids", a->video_ids, "videos of these episode ids instead (A,B,...)")->delimiter(',')->needs(video);
   cmd->require_subcommand(0, 1);  // `eval waypoints` (torch_waypoints.cpp) scores a waypoint predictor instead
   cmd->callback([a, cmd] {
     if (cmd->get_subcommands().empty()) run_eval(*a);

@@ -84,6 +84,16 @@ std::string ViewerData::under(const std::string& root, const std::string& relati
   return *p;
 }
 
+std::optional<std::string> ViewerData::relative_under_root(const std::string& recorded) const {
+  if (recorded.empty() || recorded.find('\0') != std::string::npos) return std::nullopt;
+  std::error_code ec;
+  const fs::path abs = fs::weakly_canonical(fs::absolute(recorded, ec), ec);
+  if (ec) return std::nullopt;
+  const std::string rel = relative_to(abs, root_);
+  if (rel.empty() || rel == "." || !stays_under(rel)) return std::nullopt;
+  return rel;
+}
+
 std::string ViewerData::read_bounded(const std::string& path) const {
   std::error_code ec;
   const uintmax_t size = fs::file_size(path, ec);
@@ -199,16 +209,13 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
   const std::string cfg_path = under(root_, dir + "/config_eval_" + split + ".json", "evaluation config");
   const Json cfg = read_json_bounded(cfg_path);
   const std::string episodes_file = cfg.value("episodes_file", std::string());
-  std::error_code ec;
-  const fs::path abs = fs::weakly_canonical(fs::absolute(episodes_file, ec), ec);
-  const std::string rel_file = relative_to(abs, root_);
-  if (episodes_file.empty() || ec || rel_file.empty() || rel_file.rfind("..", 0) == 0)
-    refuse(404, "episodes file of this evaluation is not under the served folder: " + episodes_file);
-  const std::string file = under(root_, rel_file, "episodes file");
+  const std::optional<std::string> rel_file = relative_under_root(episodes_file);
+  if (!rel_file) refuse(404, "episodes file of this evaluation is not under the served folder: " + episodes_file);
+  const std::string file = under(root_, *rel_file, "episodes file");
   const TaskKind task = cfg.value("task", std::string("vln")) == "objectnav" ? TaskKind::kObjectNav : TaskKind::kVln;
   const std::vector<EvalEpisode> episodes = load_eval_episodes_file(file, task);
   auto it = std::find_if(episodes.begin(), episodes.end(), [&](const EvalEpisode& e) { return e.episode_id == id; });
-  if (it == episodes.end()) fail(rel_file, "episode " + id, "", "not in the episodes file the evaluation names");
+  if (it == episodes.end()) fail(*rel_file, "episode " + id, "", "not in the episodes file the evaluation names");
   const EvalEpisode& ep = *it;
   out["instruction"] = ep.instruction_text;
   out["scene"] = ep.scene_id;
@@ -284,17 +291,13 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
     }
     out["decisions"] = list;
   }
-  // A video of this episode (`eval --video`): videos/<split>/episode_<id>_*.mp4 beside the results.
-  const std::string video_prefix = "episode_" + id + "_";
-  if (std::optional<std::string> vdir = existing_path_under(root_, dir + "/videos/" + split)) {
-    for (const auto& e : fs::directory_iterator(*vdir, ec)) {
-      const std::string n = e.path().filename().string();
-      if (n.rfind(video_prefix, 0) == 0 && e.path().extension() == ".mp4" &&
-          existing_path_under(root_, dir + "/videos/" + split + "/" + n)) {
-        out["video"] = dir + "/videos/" + split + "/" + n;
-        break;
-      }
-    }
+  // A video of this episode when the evaluation wrote one (`eval --video DIR`, named in its config) under --data.
+  if (cfg.contains("videos") && cfg["videos"].is_object() && cfg["videos"].contains("files") &&
+      cfg["videos"]["files"].is_object() && cfg["videos"]["files"].contains(id) && cfg["videos"]["files"][id].is_string()) {
+    const std::string video_dir = cfg["videos"].value("dir", std::string());
+    const std::string name = cfg["videos"]["files"][id].get<std::string>();
+    if (std::optional<std::string> rel = relative_under_root(video_dir))
+      if (safe_file_name(name) == name && existing_path_under(root_, *rel + "/" + name)) out["video"] = *rel + "/" + name;
   }
   return out;
 }

@@ -54,6 +54,9 @@ class ViewerData {
 
  private:
   std::string under(const std::string& root, const std::string& relative, const char* what) const;
+  // A path an evaluation recorded (its episodes file, its video folder: absolute, or relative to where
+  // rvinav ran, i.e. here) as a path relative to the data folder; nullopt when it lies outside.
+  std::optional<std::string> relative_under_root(const std::string& recorded) const;
   std::string read_bounded(const std::string& path) const;
   Json read_json_bounded(const std::string& path) const;
 

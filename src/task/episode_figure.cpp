@@ -71,6 +71,8 @@ class Canvas {
     });
   }
   double ppm() const { return ppm_; }
+  cairo_surface_t* surface() { return surface_; }
+  int height() const { return height_; }
 
  private:
   double ppm_, minx_, maxy_, margin_ = 30;
@@ -289,6 +291,56 @@ void draw_floor_plan(const Scene& scene, const std::string& png_path, double ppm
   c.save(png_path);
 }
 
+namespace {
+
+// The goal(s) and the success radius.
+void draw_goals(Canvas& c, const EpisodeFigure& fig) {
+  cairo_t* cr = c.cr();
+  const double ppm = c.ppm();
+  if (fig.goals.empty()) return;
+  if (fig.goals_are_view_points) {
+    c.colour({0.95, 0.60, 0.05}, 0.6);
+    for (const auto& g : fig.goals) {
+      Vec2 p = habitat_to_planar(g);
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, c.u(p.x), c.v(p.y), 1.5, 0, 2 * kPi);
+      cairo_fill(cr);
+    }
+    return;
+  }
+  Vec2 g = habitat_to_planar(fig.goals[0]);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, c.u(g.x), c.v(g.y), fig.success_radius * ppm, 0, 2 * kPi);
+  c.colour({0.95, 0.60, 0.05}, 0.12);
+  cairo_fill_preserve(cr);
+  c.colour({0.95, 0.60, 0.05}, 0.9);
+  double d[] = {5, 4};
+  cairo_set_dash(cr, d, 2, 0);
+  cairo_set_line_width(cr, 1.5);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, c.u(g.x), c.v(g.y), 6, 0, 2 * kPi);
+  cairo_fill(cr);
+}
+
+// Start: a disc with an arrow along the start heading.
+void draw_start(Canvas& c, const EpisodeFigure& fig) {
+  cairo_t* cr = c.cr();
+  Vec2 s = habitat_to_planar(fig.start);
+  c.colour({0.10, 0.65, 0.20});
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, c.u(s.x), c.v(s.y), 6, 0, 2 * kPi);
+  cairo_fill(cr);
+  Vec2 tip = s + Vec2{std::cos(fig.start_heading), std::sin(fig.start_heading)} * 0.6;
+  cairo_set_line_width(cr, 2.5);
+  c.move(s);
+  c.line(tip);
+  cairo_stroke(cr);
+}
+
+}  // namespace
+
 void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std::string& png_path, double ppm) {
   Aabb b = planar_bounds(scene);
   // Measure the caption first so the canvas is tall enough for it.
@@ -304,46 +356,11 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
   Canvas c(b, ppm, 18.0 * lines.size() + 16);
   cairo_t* cr = c.cr();
   draw_plan(c, scene);
-  if (!fig.goals.empty()) {
-    if (fig.goals_are_view_points) {
-      c.colour({0.95, 0.60, 0.05}, 0.6);
-      for (const auto& g : fig.goals) {
-        Vec2 p = habitat_to_planar(g);
-        cairo_new_sub_path(cr);
-        cairo_arc(cr, c.u(p.x), c.v(p.y), 1.5, 0, 2 * kPi);
-        cairo_fill(cr);
-      }
-    } else {
-      Vec2 g = habitat_to_planar(fig.goals[0]);
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, c.u(g.x), c.v(g.y), fig.success_radius * ppm, 0, 2 * kPi);
-      c.colour({0.95, 0.60, 0.05}, 0.12);
-      cairo_fill_preserve(cr);
-      c.colour({0.95, 0.60, 0.05}, 0.9);
-      double d[] = {5, 4};
-      cairo_set_dash(cr, d, 2, 0);
-      cairo_set_line_width(cr, 1.5);
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-      cairo_new_sub_path(cr);
-      cairo_arc(cr, c.u(g.x), c.v(g.y), 6, 0, 2 * kPi);
-      cairo_fill(cr);
-    }
-  }
+  draw_goals(c, fig);
   draw_path(c, fig.reference, {0.15, 0.35, 0.85}, 3.0, false);
   draw_path(c, fig.agent_path, {0.85, 0.15, 0.15}, 2.0, true);
   draw_decisions(c, fig.decisions);
-  // Start: a disc with an arrow along the start heading.
-  Vec2 s = habitat_to_planar(fig.start);
-  c.colour({0.10, 0.65, 0.20});
-  cairo_new_sub_path(cr);
-  cairo_arc(cr, c.u(s.x), c.v(s.y), 6, 0, 2 * kPi);
-  cairo_fill(cr);
-  Vec2 tip = s + Vec2{std::cos(fig.start_heading), std::sin(fig.start_heading)} * 0.6;
-  cairo_set_line_width(cr, 2.5);
-  c.move(s);
-  c.line(tip);
-  cairo_stroke(cr);
+  draw_start(c, fig);
   draw_legend_and_scale(c, fig.title, !fig.agent_path.empty(), fig.agent_label);
   c.colour({0, 0, 0});
   cairo_set_font_size(cr, 13);
@@ -354,6 +371,63 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
     y += 18;
   }
   c.save(png_path);
+}
+
+struct EpisodeFigureFrames::Impl {
+  Aabb bounds;
+  double ppm = 40;
+  std::unique_ptr<Canvas> background;
+};
+
+EpisodeFigureFrames::EpisodeFigureFrames(const Scene& scene, const EpisodeFigure& fig, double ppm)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->bounds = planar_bounds(scene);
+  impl_->ppm = ppm;
+  impl_->background = std::make_unique<Canvas>(impl_->bounds, ppm, 0);
+  Canvas& c = *impl_->background;
+  draw_plan(c, scene);
+  draw_goals(c, fig);
+  draw_path(c, fig.reference, {0.15, 0.35, 0.85}, 3.0, false);
+  draw_start(c, fig);
+  draw_legend_and_scale(c, fig.title, true, fig.agent_label);
+  cairo_surface_flush(c.surface());
+}
+
+EpisodeFigureFrames::~EpisodeFigureFrames() = default;
+
+int EpisodeFigureFrames::width() const { return impl_->background->width(); }
+int EpisodeFigureFrames::height() const { return impl_->background->height(); }
+
+ImageU8 EpisodeFigureFrames::frame(const std::vector<Vec3>& agent_path, const Vec3& position, double heading,
+                                   const FigureDecision* decision) const {
+  Canvas c(impl_->bounds, impl_->ppm, 0);
+  cairo_t* cr = c.cr();
+  cairo_set_source_surface(cr, impl_->background->surface(), 0, 0);
+  cairo_paint(cr);
+  draw_path(c, agent_path, {0.85, 0.15, 0.15}, 2.0, true);
+  if (decision) draw_decisions(c, {*decision});
+  // The agent: a red arrow head along its heading.
+  const Vec2 p = habitat_to_planar(position);
+  const Vec2 f{std::cos(heading), std::sin(heading)}, l{-f.y, f.x};
+  c.colour({0.85, 0.15, 0.15});
+  c.move(p + f * 0.35);
+  c.line(p - f * 0.2 + l * 0.2);
+  c.line(p - f * 0.2 - l * 0.2);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+  cairo_surface_flush(c.surface());
+  // Cairo's ARGB32 is native-endian premultiplied; the canvas is opaque, so B, G, R bytes are the colour.
+  ImageU8 out(c.width(), c.height(), 3);
+  const unsigned char* data = cairo_image_surface_get_data(c.surface());
+  const int stride = cairo_image_surface_get_stride(c.surface());
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      const uint32_t px = *reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(y) * stride + 4 * x);
+      out.at(x, y, 0) = static_cast<uint8_t>(px >> 16);
+      out.at(x, y, 1) = static_cast<uint8_t>(px >> 8);
+      out.at(x, y, 2) = static_cast<uint8_t>(px);
+    }
+  return out;
 }
 
 }  // namespace rvinav

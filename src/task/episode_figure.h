@@ -2,10 +2,12 @@
 // Top-down episode pictures (`rvinav show`): the floor plan with rooms labelled and objects as coloured
 // footprints, the reference path, the agent's path, start, goal and success radius, and the instruction as
 // a caption. Drawn with cairo so text and anti-aliasing are real.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/geometry.h"
+#include "core/image.h"
 #include "nav/nav_graph.h"
 #include "scene/scene.h"
 
@@ -36,6 +38,24 @@ struct EpisodeFigure {
 // Writes a PNG at `pixels_per_metre` (atomic). Throws Error when the file cannot be written.
 void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std::string& png_path,
                          double pixels_per_metre = 40);
+
+// The frames of an episode's video (task/episode_video.h): the figure's fixed part — plan, goal, reference,
+// start, legend; `fig`'s agent path and decisions are not drawn — is drawn once, and each frame adds the
+// agent's path so far, the decision in force (its candidates and choice) and the agent as an arrow.
+class EpisodeFigureFrames {
+ public:
+  EpisodeFigureFrames(const Scene& scene, const EpisodeFigure& fig, double pixels_per_metre);
+  ~EpisodeFigureFrames();
+  int width() const;
+  int height() const;
+  // RGB, width() x height().
+  ImageU8 frame(const std::vector<Vec3>& agent_path, const Vec3& position, double heading,
+                const FigureDecision* decision) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Just the floor plan (rooms, walls, objects, labels), for galleries.
 // With a navigation graph (DESIGN §4a) its edges and nodes are drawn over it (doorway nodes in orange).

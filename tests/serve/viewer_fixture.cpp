@@ -36,7 +36,9 @@ fs::path make_run() {
   run_rvinav("--set episodes.min_geodesic=4 --set episodes.max_geodesic=8 episodes generate --scenes " + R +
                  "/scene_datasets/synth --out " + R + "/datasets/r2r_synth --per-scene 4",
              log);
-  run_rvinav("--set sim.num_views=4 eval --data " + R + " --agent oracle-graph --split train --episodes 4 --record-steps", log);
+  run_rvinav("--set sim.num_views=4 eval --data " + R + " --agent oracle-graph --split train --episodes 4 --record-steps --video " + R +
+                 "/results/oracle-graph/videos --video-ids 2",
+             log);
   // A training log as the trainer writes it (train/trainer.cpp): train lines with loss terms, one validation.
   fs::create_directories(root / "checkpoints" / "tiny");
   std::ofstream f(root / "checkpoints" / "tiny" / "train_log.jsonl");

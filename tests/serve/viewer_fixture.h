@@ -1,6 +1,6 @@
 #pragma once
 // What the viewer's tests share: a small generated run (3 houses, episodes, an oracle-graph evaluation
-// with per-step records and a training log in the trainer's format), a raw-socket HTTP exchange (the
+// with per-step records, a video of episode 2, and a training log in the trainer's format), a raw-socket HTTP exchange (the
 // fuzz test sends bytes no client library would), and the server on a free loopback port.
 #include <filesystem>
 #include <memory>

@@ -41,7 +41,23 @@ TEST(ViewerLoopback, AnEpisodeCarriesItsMapPathsDecisionsAndSteps) {
   ASSERT_EQ(preds[id].size(), ep["path"].size());
   EXPECT_NEAR(ep["path"][0]["x"].get<double>(), preds[id][0]["position"][0].get<double>(), 1e-9);
   EXPECT_NEAR(ep["path"][0]["y"].get<double>(), -preds[id][0]["position"][2].get<double>(), 1e-9);
-  EXPECT_FALSE(ep.contains("video"));  // none was written: none is shown
+  if (id != "2") EXPECT_FALSE(ep.contains("video"));  // none was written: none is shown
+}
+
+TEST(ViewerLoopback, AnEpisodeWithAVideoLinksItAndTheVideoStreamsInRanges) {
+  test::ServedViewer v(test::viewer_run());
+  const std::string r = test::http_get(v.port(), "/api/episode?dir=results/oracle-graph&split=train&tag=0&id=2");
+  ASSERT_EQ(test::http_status(r), 200) << r.substr(0, 400);
+  const Json ep = Json::parse(test::http_body(r));
+  ASSERT_TRUE(ep.contains("video")) << ep.dump().substr(0, 300);
+  const std::string video = ep["video"].get<std::string>();
+  EXPECT_EQ(video.rfind("results/oracle-graph/videos/episode_2_sr", 0), 0u) << video;
+  const std::string bytes = test::read_text(test::viewer_run() / video);
+  ASSERT_GT(bytes.size(), 1000u);
+  const std::string part = test::http_get(v.port(), "/files/" + video, "Range: bytes=100-1099\r\n");
+  ASSERT_EQ(test::http_status(part), 206);
+  EXPECT_NE(part.find("Content-Type: video/mp4"), std::string::npos);
+  EXPECT_EQ(test::http_body(part), bytes.substr(100, 1000));
 }
 
 TEST(ViewerLoopback, FilesComeInRangesAndImpossibleRangesAre416) {
