@@ -31,6 +31,8 @@ int wait_exit(pid_t pid);
 int wait_exit_within(pid_t pid, double seconds);
 // The message of the rvinav::Error that f() throws, "" when it throws none (other exceptions propagate).
 std::string error_of(const std::function<void()>& f);
+// What a shell command prints on stdout, without the trailing newlines ("" when it cannot start).
+std::string command_output(const std::string& command);
 // The whole file ("" when missing).
 std::string read_text(const std::filesystem::path& path);
 

@@ -67,7 +67,7 @@ std::string served_content_type(const std::string& path) {
 }
 
 ViewerData::ViewerData(std::string data_root, std::string reports_root, ViewerLimits limits)
-    : root_(std::move(data_root)), reports_(std::move(reports_root)), limits_(limits) {
+    : root_(std::move(data_root)), given_root_(root_), reports_(std::move(reports_root)), limits_(limits) {
   std::error_code ec;
   if (!fs::is_directory(root_, ec)) fail(root_, "", "--data", "not a folder");
   root_ = fs::canonical(root_).string();
@@ -84,12 +84,27 @@ std::string ViewerData::under(const std::string& root, const std::string& relati
   return *p;
 }
 
+std::string ViewerData::linked_under(const std::string& relative, const char* what) const {
+  if (relative.size() > 1024) refuse(414, std::string(what) + ": path too long");
+  if (relative.find('\0') != std::string::npos || !stays_under(relative))
+    refuse(404, std::string(what) + ": not under the served folder");
+  const fs::path p = fs::path(root_) / relative;
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) refuse(404, std::string(what) + ": no such file under the served folder");
+  return p.string();
+}
+
 std::optional<std::string> ViewerData::relative_under_root(const std::string& recorded) const {
   if (recorded.empty() || recorded.find('\0') != std::string::npos) return std::nullopt;
   std::error_code ec;
-  const fs::path abs = fs::weakly_canonical(fs::absolute(recorded, ec), ec);
+  // Lexically: a recorded data/datasets/... stays that even where datasets/ is a link the user made.
+  const fs::path abs = fs::absolute(recorded, ec).lexically_normal();
   if (ec) return std::nullopt;
-  const std::string rel = relative_to(abs, root_);
+  std::string rel = relative_to(abs, root_);
+  if (rel.rfind("..", 0) == 0) {  // the root was given through a link: compare with its spelling as given
+    const fs::path given = fs::absolute(given_root_, ec).lexically_normal();
+    rel = relative_to(abs, given);
+  }
   if (rel.empty() || rel == "." || !stays_under(rel)) return std::nullopt;
   return rel;
 }
@@ -211,7 +226,7 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
   const std::string episodes_file = cfg.value("episodes_file", std::string());
   const std::optional<std::string> rel_file = relative_under_root(episodes_file);
   if (!rel_file) refuse(404, "episodes file of this evaluation is not under the served folder: " + episodes_file);
-  const std::string file = under(root_, *rel_file, "episodes file");
+  const std::string file = linked_under(*rel_file, "episodes file");
   const TaskKind task = cfg.value("task", std::string("vln")) == "objectnav" ? TaskKind::kObjectNav : TaskKind::kVln;
   const std::vector<EvalEpisode> episodes = load_eval_episodes_file(file, task);
   auto it = std::find_if(episodes.begin(), episodes.end(), [&](const EvalEpisode& e) { return e.episode_id == id; });
@@ -229,7 +244,7 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
   out["reference"] = reference;
 
   // The map: rooms and object footprints of the scene (the sidecar and the .glb under scene_datasets/).
-  const std::string glb = under(root_, "scene_datasets/" + ep.scene_id, "scene");
+  const std::string glb = linked_under("scene_datasets/" + ep.scene_id, "scene");
   const Scene scene = load_scene(glb);
   Json rooms = Json::array(), objects = Json::array();
   for (const Room& r : scene.rooms) {

@@ -4,7 +4,9 @@
 // the evaluations (`rvinav eval`'s result folders), one evaluation's episodes, one episode (its map, the
 // reference and agent paths, the waypoint decisions and per-step records when they were written) and the
 // Markdown reports. Every path a request names is relative to the data folder and goes through
-// existing_path_under (core/path_guard.h): no `..`, no absolute path, no link out of the tree.
+// existing_path_under (core/path_guard.h): no `..`, no absolute path, no link out of the tree. Only the
+// scene and episodes an evaluation names may lie behind a link the user made (linked_under): they are read,
+// never served.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -57,10 +59,15 @@ class ViewerData {
   // A path an evaluation recorded (its episodes file, its video folder: absolute, or relative to where
   // rvinav ran, i.e. here) as a path relative to the data folder; nullopt when it lies outside.
   std::optional<std::string> relative_under_root(const std::string& recorded) const;
+  // The file root / relative for what the viewer reads but never serves as bytes — the scene and the episodes
+  // file an evaluation names — checked lexically (no `..`, not absolute) as path_guard's resolve_under does,
+  // so that the links users make (data/scene_datasets/mp3d → the scans) keep working. 404 when missing.
+  std::string linked_under(const std::string& relative, const char* what) const;
   std::string read_bounded(const std::string& path) const;
   Json read_json_bounded(const std::string& path) const;
 
-  std::string root_;
+  std::string root_;        // canonical
+  std::string given_root_;  // as the user spelled it
   std::string reports_;
   ViewerLimits limits_;
 };

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -16,23 +15,10 @@ using namespace rvinav;
 
 namespace {
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  ::pclose(p);
-  return out;
-}
-
 // "codec,width,height,frames" as ffprobe counts them by decoding.
 std::string probe(const fs::path& f) {
-  std::string s = run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" + f.string() + "'");
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-  return s;
+  return test::command_output("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                              "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" + f.string() + "'");
 }
 
 }  // namespace
@@ -56,7 +42,7 @@ TEST(VideoEncoder, WritesH264FramesThatFfprobeCountsAndADecoderReadsBack) {
   EXPECT_EQ(probe(f), "h264,64,48,10");
   // The last frame decoded as raw RGB: red on the left, dark on the right (lossy, so with a tolerance).
   const fs::path raw = dir / "last.rgb";
-  run("ffmpeg -v error -sseof -0.1 -i '" + f.string() + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -y '" + raw.string() + "'");
+  test::command_output("ffmpeg -v error -sseof -0.1 -i '" + f.string() + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -y '" + raw.string() + "'");
   const std::string px = test::read_text(raw);
   ASSERT_EQ(px.size(), 64u * 48u * 3u);
   auto red = [&](int x, int y) { return static_cast<unsigned char>(px[(static_cast<size_t>(y) * 64 + x) * 3]); };

@@ -102,3 +102,24 @@ TEST(ViewerLoopback, TheBinaryServesOnLoopbackByDefault) {
   EXPECT_EQ(test::wait_exit_within(bad, 60), 2);
   EXPECT_NE(test::read_text(out).find("/nonexistent/rvinav: --data: not a folder"), std::string::npos) << test::read_text(out);
 }
+
+// VLN-CE users link data/scene_datasets/<set> to where the scans live: the episode page still reads the scene
+// and the episodes through such links, while /files/ serves no byte from behind them.
+TEST(ViewerLoopback, LinkedScenesAndDatasetsAreReadButNotServed) {
+  const fs::path root = test::scratch_dir("viewer_linked");
+  fs::create_directories(root / "data" / "results");
+  fs::create_symlink(test::viewer_run() / "scene_datasets", root / "data" / "scene_datasets");
+  fs::create_symlink(test::viewer_run() / "datasets", root / "data" / "datasets");
+  fs::copy(test::viewer_run() / "results" / "oracle-graph", root / "data" / "results" / "oracle-graph", fs::copy_options::recursive);
+  // The copied config names the episodes file under the original run; point it at the linked spelling.
+  const fs::path cfg_path = root / "data" / "results" / "oracle-graph" / "config_eval_train.json";
+  Json cfg = read_json(cfg_path.string());
+  cfg["episodes_file"] = (root / "data" / "datasets" / "r2r_synth" / "train" / "train.json.gz").string();
+  std::ofstream(cfg_path) << cfg.dump();
+  test::ServedViewer v(root / "data");
+  const std::string id = test::viewer_episode_id();
+  const std::string r = test::http_get(v.port(), "/api/episode?dir=results/oracle-graph&split=train&tag=0&id=" + id);
+  ASSERT_EQ(test::http_status(r), 200) << r.substr(0, 400);
+  EXPECT_GE(Json::parse(test::http_body(r))["map"]["rooms"].size(), 2u);
+  EXPECT_EQ(test::http_status(test::http_get(v.port(), "/files/scene_datasets/synth/synth_000000/synth_000000.scene.json")), 404);
+}

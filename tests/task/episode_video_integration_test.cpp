@@ -22,16 +22,6 @@ int run_rvinav(const std::string& args, const fs::path& log) {
   return std::system(cmd.c_str());
 }
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while (p && (n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  if (p) ::pclose(p);
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
 
 }  // namespace
 
@@ -65,7 +55,7 @@ TEST(EpisodeVideo, EvalWritesOneMp4PerChosenEpisodeWithAFramePerPose) {
     EXPECT_EQ(name.get<std::string>(), episode_video_name(id, m));
     EXPECT_EQ(name.get<std::string>().rfind("episode_" + id + "_sr", 0), 0u);
     const fs::path f = fs::path(videos) / name.get<std::string>();
-    const std::string probe = run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+    const std::string probe = test::command_output("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                                   "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" + f.string() + "'");
     int w = 0, h = 0, frames = 0;
     char codec[32] = {0};
@@ -78,7 +68,7 @@ TEST(EpisodeVideo, EvalWritesOneMp4PerChosenEpisodeWithAFramePerPose) {
 
     // The first frame's top-left view is the forward RGB view at the start pose, as the renderer draws it.
     const fs::path raw = root / ("first_" + id + ".rgb");
-    run("ffmpeg -v error -i '" + f.string() + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -y '" + raw.string() + "'");
+    test::command_output("ffmpeg -v error -i '" + f.string() + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -y '" + raw.string() + "'");
     const std::string px = test::read_text(raw);
     ASSERT_EQ(px.size(), static_cast<size_t>(w) * h * 3);
     const Json eps = read_json(R + "/datasets/r2r_synth/val_unseen/val_unseen.json.gz");
