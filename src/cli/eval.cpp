@@ -6,6 +6,7 @@
 #include "cli/command_registry.h"
 #include "cli/cli_support.h"
 #include "core/json_io.h"
+#include "core/path_guard.h"
 #include "task/episode_video.h"
 #include "task/evaluator.h"
 #include "task/waypoint_agent.h"
@@ -59,7 +60,12 @@ void run_eval(const EvalArgs& a) {
   EvalResult r = evaluate(*agent, episodes, sim, cfg);
   std::string dir = (fs::path(a.data) / "results" / (a.run.empty() ? agent->name() : a.run)).string();
   write_eval_outputs(r, dir, a.tag, a.split, task);
-  Json resolved = {{"command", "eval"}, {"agent", a.agent}, {"action_space", a.action_space}, {"task", a.task}, {"split", a.split},
+  // Paths inside --data are also recorded relative to it, so `rvinav serve --data` finds them from anywhere.
+  auto in_data = [&](const std::string& p) {
+    const std::string rel = fs::absolute(p).lexically_normal().lexically_relative(fs::absolute(a.data).lexically_normal()).generic_string();
+    return stays_under(rel) ? rel : std::string();
+  };
+  Json resolved = {{"episodes_file_in_data", in_data(episodes_path)}, {"command", "eval"}, {"agent", a.agent}, {"action_space", a.action_space}, {"task", a.task}, {"split", a.split},
                    {"episodes_file", episodes_path}, {"num_episodes", r.episodes.size()}, {"seed", a.seed},
                    {"batch", a.batch}, {"record_steps", a.record_steps}, {"sim", sim_cfg}, {"config", cli::resolved_config().json()}};
   write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
@@ -71,7 +77,7 @@ void run_eval(const EvalArgs& a) {
         write_episode_videos(r, episodes, w ? w->episode_decisions() : no_decisions, sim_cfg, cfg.scenes_dir, a.video_dir,
                              VideoSelection{a.video_ids, a.video_episodes});
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    resolved["videos"] = {{"dir", a.video_dir}, {"files", videos}, {"seconds", s}};
+    resolved["videos"] = {{"dir", a.video_dir}, {"dir_in_data", in_data(a.video_dir)}, {"files", videos}, {"seconds", s}};
     write_json((fs::path(dir) / ("config_eval_" + a.split + ".json")).string(), resolved, 2);
     std::printf("%zu videos in %s (%.1f s)\n", videos.size(), a.video_dir.c_str(), s);
   }

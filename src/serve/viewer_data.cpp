@@ -109,6 +109,15 @@ std::optional<std::string> ViewerData::relative_under_root(const std::string& re
   return rel;
 }
 
+std::optional<std::string> ViewerData::recorded_under_root(const Json& record, const char* in_data_key,
+                                                           const std::string& recorded) const {
+  if (record.contains(in_data_key) && record[in_data_key].is_string()) {
+    const std::string rel = record[in_data_key].get<std::string>();
+    if (stays_under(rel) && rel.find('\0') == std::string::npos) return rel;
+  }
+  return relative_under_root(recorded);
+}
+
 std::string ViewerData::read_bounded(const std::string& path) const {
   std::error_code ec;
   const uintmax_t size = fs::file_size(path, ec);
@@ -224,7 +233,7 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
   const std::string cfg_path = under(root_, dir + "/config_eval_" + split + ".json", "evaluation config");
   const Json cfg = read_json_bounded(cfg_path);
   const std::string episodes_file = cfg.value("episodes_file", std::string());
-  const std::optional<std::string> rel_file = relative_under_root(episodes_file);
+  const std::optional<std::string> rel_file = recorded_under_root(cfg, "episodes_file_in_data", episodes_file);
   if (!rel_file) refuse(404, "episodes file of this evaluation is not under the served folder: " + episodes_file);
   const std::string file = linked_under(*rel_file, "episodes file");
   const TaskKind task = cfg.value("task", std::string("vln")) == "objectnav" ? TaskKind::kObjectNav : TaskKind::kVln;
@@ -311,7 +320,7 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
       cfg["videos"]["files"].is_object() && cfg["videos"]["files"].contains(id) && cfg["videos"]["files"][id].is_string()) {
     const std::string video_dir = cfg["videos"].value("dir", std::string());
     const std::string name = cfg["videos"]["files"][id].get<std::string>();
-    if (std::optional<std::string> rel = relative_under_root(video_dir))
+    if (std::optional<std::string> rel = recorded_under_root(cfg["videos"], "dir_in_data", video_dir))
       if (safe_file_name(name) == name && existing_path_under(root_, *rel + "/" + name)) out["video"] = *rel + "/" + name;
   }
   return out;

@@ -59,6 +59,8 @@ class ViewerData {
   // A path an evaluation recorded (its episodes file, its video folder: absolute, or relative to where
   // rvinav ran, i.e. here) as a path relative to the data folder; nullopt when it lies outside.
   std::optional<std::string> relative_under_root(const std::string& recorded) const;
+  // The same, preferring record[in_data_key], the path eval also writes relative to its --data.
+  std::optional<std::string> recorded_under_root(const Json& record, const char* in_data_key, const std::string& recorded) const;
   // The file root / relative for what the viewer reads but never serves as bytes — the scene and the episodes
   // file an evaluation names — checked lexically (no `..`, not absolute) as path_guard's resolve_under does,
   // so that the links users make (data/scene_datasets/mp3d → the scans) keep working. 404 when missing.

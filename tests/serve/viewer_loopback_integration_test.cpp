@@ -111,9 +111,12 @@ TEST(ViewerLoopback, LinkedScenesAndDatasetsAreReadButNotServed) {
   fs::create_symlink(test::viewer_run() / "scene_datasets", root / "data" / "scene_datasets");
   fs::create_symlink(test::viewer_run() / "datasets", root / "data" / "datasets");
   fs::copy(test::viewer_run() / "results" / "oracle-graph", root / "data" / "results" / "oracle-graph", fs::copy_options::recursive);
-  // The copied config names the episodes file under the original run; point it at the linked spelling.
+  // The copied config names the episodes file under the original run; point it at the linked spelling (and
+  // drop the path relative to --data that eval also writes, so the recorded absolute one is what is read).
   const fs::path cfg_path = root / "data" / "results" / "oracle-graph" / "config_eval_train.json";
   Json cfg = read_json(cfg_path.string());
+  ASSERT_EQ(cfg["episodes_file_in_data"], "datasets/r2r_synth/train/train.json.gz");
+  cfg.erase("episodes_file_in_data");
   cfg["episodes_file"] = (root / "data" / "datasets" / "r2r_synth" / "train" / "train.json.gz").string();
   std::ofstream(cfg_path) << cfg.dump();
   test::ServedViewer v(root / "data");

@@ -134,8 +134,9 @@ async function pageEvaluation(p) {
 // ------------------------------------------------------------------ one episode
 function drawMap(ep, others) {
   const [x0, y0, x1, y1] = ep.map.bounds;
-  const m = 0.5, scale = 60;
+  const m = 0.5;
   const w = (x1 - x0 + 2 * m), h = (y1 - y0 + 2 * m);
+  const scale = Math.min(60, 600 / Math.max(w, h));  // pixels per metre: at most 600 px either way
   const s = svg('svg', { id: 'map', class: 'map', width: Math.round(w * scale), height: Math.round(h * scale),
     viewBox: `${x0 - m} ${-(y1 + m)} ${w} ${h}` });
   const P = q => `${q[0]},${-q[1]}`;  // planar (x, y), y up → SVG y down
@@ -229,10 +230,11 @@ async function pageEpisode(p) {
   const head = el('p', {}, `scene ${ep.scene} · SR ${pct(m.success)} · SPL ${pct(m.spl)} · NE ${num(m.distance_to_goal)} m · ` +
     `nDTW ${pct(m.ndtw)} · ${T} actions` + (ep.decisions ? ` · ${ep.decisions.length} decisions` : '') +
     (ep.steps ? '' : ' · no per-step records (eval --record-steps)'));
-  const left = el('div', { class: 'panel' }, map, el('br'), slider, legend);
-  const right = el('div', { class: 'panel' }, info);
+  const left = el('div', { class: 'panel episode-map' }, map, el('br'), slider, legend);
+  const right = el('div', { class: 'panel episode-step' }, info);
   if (ep.video) right.append(el('video', { id: 'video', controls: '', width: 480, src: 'files/' + ep.video }));
-  app.replaceChildren(el('h2', {}, `episode ${ep.id} · ${ep.dir} · ${ep.split}`), head, wordSpans(ep), left, right);
+  app.replaceChildren(el('h2', {}, `episode ${ep.id} · ${ep.dir} · ${ep.split}`), head, wordSpans(ep),
+    el('div', { class: 'episode-panels' }, left, right));
   show(T);
   done('episode');
 }
