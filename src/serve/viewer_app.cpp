@@ -70,6 +70,14 @@ HttpResponse ViewerApp::route(const HttpRequest& req) const {
   if (p == "/api/evaluation") return json(data_.evaluation(param(req, "dir"), param(req, "split"), param(req, "tag")));
   if (p == "/api/episode")
     return json(data_.episode(param(req, "dir"), param(req, "split"), param(req, "tag"), param(req, "id")));
+  if (p == "/api/view") {
+    HttpResponse r;
+    r.content_type = "image/png";
+    auto kind = req.query.find("kind");
+    const bool depth = kind != req.query.end() && kind->second == "depth";
+    r.body = data_.view_png(param(req, "dir"), param(req, "split"), param(req, "tag"), param(req, "id"), param(req, "step"), depth);
+    return r;
+  }
   if (p == "/api/report") {
     HttpResponse r;
     r.content_type = "text/markdown; charset=utf-8";

@@ -6,6 +6,7 @@
 //   /app.js, /app.css      its script and style
 //   /api/index             runs, evaluations and reports (ViewerData::index)
 //   /api/curves?dir=       /api/evaluation?dir=&split=&tag=     /api/episode?dir=&split=&tag=&id=
+//   /api/view?dir=&split=&tag=&id=&step=[&kind=depth]   the panorama at a step (PNG, rendered again)
 //   /api/report?path=      a report's Markdown
 //   /files/<path>          a PNG, MP4, JSON or text file under the data folder (streamed by the server)
 #include <cstdint>

@@ -11,6 +11,8 @@
 #include "eval/training_plot.h"
 #include "nav/waypoint_heatmap.h"
 #include "scene/scene_io.h"
+#include "sim/scene_model.h"
+#include "core/png_bytes.h"
 #include "task/evaluator.h"
 #include "task/metrics.h"
 #include "task/waypoint_agent.h"
@@ -324,6 +326,63 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
       if (safe_file_name(name) == name && existing_path_under(root_, *rel + "/" + name)) out["video"] = *rel + "/" + name;
   }
   return out;
+}
+
+std::string ViewerData::view_png(const std::string& dir, const std::string& split, const std::string& tag,
+                                 const std::string& id, const std::string& step_text, bool depth) const {
+  check_piece(split, "split");
+  check_piece(tag, "tag");
+  check_piece(id, "id");
+  if (step_text.empty() || step_text.size() > 6 || step_text.find_first_not_of("0123456789") != std::string::npos)
+    refuse(400, "parameter step: not a step number");
+  const size_t step = std::stoul(step_text);
+  const std::string cfg_path = under(root_, dir + "/config_eval_" + split + ".json", "evaluation config");
+  const Json cfg = read_json_bounded(cfg_path);
+  const std::string pred_path = under(root_, dir + "/predictions_" + split + ".json", "predictions");
+  const Predictions preds = predictions_from_json(read_json_bounded(pred_path), relative_to(pred_path, root_));
+  auto p = preds.find(id);
+  if (p == preds.end()) refuse(404, "episode " + id + ": not in this evaluation");
+  if (step >= p->second.size()) refuse(416, "step " + step_text + ": the episode has " + std::to_string(p->second.size() - 1) + " actions");
+  const std::optional<std::string> rel_file =
+      recorded_under_root(cfg, "episodes_file_in_data", cfg.value("episodes_file", std::string()));
+  if (!rel_file) refuse(404, "episodes file of this evaluation is not under the served folder");
+  const TaskKind task = cfg.value("task", std::string("vln")) == "objectnav" ? TaskKind::kObjectNav : TaskKind::kVln;
+  const std::vector<EvalEpisode> episodes = load_eval_episodes_file(linked_under(*rel_file, "episodes file"), task);
+  auto ep = std::find_if(episodes.begin(), episodes.end(), [&](const EvalEpisode& e) { return e.episode_id == id; });
+  if (ep == episodes.end()) fail(*rel_file, "episode " + id, "", "not in the episodes file the evaluation names");
+  SimConfig sim;
+  if (cfg.contains("sim")) sim = cfg["sim"].get<SimConfig>();
+  const std::string glb = linked_under("scene_datasets/" + ep->scene_id, "scene");
+  std::shared_ptr<const SceneModel> model;
+  {
+    std::lock_guard<std::mutex> lock(scene_mutex_);
+    const std::string key = glb + "|" + Json(sim).dump();
+    if (scene_key_ != key) {
+      scene_.reset();  // one scene in memory, not two
+      scene_ = SceneModel::load(glb, sim);
+      scene_key_ = key;
+    }
+    model = scene_;
+  }
+  const PredictionStep& at = p->second[step];
+  RenderFlags flags;
+  flags.semantic = false;
+  flags.rgb = !depth;
+  flags.depth = depth;
+  const Panorama pano = model->renderer().render_panorama(at.position, at.heading, sim.camera, sim.num_views, flags, 1);
+  const int K = sim.num_views, W = sim.camera.width, H = sim.camera.height;
+  ImageU8 out(W * K, H, depth ? 1 : 3);
+  for (int c = 0; c < K; ++c) {
+    const Frame& f = pano.views[static_cast<size_t>(((K / 2 - c) % K + K) % K)];
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        if (depth)
+          out.at(c * W + x, y) = static_cast<uint8_t>(std::lround(255 * std::clamp(f.depth.at(x, y) / sim.camera.max_depth, 0.0, 1.0)));
+        else
+          for (int k = 0; k < 3; ++k) out.at(c * W + x, y, k) = f.rgb.at(x, y, k);
+      }
+  }
+  return encode_png(out, "view");
 }
 
 std::string ViewerData::report(const std::string& path) const {

@@ -8,12 +8,16 @@
 // scene and episodes an evaluation names may lie behind a link the user made (linked_under): they are read,
 // never served.
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
 #include "core/config.h"
 
 namespace rvinav {
+
+class SceneModel;
 
 // A request the data cannot answer: 400 (a malformed parameter) or 404 (nothing there). Errors in the
 // files themselves stay rvinav::Error (the server answers 500 with their one-line message).
@@ -32,6 +36,9 @@ struct ViewerLimits {
 class ViewerData {
  public:
   explicit ViewerData(std::string data_root, std::string reports_root = "", ViewerLimits limits = {});
+  ViewerData(ViewerData&& other) noexcept
+      : root_(std::move(other.root_)), given_root_(std::move(other.given_root_)), reports_(std::move(other.reports_)),
+        limits_(other.limits_) {}
 
   // {"training": [{"dir", "lines"}], "evaluations": [{"dir", "split", "tag", "episodes", "success", "spl",
   //  "steps", "decisions"}], "reports": [{"path"}]}; dirs relative to the data folder.
@@ -47,6 +54,11 @@ class ViewerData {
   // "distance", "score"}], "choice"}]), "steps" (with --record-steps: [{"action", "collided", ...}]),
   // "video" (a relative path when one was written)}; planar metres (x, -z).
   Json episode(const std::string& dir, const std::string& split, const std::string& tag, const std::string& id) const;
+  // PNG of what the agent saw at action `step` of an episode (0: the start): the panorama rendered again at the
+  // recorded pose with the evaluation's camera and number of views, side by side from behind-left through
+  // straight ahead (the middle) to behind-right; with depth = true the depth views (near dark).
+  std::string view_png(const std::string& dir, const std::string& split, const std::string& tag, const std::string& id,
+                       const std::string& step, bool depth) const;
   // The Markdown text of a report under the reports folder.
   std::string report(const std::string& path) const;
 
@@ -67,6 +79,11 @@ class ViewerData {
   std::string linked_under(const std::string& relative, const char* what) const;
   std::string read_bounded(const std::string& path) const;
   Json read_json_bounded(const std::string& path) const;
+
+  // The scene of the last rendered view (a slider asks for many steps of one episode): one held at a time.
+  mutable std::mutex scene_mutex_;
+  mutable std::string scene_key_;
+  mutable std::shared_ptr<const SceneModel> scene_;
 
   std::string root_;        // canonical
   std::string given_root_;  // as the user spelled it

@@ -81,6 +81,9 @@ TEST(ViewerBrowser, EpisodePageDrawsMapAndSliderWithoutScriptErrors) {
   EXPECT_GT(std::count(element.begin() + pts, element.end(), ','), 1) << element;  // more than one point
   EXPECT_NE(r.dom.find("class=\"candidate\""), std::string::npos);  // the waypoint decision at the last step
   EXPECT_NE(r.dom.find("action STOP"), std::string::npos);            // the per-step record of the last action
+  // The panorama and depth at the step, rendered by the server (a failed image load would be a console error).
+  EXPECT_NE(r.dom.find("id=\"panorama\""), std::string::npos);
+  EXPECT_NE(r.dom.find("src=\"api/view?"), std::string::npos);
   EXPECT_EQ(r.dom.find("class=\"js-error\""), std::string::npos) << r.dom.substr(r.dom.find("js-errors"), 600);
   EXPECT_TRUE(console_errors(r.console).empty()) << console_errors(r.console).front();
 

@@ -6,7 +6,10 @@
 #include <fstream>
 #include <thread>
 
+#include "core/image.h"
 #include "core/json_io.h"
+#include "sim/scene_model.h"
+#include "task/metrics.h"
 #include "test_support.h"
 #include "viewer_fixture.h"
 
@@ -125,4 +128,46 @@ TEST(ViewerLoopback, LinkedScenesAndDatasetsAreReadButNotServed) {
   ASSERT_EQ(test::http_status(r), 200) << r.substr(0, 400);
   EXPECT_GE(Json::parse(test::http_body(r))["map"]["rooms"].size(), 2u);
   EXPECT_EQ(test::http_status(test::http_get(v.port(), "/files/scene_datasets/synth/synth_000000/synth_000000.scene.json")), 404);
+}
+
+// The panorama at a step is rendered again at the recorded pose with the evaluation's camera: K views of
+// the simulator's size side by side, straight ahead in the middle, the same pixels the renderer gives there.
+TEST(ViewerLoopback, ThePanoramaAtAStepIsTheRenderersViewAtThatPose) {
+  test::ServedViewer v(test::viewer_run());
+  const std::string id = test::viewer_episode_id();
+  const std::string q = "/api/view?dir=results/oracle-graph&split=train&tag=0&id=" + id;
+  const std::string r = test::http_get(v.port(), q + "&step=3");
+  ASSERT_EQ(test::http_status(r), 200) << r.substr(0, 300);
+  const fs::path png = test::scratch_dir("viewer_view") / "v.png";
+  std::ofstream(png, std::ios::binary) << test::http_body(r);
+  const ImageU8 img = read_png(png.string());
+  const Json cfg = read_json((test::viewer_run() / "results" / "oracle-graph" / "config_eval_train.json").string());
+  const SimConfig sim = cfg["sim"].get<SimConfig>();
+  ASSERT_EQ(sim.num_views, 4);
+  EXPECT_EQ(img.width, sim.camera.width * sim.num_views);
+  EXPECT_EQ(img.height, sim.camera.height);
+  EXPECT_EQ(img.channels, 3);
+  // The middle column (view 0, straight ahead) against the renderer at the predicted pose of step 3.
+  const Json preds = read_json((test::viewer_run() / "results" / "oracle-graph" / "predictions_train.json").string());
+  const Json& p3 = preds[id][3];
+  const Json eps = read_json((test::viewer_run() / "datasets" / "r2r_synth" / "train" / "train.json.gz").string());
+  std::string scene;
+  for (const Json& e : eps["episodes"])
+    if ((e["episode_id"].is_string() ? e["episode_id"].get<std::string>() : e["episode_id"].dump()) == id) scene = e["scene_id"];
+  auto model = SceneModel::load((test::viewer_run() / "scene_datasets" / scene).string(), sim);
+  RenderFlags flags;
+  flags.semantic = false;
+  Frame f;
+  model->renderer().render({p3["position"][0], p3["position"][1], p3["position"][2]},
+                           planar_heading_from_vlnce(p3["heading"].get<double>()), sim.camera, flags, f);
+  const int x0 = sim.camera.width * (sim.num_views / 2);
+  int equal = 0;
+  for (int y = 0; y < sim.camera.height; ++y)
+    for (int x = 0; x < sim.camera.width; ++x) equal += img.at(x0 + x, y, 0) == f.rgb.at(x, y, 0);
+  EXPECT_EQ(equal, sim.camera.width * sim.camera.height);
+  EXPECT_EQ(test::http_status(test::http_get(v.port(), q + "&step=3&kind=depth")), 200);
+  EXPECT_EQ(test::http_status(test::http_get(v.port(), q + "&step=100000")), 416);
+  EXPECT_EQ(test::http_status(test::http_get(v.port(), q + "&step=-1")), 400);
+  EXPECT_EQ(test::http_status(test::http_get(v.port(), q + "&step=1e3")), 400);
+  EXPECT_EQ(test::http_status(test::http_get(v.port(), q)), 400);
 }

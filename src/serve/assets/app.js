@@ -193,6 +193,15 @@ async function pageEpisode(p) {
   const map = drawMap(ep, others);
   const slider = el('input', { type: 'range', id: 'step-slider', min: 0, max: T, value: T });
   const info = el('div', { id: 'step-info' });
+  // What the agent saw at the step: rendered again by the server at the recorded pose (the slider asks on
+  // release, not on every pixel it passes).
+  const pano = el('img', { id: 'panorama', alt: 'panorama at the step', class: 'view' });
+  const depth = el('img', { id: 'depth', alt: 'depth at the step', class: 'view' });
+  function showViews(t) {
+    const q = query({ ...params, step: t });
+    pano.src = 'api/view?' + q;
+    depth.src = 'api/view?' + q + '&kind=depth';
+  }
   const legend = el('p', { class: 'legend' },
     el('span', {}, el('span', { class: 'sw', style: 'background:#2ca02c' }), 'reference path, goal and success radius'),
     el('span', {}, el('span', { class: 'sw', style: 'background:#d62728' }), ep.dir + ' (this run)'),
@@ -226,16 +235,18 @@ async function pageEpisode(p) {
     app.querySelector('#instruction').replaceWith(wordSpans(ep, weights));
   }
   slider.oninput = () => show(Number(slider.value));
+  slider.onchange = () => showViews(Number(slider.value));
   const m = ep.metrics;
   const head = el('p', {}, `scene ${ep.scene} · SR ${pct(m.success)} · SPL ${pct(m.spl)} · NE ${num(m.distance_to_goal)} m · ` +
     `nDTW ${pct(m.ndtw)} · ${T} actions` + (ep.decisions ? ` · ${ep.decisions.length} decisions` : '') +
     (ep.steps ? '' : ' · no per-step records (eval --record-steps)'));
   const left = el('div', { class: 'panel episode-map' }, map, el('br'), slider, legend);
-  const right = el('div', { class: 'panel episode-step' }, info);
+  const right = el('div', { class: 'panel episode-step' }, info, el('p', {}, 'panorama (straight ahead in the middle) and depth at the step:'), pano, el('br'), depth);
   if (ep.video) right.append(el('video', { id: 'video', controls: '', width: 480, src: 'files/' + ep.video }));
   app.replaceChildren(el('h2', {}, `episode ${ep.id} · ${ep.dir} · ${ep.split}`), head, wordSpans(ep),
     el('div', { class: 'episode-panels' }, left, right));
   show(T);
+  showViews(T);
   done('episode');
 }
 
