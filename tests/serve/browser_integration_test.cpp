@@ -97,6 +97,10 @@ TEST(ViewerBrowser, EpisodePageDrawsMapAndSliderWithoutScriptErrors) {
     EXPECT_EQ(p.dom.find("class=\"js-error\""), std::string::npos) << page;
     EXPECT_TRUE(console_errors(p.console).empty()) << page << ": " << console_errors(p.console).front();
   }
+  // Another run's path on the same episode (here the same run again, which is enough to draw it).
+  BrowserRun two = chromium(episode + "&other=results/oracle-graph", "--dump-dom", dir);
+  EXPECT_NE(two.dom.find("class=\"other-path\""), std::string::npos) << two.dom.substr(0, 2000);
+  EXPECT_EQ(two.dom.find("class=\"js-error\""), std::string::npos);
   // An error in a request is shown on the page, not thrown away.
   BrowserRun bad = chromium(base + "#/episode?dir=results/oracle-graph&split=train&tag=0&id=nope", "--dump-dom", dir);
   EXPECT_NE(bad.dom.find("data-rendered=\"error\""), std::string::npos);
