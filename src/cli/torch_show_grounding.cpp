@@ -64,8 +64,7 @@ void run(const GroundingArgs& a) {
   std::vector<TrajectoryRecord> recs = aligned_records(store_path, a.records, a.key);
   // Token ids back to words through the vocabulary of the split the store was collected from.
   std::string split = TrajectoryStore::open_for_read(store_path).producer().value("split", "train");
-  std::string episodes = (fs::path(cli::default_dataset_dir(a.data, TaskKind::kVln)) / split / (split + ".json.gz")).string();
-  Vocab vocab = Vocab::from_json(load_vln_episodes(episodes).instruction_vocab, episodes);
+  Vocab vocab = split_vocab(cli::default_dataset_dir(a.data, TaskKind::kVln), split);
   auto policy = model::load_checkpoint(a.checkpoint).policy;
   std::string out = a.out.empty() ? (fs::path(a.data) / "figures" / "grounding" / recs.front().episode_id).string() : a.out;
   GroundingMeasurement m = measure_grounding(*policy, recs, vocab, out);

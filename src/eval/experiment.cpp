@@ -407,9 +407,7 @@ bool add_diagnostics(Context& c, const ExperimentRun& r, Json& record, const fs:
     return false;
   }
   auto t0 = Clock::now();
-  const std::string& split = c.spec.protocol.eval_split;
-  const std::string episodes = (fs::path(c.opt.dataset_dir) / split / (split + ".json.gz")).string();
-  Vocab vocab = Vocab::from_json(load_vln_episodes(episodes).instruction_vocab, episodes);
+  Vocab vocab = split_vocab(c.opt.dataset_dir, c.spec.protocol.eval_split);
   auto policy = model::load_checkpoint(checkpoint).policy;
   GroundingMeasurement m =
       measure_grounding(*policy, aligned_records(c.diagnostics_store, c.spec.protocol.diagnostics_records), vocab);

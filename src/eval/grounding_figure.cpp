@@ -13,6 +13,7 @@
 #include "eval/figure_canvas.h"
 #include "model/policy.h"
 #include "scene/mpcat40.h"
+#include "task/episode.h"
 #include "train/batch_builder.h"
 #include "train/trajectory_record.h"
 #include "train/trajectory_store.h"
@@ -442,10 +443,6 @@ GroundingReport mean_grounding(const std::vector<GroundingReport>& reports) {
   return m;
 }
 
-}  // namespace rvinav
-
-namespace rvinav {
-
 std::vector<TrajectoryRecord> aligned_records(const std::string& store_path, int count, const std::string& first_key) {
   auto store = TrajectoryStore::open_for_read(store_path);
   std::vector<TrajectoryRecord> recs;
@@ -475,9 +472,14 @@ GroundingMeasurement measure_grounding(model::Policy& policy, const std::vector<
   return m;
 }
 
+Vocab split_vocab(const std::string& dataset_dir, const std::string& split) {
+  const std::string episodes = (std::filesystem::path(dataset_dir) / split / (split + ".json.gz")).string();
+  return Vocab::from_json(load_vln_episodes(episodes).instruction_vocab, episodes);
+}
+
 Json grounding_summary_json(const GroundingMeasurement& m) {
   Json j = to_json(m.mean);
-  for (const char* k : {"top_words", "map_steps", "map_inter", "map_union", "map_hist"}) j.erase(k);
+  for (const char* k : {"top_words", "map_steps"}) j.erase(k);  // the per-step lists
   j["records"] = m.records;
   return j;
 }

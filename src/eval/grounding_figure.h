@@ -86,6 +86,10 @@ struct GroundingMeasurement {
 GroundingMeasurement measure_grounding(model::Policy& policy, const std::vector<TrajectoryRecord>& records,
                                        const Vocab& vocab, const std::string& figures_dir = "");
 
+// The instruction vocabulary of a VLN split (<dataset_dir>/<split>/<split>.json.gz), to turn a record's token
+// ids back into words.
+Vocab split_vocab(const std::string& dataset_dir, const std::string& split);
+
 // The numbers of a mean report an experiment record keeps (no per-step lists or per-class sums).
 Json grounding_summary_json(const GroundingMeasurement& m);
 
