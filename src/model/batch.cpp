@@ -18,6 +18,12 @@ std::string shape_str(const torch::Tensor& t) {
 
 }  // namespace
 
+torch::Tensor span_word_mask(const torch::Tensor& span_bounds, int64_t words) {
+  auto pos = torch::arange(words, span_bounds.options()).view({1, 1, words});
+  auto start = span_bounds.select(-1, 0).unsqueeze(-1), end = span_bounds.select(-1, 1).unsqueeze(-1);
+  return ((pos >= start) & (pos < end)).to(torch::kFloat32);
+}
+
 TrajectoryBatch TrajectoryBatch::to(const torch::Device& dev) const {
   TrajectoryBatch b;
   const auto f = torch::kFloat32, l = torch::kInt64;
@@ -43,7 +49,7 @@ TrajectoryBatch TrajectoryBatch::to(const torch::Device& dev) const {
   b.label_action = move(label_action, dev, f);
   b.label_orientation = move(label_orientation, dev, f);
   b.label_other = move(label_other, dev, f);
-  b.span_mask = move(span_mask, dev, f);
+  b.span_bounds = move(span_bounds, dev, l);
   b.query_step = move(query_step, dev, l);
   return b;
 }
@@ -94,7 +100,7 @@ void validate_batch(const TrajectoryBatch& b, int64_t rgb_dim, int64_t depth_dim
   check("label_action", b.label_action, {B, L}, false);
   check("label_orientation", b.label_orientation, {B, L}, false);
   check("label_other", b.label_other, {B, L}, false);
-  check("span_mask", b.span_mask, {B, T, L}, false);
+  check("span_bounds", b.span_bounds, {B, T, 2}, false);
 }
 
 }  // namespace rvinav::model

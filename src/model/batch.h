@@ -34,9 +34,10 @@ struct TrajectoryBatch {
   torch::Tensor label_action;       // [B, L]
   torch::Tensor label_orientation;  // [B, L]
   torch::Tensor label_other;        // [B, L]
-  // [B, T, L] 1 = a word of the gold sub-instruction the step executes (its span's step range), all 0 on
-  // the steps no span covers (L_Span's target; DESIGN §6.8)
-  torch::Tensor span_mask;
+  // [B, T, 2] int64 [start, end) word range of the gold sub-instruction the step executes (its span's
+  // step range; the union where two adjacent spans share a step), (0, 0) on the steps no span covers.
+  // L_Span's target (DESIGN §6.8), kept as bounds: only that loss expands it to words (span_word_mask).
+  torch::Tensor span_bounds;
   torch::Tensor query_step;     // optional [B, T] int64 VI query t' per step; sampled when undefined
 
   int64_t batch_size() const { return rgb.size(0); }
@@ -45,6 +46,9 @@ struct TrajectoryBatch {
   // Every defined tensor moved to `device` (floats as float32, indices as int64, masks as bool).
   TrajectoryBatch to(const torch::Device& device) const;
 };
+
+// span_bounds [B, T, 2] → [B, T, words] float, 1 on the words of each step's span (its first `words`).
+torch::Tensor span_word_mask(const torch::Tensor& span_bounds, int64_t words);
 
 // Throws Error naming the field when a shape or dtype is wrong. `need_targets`: the loss targets must be
 // present too (training), otherwise only the inputs are checked.
@@ -69,6 +73,7 @@ struct StepOutput {
   torch::Tensor logits;    // [B, A]
   torch::Tensor progress;  // [B] p̂_t (undefined when the policy has no progress head)
   torch::Tensor affinity;  // [B, L, hw] ISR only: last cross-attention, head-averaged
+  torch::Tensor word_weights;  // [B, L] W_t of this step (policies with the progress tracker), 0 on pads
 };
 
 // What forward_batch computes; heads whose loss is switched off are left undefined.

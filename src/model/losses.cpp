@@ -195,9 +195,9 @@ LossResult compute_losses(const LossOptions& o, int64_t k, const TrajectoryBatch
     lambda_sum = lambda_sum + l;
   }
   if (loss_enabled(o, "span") && out.word_weights.defined()) {
-    need("span_mask", b.span_mask);
-    auto w = out.word_weights;                                          // [B, T, L']
-    auto span = b.span_mask.narrow(2, 0, w.size(2)).to(w.scalar_type());  // the policy's words
+    need("span_bounds", b.span_bounds);
+    auto w = out.word_weights;                                                // [B, T, L']
+    auto span = span_word_mask(b.span_bounds, w.size(2)).to(w.scalar_type());  // the policy's words
     auto share = (w * span).sum(-1) / w.sum(-1).clamp_min(1e-6);
     auto rows = (mask & (span.sum(-1) > 0)).to(w.scalar_type());
     auto l = (-torch::log(share.clamp_min(1e-6)) * rows).sum() / rows.sum().clamp_min(1.0);

@@ -71,7 +71,12 @@ TrajectoryBatch synthetic_batch(const PolicyOptions& o, const SyntheticBatchSpec
   };
   auto word_part = third(words, pos).masked_fill(~valid, -1);                             // [B, L]
   auto step_part = third(len, torch::arange(T, torch::kLong).view({1, T})).masked_fill(~b.step_mask, -2);  // [B, T]
-  b.span_mask = (step_part.unsqueeze(2) == word_part.unsqueeze(1)).to(torch::kFloat32);  // [B, T, L]
+  auto in_span = step_part.unsqueeze(2) == word_part.unsqueeze(1);  // [B, T, L]
+  auto at = torch::arange(L, torch::kLong).view({1, 1, L});
+  auto start = torch::where(in_span, at, torch::full_like(at, L)).amin(-1);
+  auto end = torch::where(in_span, at + 1, torch::zeros_like(at)).amax(-1);
+  auto covered = in_span.any(-1);
+  b.span_bounds = torch::stack({start * covered, end * covered}, -1);  // [B, T, 2], (0, 0) where none
   if (o.action_space == "waypoint") add_synthetic_waypoints(b);
   return b;
 }

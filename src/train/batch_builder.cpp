@@ -83,14 +83,21 @@ model::TrajectoryBatch make_trajectory_batch(const std::vector<const TrajectoryR
   b.label_action = label(Component::kAction);
   b.label_orientation = label(Component::kOrientation);
   b.label_other = label(Component::kOther);
-  // Which words each step's gold sub-instruction holds (token_start, token_end, step_start, step_end per span).
-  b.span_mask = torch::zeros({B, T, L}, f32);
+  // Which words each step's gold sub-instruction holds (token_start, token_end, step_start, step_end per
+  // span), as a word range per step: a step two adjacent spans share gets their union.
+  b.span_bounds = torch::zeros({B, T, 2}, i64);
+  auto bounds = b.span_bounds.accessor<int64_t, 3>();
   for (int64_t i = 0; i < B; ++i) {
     const auto& s = records[static_cast<size_t>(i)]->sub_instructions;
     for (size_t k = 0; k + 3 < s.size(); k += 4) {
       const int64_t t0 = std::max<int64_t>(0, s[k + 2]), t1 = std::min<int64_t>(T, s[k + 3]);
       const int64_t w0 = std::max<int64_t>(0, s[k]), w1 = std::min<int64_t>(L, s[k + 1]);
-      if (t1 > t0 && w1 > w0) b.span_mask[i].narrow(0, t0, t1 - t0).narrow(1, w0, w1 - w0).fill_(1.0f);
+      if (w1 <= w0) continue;
+      for (int64_t t = t0; t < t1; ++t) {
+        const bool empty = bounds[i][t][1] <= bounds[i][t][0];
+        bounds[i][t][0] = empty ? w0 : std::min(bounds[i][t][0], w0);
+        bounds[i][t][1] = empty ? w1 : std::max(bounds[i][t][1], w1);
+      }
     }
   }
   if (r0.action_space == TrajectoryRecord::kWaypoint) {

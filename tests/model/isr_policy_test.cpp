@@ -225,7 +225,7 @@ TEST(IsrPolicy, SpanLossAloneTeachesTheWordWeightsToFollowTheSubInstructions) {
       torch::NoGradGuard ng;
       auto w = policy->forward_batch(batch).word_weights;
       if (uniform) w = (batch.instruction != 0).to(torch::kFloat32).unsqueeze(1).expand_as(w);
-      auto span = batch.span_mask.narrow(2, 0, w.size(2));
+      auto span = span_word_mask(batch.span_bounds, w.size(2));
       auto rows = (batch.step_mask & (span.sum(-1) > 0)).to(torch::kFloat32);
       auto s = (w * span).sum(-1) / w.sum(-1).clamp_min(1e-6);
       return ((s * rows).sum() / rows.sum()).item<double>();

@@ -84,6 +84,29 @@ TEST(BatchBuilder, PadsRecordsIntoAValidBatch) {
   EXPECT_EQ(cut.steps(), 3);
 }
 
+TEST(BatchBuilder, SpanBoundsGiveEachStepItsSubInstructionsWords) {
+  auto a = test::synthetic_record("a", 6, 0), b = test::synthetic_record("b", 4, 0);
+  // Words [0, 2) on steps 0–2, words [2, 5) on steps 2–5: step 2 is shared, so it gets the union [0, 5).
+  a.sub_instructions = {0, 2, 0, 3, 2, 5, 2, 6};
+  b.sub_instructions = {};
+  auto batch = make_trajectory_batch({&a, &b});
+  model::validate_batch(batch, test::kRgb, test::kDepth, true);
+  using Bounds = std::pair<int64_t, int64_t>;
+  auto at = [&](int64_t i, int64_t t) {
+    return Bounds(batch.span_bounds[i][t][0].item<int64_t>(), batch.span_bounds[i][t][1].item<int64_t>());
+  };
+  EXPECT_EQ(at(0, 0), Bounds(0, 2));
+  EXPECT_EQ(at(0, 2), Bounds(0, 5));
+  EXPECT_EQ(at(0, 5), Bounds(2, 5));
+  EXPECT_EQ(at(1, 1), Bounds(0, 0));  // no alignment: no span
+  auto mask = model::span_word_mask(batch.span_bounds, 6);
+  EXPECT_EQ(mask[0][0].sum().item<float>(), 2.0f);
+  EXPECT_EQ(mask[0][2].sum().item<float>(), 5.0f);
+  EXPECT_EQ(mask[0][4][1].item<float>(), 0.0f);
+  EXPECT_EQ(mask[0][4][4].item<float>(), 1.0f);
+  EXPECT_EQ(mask[1].sum().item<float>(), 0.0f);
+}
+
 TEST(Trainer, TrainsLogsAndCheckpoints) {
   std::string store = make_store("plain", 6);
   auto cfg = config("plain_run", store, 2);
