@@ -49,7 +49,7 @@ StepOutput IsrPolicy::act(const StepObservation& obs_in) {
   auto fused = fusion_->forward(prepared_, pad_, m, &out.affinity, both_ways() ? tokens : torch::Tensor(),
                                 both_ways() ? &scene : nullptr);
   out.logits = decide(fused, pad_, m, tokens, scene, obs.view_heading, obs.candidates, obs.candidate_mask);
-  out.progress = progress_->forward(fused, pad_).second;
+  std::tie(out.word_weights, out.progress) = progress_->forward(fused, pad_);
   m_ = keep_inactive(obs.active, m, m_);
   advance_rows(obs.active);
   return out;

@@ -134,15 +134,17 @@ int write_episode_video(const std::string& path, const SceneModel& scene, const 
   std::vector<Vec3> so_far;
   int decision = -1;
   Frame view;
+  std::vector<double> weights;  // the last decision's W_t, shown until the next decision
   for (size_t t = 0; t < poses.size(); ++t) {
     const PredictionStep& p = poses[t];
     append_if_moved(so_far, p.position);
-    std::vector<double> weights;
     if (t > 0 && in.steps) {
       const Json& d = (*in.steps)[t - 1].details;
       if (d.contains("decision") && d["decision"].is_number_integer()) decision = d["decision"].get<int>();
-      if (d.contains("word_weights") && d["word_weights"].is_array())
+      if (d.contains("word_weights") && d["word_weights"].is_array()) {
+        weights.clear();
         for (const Json& w : d["word_weights"]) weights.push_back(w.is_number() ? w.get<double>() : 0.0);
+      }
     }
     const FigureDecision* shown = nullptr;
     FigureDecision fd;
@@ -186,12 +188,13 @@ std::vector<size_t> chosen_video_episodes(const VideoSelection& selection, const
 std::map<std::string, std::string> write_episode_videos(const EvalResult& result, const std::vector<EvalEpisode>& episodes,
                                                         const std::map<std::string, std::vector<WaypointDecision>>& decisions,
                                                         const SimConfig& sim, const std::string& scenes_dir,
+                                                        const std::string& cache_dir,
                                                         const std::string& dir, const VideoSelection& selection,
                                                         const EpisodeVideoOptions& options) {
   std::vector<std::string> evaluated;  // result.episodes holds the first N of `episodes`, in order
   for (const EpisodeMetrics& m : result.episodes) evaluated.push_back(m.episode_id);
   const std::vector<size_t> chosen = chosen_video_episodes(selection, evaluated);
-  SceneCache cache(scenes_dir, sim);
+  SceneCache cache(scenes_dir, sim, cache_dir);
   std::map<std::string, std::string> written;
   for (size_t i : chosen) {
     const EvalEpisode& ep = episodes[i];

@@ -18,6 +18,7 @@ struct RolloutAgent::SlotState {
   TrajectoryRecord record;
   double d0 = -1;  // geodesic start → goal, set at the first step
   std::unique_ptr<SearchExpert> search;  // the episode's searching expert (expert = search), built at step 0
+  std::vector<float> word_weights;  // the policy's W_t at this step (empty: it reports none)
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
 
@@ -43,6 +44,7 @@ void RolloutAgent::reset(size_t slot, const EvalEpisode& episode) {
   s->maps.reset();
   s->d0 = -1;
   s->search.reset();
+  s->word_weights.clear();
   if (policy_) {
     if (!wave_pending_) wave_.clear();
     wave_pending_ = true;
@@ -81,10 +83,22 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
     obs.prev_action[row] = steps[k].state->prev_action;
   }
   torch::NoGradGuard no_grad;
-  auto logits = policy_->act(obs).logits.to(torch::kCPU).to(torch::kFloat).contiguous();
+  const model::StepOutput step = policy_->act(obs);
+  auto logits = step.logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
+  if (step.word_weights.defined()) {
+    const auto w = step.word_weights.to(torch::kCPU).to(torch::kFloat);
+    for (size_t k = 0; k < steps.size(); ++k)
+      slots_.at(steps[k].slot)->word_weights = row_word_weights(w, rows[k], *slots_.at(steps[k].slot)->episode);
+  }
   return out;
+}
+
+Json RolloutAgent::step_details(size_t slot) const {
+  auto it = slots_.find(slot);
+  if (it == slots_.end() || it->second->word_weights.empty()) return Json::object();
+  return {{"word_weights", it->second->word_weights}};
 }
 
 void RolloutAgent::record_step(SlotState& s, const AgentStep& step, const torch::Tensor& rgb,

@@ -38,6 +38,8 @@ class RolloutAgent final : public Agent {
   void reset(size_t slot, const EvalEpisode& episode) override;
   void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) override;
   void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
+  // {"word_weights": W_t over the instruction's tokens} when the policy acted at this step and reports them.
+  Json step_details(size_t slot) const override;
 
  private:
   struct SlotState;

@@ -105,6 +105,13 @@ void append_observation(TrajectoryRecord& r, EgoMapBuilder& maps, EgoMap& map, c
   }
 }
 
+std::vector<float> row_word_weights(const torch::Tensor& weights, int64_t row, const EvalEpisode& episode) {
+  const size_t n = std::min(unpadded_tokens(episode.instruction_tokens).size(), static_cast<size_t>(weights.size(1)));
+  const auto r = weights[row].contiguous();
+  const float* p = r.data_ptr<float>();
+  return std::vector<float>(p, p + n);
+}
+
 torch::Tensor instruction_batch(const std::vector<const EvalEpisode*>& episodes, int64_t max_len) {
   // Cut to the policy's L: an instruction longer than any seen in training has no position embedding.
   size_t L = 1;

@@ -41,6 +41,10 @@ std::vector<uint8_t> instruction_components(const EvalEpisode& episode, const st
 // Token ids up to the first <pad>.
 std::vector<int32_t> unpadded_tokens(const std::vector<int>& tokens);
 
+// Row `row` of a step's W_t ([B, L], StepOutput::word_weights on the CPU as float) over `episode`'s tokens
+// (the first L of them: instruction_batch's cut); the rollout agents' per-step "word_weights".
+std::vector<float> row_word_weights(const torch::Tensor& weights, int64_t row, const EvalEpisode& episode);
+
 // A record with the episode's fields and dimensions set and no steps.
 TrajectoryRecord start_record(const EvalEpisode& episode, const std::string& key_prefix, const std::string& labels,
                               int views, const FrozenEncoders& encoders, int map_size);

@@ -22,6 +22,7 @@ struct WaypointRolloutAgent::SlotState {
   double last_heading = 0;
   int last_taken = -1;      // its action (0 STOP, 1 + i); −1 before the first decision
   std::vector<int> reference_step;  // per decision: nearest reference point, as an expert step (spans)
+  std::vector<float> word_weights;  // the policy's W_t at its last decision (empty: it reports none)
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
 
@@ -86,6 +87,7 @@ void WaypointRolloutAgent::on_reset(size_t slot, const EvalEpisode& episode) {
   s->d0 = -1;
   s->last_taken = -1;
   s->reference_step.clear();
+  s->word_weights.clear();
   if (policy_) {
     if (!wave_pending_) wave_.clear();
     wave_pending_ = true;
@@ -127,10 +129,26 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
     obs.active[row] = true;
   }
   torch::NoGradGuard no_grad;
-  auto logits = policy_->act(obs).logits.to(torch::kCPU).to(torch::kFloat).contiguous();
+  const model::StepOutput step = policy_->act(obs);
+  auto logits = step.logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
+  if (step.word_weights.defined()) {
+    const auto w = step.word_weights.to(torch::kCPU).to(torch::kFloat);
+    for (size_t k = 0; k < steps.size(); ++k) {
+      SlotState& s = *slots_.at(steps[k].slot);
+      s.word_weights = row_word_weights(w, rows[k], *s.episode);
+    }
+  }
   return out;
+}
+
+Json WaypointRolloutAgent::step_details(size_t slot) const {
+  Json d = WaypointAgent::step_details(slot);
+  auto it = slots_.find(slot);
+  if (d.contains("decision") && it != slots_.end() && !it->second->word_weights.empty())
+    d["word_weights"] = it->second->word_weights;
+  return d;
 }
 
 void WaypointRolloutAgent::record_decision(SlotState& s, const AgentStep& step, const std::vector<Waypoint>& candidates,

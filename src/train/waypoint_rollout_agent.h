@@ -32,6 +32,9 @@ class WaypointRolloutAgent final : public WaypointAgent {
   size_t max_batch() const override { return static_cast<size_t>(options_.batch); }
   bool refill_together() const override { return policy_ != nullptr; }
   void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
+  // WaypointAgent's {"decision": i}, plus "word_weights" (W_t over the instruction's tokens) when the
+  // policy took that decision and reports them (the viewer and the videos shade the words with them).
+  Json step_details(size_t slot) const override;
 
  protected:
   void choose(const std::vector<AgentStep>& steps, const std::vector<std::vector<Waypoint>>& candidates,

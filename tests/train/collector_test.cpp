@@ -14,9 +14,11 @@
 #include "core/json_io.h"
 #include "task/objectnav_episode.h"
 #include "train/batch_builder.h"
+#include "train/checkpoint_agent.h"
 #include "train/communicator.h"
 #include "train/dagger.h"
 #include "train/rollout_agent.h"
+#include "train/trajectory_recording.h"
 #include "train/trajectory_store.h"
 #include "render/vsp_labels.h"
 #include "train/validation.h"
@@ -209,6 +211,85 @@ TEST(Collector, PolicyEvaluationRunsInWaves) {
   // Deterministic: the same policy gives the same paths.
   EvalResult b = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
   for (size_t i = 0; i < 3; ++i) EXPECT_EQ(a.episodes[i].steps_taken, b.episodes[i].steps_taken);
+}
+
+TEST(Collector, PolicyEvaluationRecordsTheWordWeightsOfEveryStep) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  auto policy = untrained_policy(3);
+  PolicyEvalConfig pc;
+  pc.scenes_dir = (f.root / "scene_datasets").string();
+  pc.batch_size = 2;
+  pc.progress = false;
+  pc.max_episodes = 2;
+  pc.record_steps = true;
+  EvalResult r = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
+  const size_t words = std::min<size_t>(unpadded_tokens(f.episodes[0].instruction_tokens).size(),
+                                        static_cast<size_t>(policy->options().max_instruction_len));
+  ASSERT_EQ(r.steps.size(), 2u);
+  for (const auto& [id, steps] : r.steps) {
+    ASSERT_FALSE(steps.empty()) << id;
+    for (const auto& s : steps) {
+      ASSERT_TRUE(s.details.contains("word_weights")) << id;
+      const auto w = s.details["word_weights"].get<std::vector<float>>();
+      ASSERT_EQ(w.size(), words) << id;
+      for (float x : w) {
+        EXPECT_GE(x, 0.0f);
+        EXPECT_LE(x, 1.0f);
+      }
+    }
+  }
+  // A policy without a progress tracker reports none.
+  auto o = model::preset_options("tiny");
+  o.rgb_dim = 16;
+  o.depth_dim = 8;
+  o.type = "seq2seq";
+  auto plain = model::make_policy(o);
+  plain->eval();
+  EvalResult s = evaluate_policy(plain, *f.encoders, f.episodes, sim, pc);
+  for (const auto& [id, steps] : s.steps)
+    for (const auto& st : steps) EXPECT_FALSE(st.details.contains("word_weights")) << id;
+}
+
+TEST(CheckpointAgent, DecidesLikeThePolicyItLoadedAndRefusesOtherEncoders) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  auto policy = untrained_policy(4);
+  const fs::path dir = f.root / "ckpt_agent";
+  fs::create_directories(dir);
+  const std::string enc = (dir / "encoders.pt").string(), ckpt = (dir / "run" / "ckpt.1.pt").string();
+  f.encoders->save(enc);
+  model::TrainCounters counters;
+  counters.extra["encoders_fingerprint"] = f.encoders->weights_fingerprint();
+  model::save_checkpoint(ckpt, *policy, nullptr, counters);
+  PolicyEvalConfig pc;
+  pc.scenes_dir = (f.root / "scene_datasets").string();
+  pc.batch_size = 2;
+  pc.progress = false;
+  EvalResult direct = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
+  auto agent = make_checkpoint_agent(ckpt, enc, sim, 2, "", "");
+  EXPECT_EQ(agent->name(), "run");  // the run folder names the agent
+  EvalResult loaded = evaluate(*agent, f.episodes, sim, pc);
+  ASSERT_EQ(loaded.episodes.size(), direct.episodes.size());
+  for (size_t i = 0; i < direct.episodes.size(); ++i) {
+    EXPECT_EQ(loaded.episodes[i].steps_taken, direct.episodes[i].steps_taken) << i;
+    EXPECT_EQ(loaded.episodes[i].distance_to_goal, direct.episodes[i].distance_to_goal) << i;
+  }
+  // Encoders of the same sizes but other weights: refused, naming the fingerprints.
+  torch::manual_seed(9);
+  FrozenEncoders other(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 16, 8}),
+                       std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 8, 8}));
+  const std::string other_file = (dir / "other.pt").string();
+  other.save(other_file);
+  try {
+    make_checkpoint_agent(ckpt, other_file, sim, 2, "", "");
+    ADD_FAILURE() << "other encoders were accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fingerprint"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(f.encoders->weights_fingerprint()), std::string::npos) << e.what();
+  }
+  // A missing checkpoint is an error too.
+  EXPECT_THROW(make_checkpoint_agent((dir / "missing.pt").string(), enc, sim, 2, "", ""), Error);
 }
 
 TEST(Collector, LabelSources) {

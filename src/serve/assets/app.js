@@ -185,10 +185,18 @@ async function pageEpisode(p) {
   const T = ep.path.length - 1;  // actions
   // Which decision is in force at each step: the last one taken at or before it.
   const decisionAt = new Array(T + 1).fill(-1);
+  // The word weights of the last step that reported them (a decision's W_t holds until the next decision).
+  const weightsAt = new Array(T + 1).fill(undefined);
   if (ep.steps) {
-    let d = -1;
-    ep.steps.forEach((s, t) => { if (s.decision !== undefined) d = s.decision; decisionAt[t] = d; });
+    let d = -1, w;
+    ep.steps.forEach((s, t) => {
+      if (s.decision !== undefined) d = s.decision;
+      if (s.word_weights !== undefined) w = s.word_weights;
+      decisionAt[t] = d;
+      weightsAt[t] = w;
+    });
     decisionAt[T] = d;
+    weightsAt[T] = w;
   }
   const map = drawMap(ep, others);
   const slider = el('input', { type: 'range', id: 'step-slider', min: 0, max: T, value: T });
@@ -231,7 +239,7 @@ async function pageEpisode(p) {
         (d.choice < 0 ? 'STOP' : `#${d.choice} (${d.candidates[d.choice].distance.toFixed(2)} m)`));
     }
     info.textContent = lines.join('\n');
-    const weights = ep.steps && t > 0 ? ep.steps[t - 1].word_weights : undefined;
+    const weights = t > 0 ? weightsAt[t - 1] : undefined;
     app.querySelector('#instruction').replaceWith(wordSpans(ep, weights));
   }
   slider.oninput = () => show(Number(slider.value));
