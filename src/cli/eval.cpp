@@ -51,6 +51,7 @@ void run_eval(const EvalArgs& a) {
   std::vector<EvalEpisode> episodes = load_eval_episodes_file(episodes_path, task);
   EvalConfig cfg;
   cfg.scenes_dir = !a.scenes.empty() ? a.scenes : (fs::path(a.data) / "scene_datasets").string();
+  cfg.cache_dir = (fs::path(a.data) / "cache").string();  // a --scenes folder of scans is only read
   cfg.batch_size = a.batch;
   cfg.max_episodes = a.episodes;
   cfg.seed = a.seed;
@@ -81,7 +82,8 @@ void run_eval(const EvalArgs& a) {
     const WaypointAgent* w = agent->waypoint_agent();
     const auto t0 = std::chrono::steady_clock::now();
     const std::map<std::string, std::string> videos =
-        write_episode_videos(r, episodes, w ? w->episode_decisions() : no_decisions, sim_cfg, cfg.scenes_dir, a.video_dir,
+        write_episode_videos(r, episodes, w ? w->episode_decisions() : no_decisions, sim_cfg, cfg.scenes_dir, cfg.cache_dir,
+                             a.video_dir,
                              VideoSelection{a.video_ids, a.video_episodes});
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     resolved["videos"] = {{"dir", a.video_dir}, {"dir_in_data", in_data(a.video_dir)}, {"files", videos}, {"seconds", s}};
@@ -105,6 +107,7 @@ void run_eval(const EvalArgs& a) {
 
 const cli::CommandRegistrar reg(60, [](CLI::App& app) {
   auto* cmd = app.add_subcommand("eval", "evaluate an agent on a split (VLN-CE metrics and result files)");
+  cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<EvalArgs>();
   cmd->add_option("--agent", a->agent, "random | forward | expert | oracle-waypoint | oracle-graph | ckpt:PATH");
   cmd->add_option("--task", a->task, "vln | objectnav");

@@ -359,7 +359,8 @@ std::string ViewerData::view_png(const std::string& dir, const std::string& spli
     const std::string key = glb + "|" + Json(sim).dump();
     if (scene_key_ != key) {
       scene_.reset();  // one scene in memory, not two
-      scene_ = SceneModel::load(glb, sim);
+      // Where eval keeps a scan's derived files (SceneCache): the viewer never writes beside a scan.
+      scene_ = SceneModel::load(glb, sim, (fs::path(root_) / "cache" / "scenes" / fs::path(ep->scene_id).parent_path()).string());
       scene_key_ = key;
     }
     model = scene_;

@@ -20,8 +20,11 @@ class SceneModel {
   // Loads <dir>/<id>.glb + .scene.json (or a scan, scene_io.h) and the navmesh beside it
   // (navmesh_path_for), building and saving the
   // navmesh when it is missing or stale — and then its navigation graph (<id>.navgraph.json) with it.
-  // Errors name the file.
-  static std::shared_ptr<const SceneModel> load(const std::string& glb_path, const SimConfig& cfg);
+  // A scan (no rvinav sidecar) is only read: with `derived_dir` set, the navmesh and graph rvinav derives
+  // from it are kept there instead (derived_path_for), so a read-only or shared scan folder never receives
+  // a file. Errors name the file.
+  static std::shared_ptr<const SceneModel> load(const std::string& glb_path, const SimConfig& cfg,
+                                                const std::string& derived_dir = "");
   // From a scene built in memory (tests, generators); the navmesh is built, not saved.
   static std::shared_ptr<const SceneModel> from_scene(Scene scene, const SimConfig& cfg);
 
@@ -48,6 +51,7 @@ class SceneModel {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<GeodesicFollower> expert_;
   std::string source_;
+  std::string graph_path_;  // where nav_graph() reads the graph
   mutable std::once_flag graph_once_;
   mutable std::unique_ptr<NavGraph> graph_;
 };
@@ -55,5 +59,9 @@ class SceneModel {
 // "data/scene_datasets/synth/synth_000001/synth_000001.glb" -> same path with ".navmesh"; a scan without an
 // rvinav sidecar ("mp3d/<scan>/<scan>.glb") -> "<scan>.rvinav.navmesh", leaving habitat's "<scan>.navmesh" alone.
 std::string navmesh_path_for(const std::string& glb_path);
+
+// Where rvinav keeps a file it derives from `glb_path` (extension `ext`, e.g. ".rvinav.navmesh"): beside
+// the scene, or in `derived_dir` when that is set and the scene is a scan (no rvinav sidecar).
+std::string derived_path_for(const std::string& glb_path, const std::string& ext, const std::string& derived_dir);
 
 }  // namespace rvinav

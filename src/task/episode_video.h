@@ -54,6 +54,7 @@ std::vector<size_t> chosen_video_episodes(const VideoSelection& selection, const
 std::map<std::string, std::string> write_episode_videos(const EvalResult& result, const std::vector<EvalEpisode>& episodes,
                                                         const std::map<std::string, std::vector<WaypointDecision>>& decisions,
                                                         const SimConfig& sim, const std::string& scenes_dir,
+                                                        const std::string& cache_dir,
                                                         const std::string& dir, const VideoSelection& selection,
                                                         const EpisodeVideoOptions& options = {});
 

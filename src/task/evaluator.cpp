@@ -126,6 +126,21 @@ std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKi
   return eval_episodes(set, gt, gt_path);
 }
 
+SceneCache::SceneCache(std::string scenes_dir, SimConfig cfg, std::string cache_dir)
+    : dir_(std::move(scenes_dir)), cache_dir_(std::move(cache_dir)), cfg_(std::move(cfg)) {
+  if (cache_dir_.empty()) {
+    std::filesystem::path d = std::filesystem::path(dir_).lexically_normal();
+    if (d.filename().empty()) d = d.parent_path();  // "data/scene_datasets/"
+    cache_dir_ = (d.parent_path() / "cache").string();
+  }
+}
+
+std::string SceneCache::derived_dir_of(const std::string& scene_id) const {
+  namespace fs = std::filesystem;
+  const fs::path rel = fs::path(path_of(scene_id)).lexically_relative(dir_);  // checked by path_of: no ".."
+  return (fs::path(cache_dir_) / "scenes" / rel.parent_path()).string();
+}
+
 std::string SceneCache::path_of(const std::string& scene_id) const {
   // Scene ids come from episode files: refused when they would leave the scenes folder.
   return scene_file_for(dir_, scene_id, "scene " + scene_id);
@@ -134,7 +149,7 @@ std::string SceneCache::path_of(const std::string& scene_id) const {
 std::shared_ptr<const SceneModel> SceneCache::get(const std::string& scene_id) {
   auto it = models_.find(scene_id);
   if (it != models_.end()) return it->second;
-  auto model = SceneModel::load(path_of(scene_id), cfg_);
+  auto model = SceneModel::load(path_of(scene_id), cfg_, derived_dir_of(scene_id));
   models_[scene_id] = model;
   return model;
 }
@@ -173,7 +188,7 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
   EvalResult result;
   result.agent = agent.name();
   result.episodes.resize(n);
-  SceneCache cache(cfg.scenes_dir, sim.config());
+  SceneCache cache(cfg.scenes_dir, sim.config(), cfg.cache_dir);
   size_t batch = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(cfg.batch_size), agent.max_batch()));
   std::vector<Slot> slots(batch);
   size_t next = 0;

@@ -19,6 +19,9 @@ namespace rvinav {
 
 struct EvalConfig {
   std::string scenes_dir = "data/scene_datasets";  // scene_id paths are relative to this
+  // What rvinav derives from scans it only reads (navmesh, graph) goes under <cache_dir>/scenes/; empty:
+  // the data folder's cache/, the folder that holds scenes_dir (SceneCache).
+  std::string cache_dir;
   int batch_size = 16;    // episodes in flight (capped by the agent's max_batch)
   int max_episodes = -1;  // evaluate the first N episodes (file order) when >= 0
   uint64_t seed = 0;
@@ -76,16 +79,22 @@ void write_eval_outputs(const EvalResult& r, const std::string& dir, const std::
 // One Markdown table row set (header + a row per result) over the metrics of `task`.
 std::string metrics_markdown_table(const std::vector<std::pair<std::string, AggregateMetrics>>& rows, TaskKind task);
 
-// Loads scene models on demand, keyed by scene_id; thread-safe.
+// Loads scene models on demand, keyed by scene_id; thread-safe. A scan's derived files (SceneModel::load)
+// are kept in <cache_dir>/scenes/<the scene's folder under scenes_dir>/; an empty cache_dir means
+// <the folder holding scenes_dir>/cache (data/cache for data/scene_datasets), inside the data folder even
+// when scenes_dir or a folder in it links to scans elsewhere.
 class SceneCache {
  public:
-  SceneCache(std::string scenes_dir, SimConfig cfg) : dir_(std::move(scenes_dir)), cfg_(std::move(cfg)) {}
+  SceneCache(std::string scenes_dir, SimConfig cfg, std::string cache_dir = "");
   std::shared_ptr<const SceneModel> get(const std::string& scene_id);
   void release(const std::string& scene_id);
   std::string path_of(const std::string& scene_id) const;
+  // Where the derived files of scene_id's scan are kept.
+  std::string derived_dir_of(const std::string& scene_id) const;
 
  private:
   std::string dir_;
+  std::string cache_dir_;
   SimConfig cfg_;
   std::map<std::string, std::shared_ptr<const SceneModel>> models_;
 };

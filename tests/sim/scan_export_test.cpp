@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/rng.h"
 #include "habitat_navmesh_file.h"
@@ -114,6 +115,30 @@ TEST(ScanExport, AScanWalksOnHabitatsNavmeshBesideItAndBuildsItsOwnOnlyWithoutOn
   auto built = SceneModel::load(path, SimConfig{});
   EXPECT_TRUE(fs::exists(dir / "scanA.rvinav.navmesh"));
   EXPECT_FALSE(fs::exists(dir / "scanA.navmesh"));
+}
+
+TEST(ScanExport, AScanIsOnlyReadItsDerivedFilesGoToTheDerivedFolder) {
+  const fs::path root = test::scratch_dir("scan_export_derived");
+  const std::string path = mp3d_scan_path(root.string(), "scanB");
+  export_gltf_scan(HouseGenerator(HouseGeneratorConfig{}).generate(1), path);
+  const fs::path dir = fs::path(path).parent_path(), derived = root / "cache" / "mp3d" / "scanB";
+  auto listing = [&] {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+  };
+  const auto scan_files = listing();
+  auto model = SceneModel::load(path, SimConfig{}, derived.string());
+  EXPECT_TRUE(fs::exists(derived / "scanB.rvinav.navmesh"));
+  EXPECT_TRUE(fs::exists(derived / "scanB.navgraph.json"));
+  EXPECT_EQ(listing(), scan_files) << "nothing written beside the scan";
+  // A second load reads both from there (the graph lazily): nothing rebuilt, nothing written beside.
+  const auto stamp = fs::last_write_time(derived / "scanB.rvinav.navmesh");
+  auto again = SceneModel::load(path, SimConfig{}, derived.string());
+  EXPECT_GT(again->nav_graph().nodes.size(), 0u);
+  EXPECT_EQ(again->nav_graph().nodes.size(), model->nav_graph().nodes.size());
+  EXPECT_EQ(fs::last_write_time(derived / "scanB.rvinav.navmesh"), stamp);
+  EXPECT_EQ(listing(), scan_files);
 }
 
 TEST(ScanExport, ExportIsByteIdenticalForTheSameHouse) {

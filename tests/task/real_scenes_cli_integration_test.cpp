@@ -68,6 +68,10 @@ TEST(RealScenesCli, ExportedStandInsUnderTheRealScanNamesAreFoundAndLoaded) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_EQ(out.find("scene not found"), std::string::npos) << out;
   EXPECT_NE(out.find("is not on the navmesh"), std::string::npos) << out;
-  EXPECT_TRUE(fs::exists(root / "scenes" / "mp3d" / "2azQ1b91cZZ" / "2azQ1b91cZZ.rvinav.navmesh"));
-  EXPECT_FALSE(fs::exists(root / "scenes" / "mp3d" / "2azQ1b91cZZ" / "2azQ1b91cZZ.navmesh"));
+  // The scans are only read: the navmesh and graph rvinav derives from them are kept under --data's cache.
+  const fs::path cache = root / "data" / "cache" / "scenes" / "mp3d" / "2azQ1b91cZZ";
+  EXPECT_TRUE(fs::exists(cache / "2azQ1b91cZZ.rvinav.navmesh"));
+  EXPECT_TRUE(fs::exists(cache / "2azQ1b91cZZ.navgraph.json"));
+  for (const auto& e : fs::recursive_directory_iterator(root / "scenes"))
+    EXPECT_EQ(e.path().extension(), e.is_directory() ? "" : ".glb") << e.path() << " written beside a scan";
 }
