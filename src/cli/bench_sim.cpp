@@ -48,6 +48,7 @@ void run_bench(const BenchArgs& a) {
 const cli::CommandRegistrar reg(90, [](CLI::App& app) {
   auto* bench = cli::find_or_add_subcommand(app, "bench", "benchmarks");
   auto* cmd = bench->add_subcommand("sim", "simulator and renderer throughput");
+  cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<BenchArgs>();
   cmd->add_option("--scene", a->scene, "scene .glb (default: generated house 0, seed 0)");
   cmd->add_option("--json", a->json_out, "also write the figures as JSON");

@@ -1,7 +1,10 @@
 #include "cli/command_registry.h"
 
 #include <algorithm>
+#include <map>
 #include <utility>
+
+#include "core/error.h"
 
 namespace rvinav::cli {
 namespace {
@@ -9,7 +12,37 @@ std::vector<std::pair<int, Registration>>& registry() {
   static std::vector<std::pair<int, Registration>> r;
   return r;
 }
+std::map<const CLI::App*, std::vector<std::string>>& sections_read() {
+  static std::map<const CLI::App*, std::vector<std::string>> m;
+  return m;
+}
 }  // namespace
+
+void reads_config(CLI::App* cmd, std::vector<std::string> sections) { sections_read()[cmd] = std::move(sections); }
+
+void check_overrides_are_read(const CLI::App& app, const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return;
+  const CLI::App* cmd = &app;  // the innermost subcommand on the command line
+  std::string path;
+  for (;;) {
+    const auto subs = cmd->get_subcommands();
+    if (subs.empty()) break;
+    cmd = subs.front();
+    path += (path.empty() ? "" : " ") + cmd->get_name();
+  }
+  auto it = sections_read().find(cmd);
+  const std::vector<std::string> none;
+  const std::vector<std::string>& reads = it == sections_read().end() ? none : it->second;
+  for (const std::string& o : overrides) {
+    const std::string section = o.substr(0, std::min(o.find('.'), o.find('=')));
+    if (std::find(reads.begin(), reads.end(), section) != reads.end()) continue;
+    std::string listed;
+    for (const auto& s : reads) listed += (listed.empty() ? "" : ", ") + s;
+    fail("--set", "", o.substr(0, o.find('=')),
+         "'" + path + "' does not read the '" + section + "' section, so this override would be ignored (it reads " +
+             (listed.empty() ? "no config section" : listed) + ")");
+  }
+}
 
 GlobalOptions& global_options() {
   static GlobalOptions g;

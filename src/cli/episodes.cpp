@@ -92,6 +92,7 @@ void run_swap(const SwapOptions& o) {
 const rvinav::cli::CommandRegistrar reg(40, [](CLI::App& app) {
   auto* episodes = rvinav::cli::find_or_add_subcommand(app, "episodes", "episode datasets");
   auto* gen = episodes->add_subcommand("generate", "generate train / val_seen / val_unseen / test episodes");
+  rvinav::cli::reads_config(gen, {"episodes", "sim"});
   auto o = std::make_shared<Options>();
   gen->add_option("--task", o->task, "vln | objectnav")->capture_default_str();
   gen->add_option("--scenes", o->scenes, "folder of <id>/<id>.glb scenes")->capture_default_str();

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.parse_complete_callback([&] {
     init_logging(g.log_level);
     set_num_threads(g.threads);
+    cli::check_overrides_are_read(app, g.overrides);
   });
   cli::register_all(app);
   try {

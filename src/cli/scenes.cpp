@@ -26,6 +26,7 @@ void add_generate(CLI::App* scenes) {
   };
   auto opts = std::make_shared<Opts>();
   auto* cmd = scenes->add_subcommand("generate", "generate procedural houses (.glb + .scene.json per scene)");
+  rvinav::cli::reads_config(cmd, {"house"});
   cmd->add_option("--out", opts->out, "output folder (one sub-folder per scene)")->capture_default_str();
   cmd->add_option("--count", opts->count, "number of houses")->check(CLI::Range(int64_t{1}, int64_t{10000000}))->capture_default_str();
   cmd->add_option("--first", opts->first, "index of the first house (scene ids synth_<index>)")

@@ -64,6 +64,7 @@ void run_graph(const GraphArgs& a) {
 const cli::CommandRegistrar reg(102, [](CLI::App& app) {
   auto* scenes = cli::find_or_add_subcommand(app, "scenes", "generate and inspect procedural houses");
   auto* cmd = scenes->add_subcommand("graph", "build the navigation graph beside each scene's navmesh (waypoint labels)");
+  cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<GraphArgs>();
   cmd->add_option("dir", a->dir, "folder of scenes (searched recursively for .glb)");
   cmd->add_flag("--force", a->force, "rebuild graphs that are already there and current");

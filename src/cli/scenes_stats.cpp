@@ -46,6 +46,7 @@ void run_stats(const StatsArgs& a) {
 const cli::CommandRegistrar reg(101, [](CLI::App& app) {
   auto* scenes = cli::find_or_add_subcommand(app, "scenes", "generate and inspect procedural houses");
   auto* cmd = scenes->add_subcommand("stats", "realism statistics of a scene set (area, paths, furnishing)");
+  cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<StatsArgs>();
   cmd->add_option("dir", a->dir, "folder of scenes (searched recursively for .glb)");
   cmd->add_option("--json", a->json_out, "also write the statistics as JSON");

@@ -12,6 +12,7 @@ namespace {
 
 const rvinav::cli::CommandRegistrar reg(900, [](CLI::App& app) {
   auto* cmd = rvinav::cli::find_or_add_subcommand(app, "bench", "benchmarks")->add_subcommand("policy", "policy act() latency vs t and training throughput");
+  rvinav::cli::reads_config(cmd, {"model"});
   auto opts = std::make_shared<rvinav::model::PolicyBenchOptions>();
   auto out = std::make_shared<std::string>();
   cmd->add_option("--presets", opts->presets, "presets for the latency runs")->delimiter(',');

@@ -213,6 +213,7 @@ void run_demo(const DemoArgs& a) {
 
 const cli::CommandRegistrar reg(5, [](CLI::App& app) {
   auto* cmd = app.add_subcommand("demo", "houses -> episodes -> encoders -> trajectories -> BC stages 1, 2 -> evaluation -> pictures");
+  cli::reads_config(cmd, {"sim", "model"});
   auto a = std::make_shared<DemoArgs>();
   cmd->add_option("--out", a->out, "data root to write into")->capture_default_str();
   cmd->add_option("--scenes", a->scenes, "houses to generate")->check(CLI::Range(int64_t{3}, int64_t{100000}));

@@ -59,6 +59,7 @@ void run(ExperimentArgs& a) {
 
 const cli::CommandRegistrar reg(230, [](CLI::App& app) {
   auto* cmd = app.add_subcommand("experiment", "run a named experiment (experiments/<name>.json) and write docs/results/<name>.md");
+  cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<ExperimentArgs>();
   cmd->add_option("name", a->name, "experiment name: experiments/<name>.json");
   cmd->add_option("--data", a->data, "data root (DESIGN §3 layout)")->capture_default_str();

@@ -161,6 +161,7 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   };
 
   auto* collect = app.add_subcommand("collect", "expert trajectories with frozen features and every target into LMDB");
+  cli::reads_config(collect, {"sim"});
   auto ca = std::make_shared<CollectArgs>();
   add_common(collect, *ca);
   collect->add_option("--split", ca->split, "episode split")->capture_default_str();
@@ -181,6 +182,7 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
 
   auto* train = cli::find_or_add_subcommand(app, "train", "encoder pretraining, behaviour cloning, DAgger");
   auto* bc = train->add_subcommand("bc", "behaviour cloning: stage 1 (action + RVI losses) or stage 2 (all losses)");
+  cli::reads_config(bc, {"sim", "model"});
   auto ba = std::make_shared<TrainArgs>();
   add_train_options(bc, *ba);
   bc->add_option("--stage", ba->cfg.stage, "1 | 2")->check(CLI::Range(1, 2))->capture_default_str();
@@ -188,6 +190,7 @@ const cli::CommandRegistrar reg(210, [](CLI::App& app) {
   bc->callback([ba] { run_train_bc(*ba); });
 
   auto* dagger = train->add_subcommand("dagger", "DAgger iterations from a stage-2 checkpoint");
+  cli::reads_config(dagger, {"sim", "model"});
   auto da = std::make_shared<TrainArgs>();
   add_train_options(dagger, *da);
   dagger->add_option("--iterations", da->dagger.iterations, "DAgger iterations")->capture_default_str();

@@ -70,6 +70,7 @@ void run(const Args& a) {
 const cli::CommandRegistrar reg(200, [](CLI::App& app) {
   auto* train = cli::find_or_add_subcommand(app, "train", "pretrain encoders, collect trajectories, train policies");
   auto* cmd = train->add_subcommand("encoders", "pretrain the frozen RGB and depth encoders and probe them");
+  cli::reads_config(cmd, {"encoders", "sim"});
   auto a = std::make_shared<Args>();
   cmd->add_option("--data", a->data, "data root (scene_datasets/, datasets/, encoders/)")->capture_default_str();
   cmd->add_option("--out", a->out, "encoder file (default <data>/encoders/encoders.pt)");

@@ -158,6 +158,7 @@ const cli::CommandRegistrar reg(215, [](CLI::App& app) {
 
   auto* train = cli::find_or_add_subcommand(app, "train", "pretrain encoders, collect trajectories, train policies");
   auto* cmd = train->add_subcommand("waypoints", "train the candidate waypoint predictor (ships as models/cwp-v1.pt)");
+  cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<TrainArgs>();
   add_data_args(cmd, *a);
   cmd->add_option("--out", a->out, "predictor file (default: models/cwp-v1.pt)");
@@ -178,6 +179,7 @@ const cli::CommandRegistrar reg(215, [](CLI::App& app) {
 
   auto* ev = cli::find_or_add_subcommand(app, "eval", "evaluate an agent on a split (VLN-CE metrics and result files)");
   auto* wcmd = ev->add_subcommand("waypoints", "Hong et al.'s metrics of a candidate waypoint predictor on a split's houses");
+  cli::reads_config(wcmd, {"sim"});
   auto e = std::make_shared<EvalArgs>();
   add_data_args(wcmd, *e);
   wcmd->add_option("--predictor", e->predictor, "predictor file (default: the shipped models/cwp-v1.pt)");

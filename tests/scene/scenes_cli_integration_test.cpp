@@ -56,3 +56,23 @@ TEST(ScenesCli, UnknownGeneratorKeyFailsWithExitCode2) {
   EXPECT_EQ(run("--set house.max_rooms=12 scenes generate --out " + dir.string() + " --count 1", &out), 2);
   EXPECT_NE(out.find("max_rooms"), std::string::npos) << out;
 }
+
+TEST(ScenesCli, AnOverrideOfASectionTheCommandDoesNotReadIsRefusedBeforeItRuns) {
+  auto dir = test::scratch_dir("cli_unread_section");
+  std::string out;
+  // scenes generate reads only `house`: sim and episodes overrides would be ignored without a word.
+  EXPECT_EQ(run("--set episodes.bogus=1 scenes generate --out " + (dir / "a").string() + " --count 1", &out), 2);
+  EXPECT_NE(out.find("error: --set: episodes.bogus: 'scenes generate' does not read the 'episodes' section"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << out;  // one line
+  EXPECT_FALSE(std::filesystem::exists(dir / "a")) << "nothing may be written";
+  EXPECT_EQ(run("--set sim.num_views=4 scenes generate --out " + (dir / "b").string() + " --count 1", &out), 2);
+  EXPECT_NE(out.find("(it reads house)"), std::string::npos) << out;
+  // A command that reads no config at all says so.
+  EXPECT_EQ(run("--set house.max_rooms=6 version", &out), 2);
+  EXPECT_NE(out.find("'version' does not read the 'house' section"), std::string::npos) << out;
+  EXPECT_NE(out.find("no config section"), std::string::npos) << out;
+  // The section a command reads still passes.
+  EXPECT_EQ(run("--set house.max_rooms=6 scenes generate --out " + (dir / "c").string() + " --count 1", &out), 0) << out;
+}
