@@ -192,6 +192,66 @@ void measure_isr_state(const model::BatchOutput& out, const TrajectoryRecord& re
 
 }  // namespace
 
+void measure_word_weights(const std::vector<std::vector<double>>& w, const std::vector<std::string>& words,
+                          const std::vector<int32_t>& sub_instructions, const std::string& key, GroundingReport& r,
+                          std::string* markdown) {
+  const int T = static_cast<int>(w.size()), L = static_cast<int>(words.size());
+  r.steps = T;
+  std::string md = "# Top-6 weighted words per step (" + key + ")\n\n| step | sub-instruction | words (weight) |\n|---|---|---|\n";
+  double mass = 0, uniform = 0, top1 = 0, executed = 0, uniform_executed = 0;
+  std::vector<double> centroid(static_cast<size_t>(T), 0.0);
+  for (int t = 0; t < T; ++t) {
+    std::vector<int> order(static_cast<size_t>(L));
+    for (int l = 0; l < L; ++l) order[static_cast<size_t>(l)] = l;
+    const auto& row = w[static_cast<size_t>(t)];
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return row[static_cast<size_t>(a)] > row[static_cast<size_t>(b)]; });
+    std::vector<std::pair<std::string, double>> top;
+    std::string cell;
+    for (int k = 0; k < std::min(6, L); ++k) {
+      int l = order[static_cast<size_t>(k)];
+      top.emplace_back(words[static_cast<size_t>(l)], row[static_cast<size_t>(l)]);
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%s%s (%.2f)", k ? ", " : "", words[static_cast<size_t>(l)].c_str(), row[static_cast<size_t>(l)]);
+      cell += buf;
+    }
+    r.top_words.push_back(top);
+    double row_total = 0;
+    for (int l = 0; l < L; ++l) {
+      row_total += row[static_cast<size_t>(l)];
+      centroid[static_cast<size_t>(t)] += l * row[static_cast<size_t>(l)];
+    }
+    if (row_total > 0) centroid[static_cast<size_t>(t)] /= row_total;
+    // The sub-instruction whose steps contain t.
+    int span = -1;
+    for (size_t i = 0; i + 3 < sub_instructions.size(); i += 4)
+      if (t >= sub_instructions[i + 2] && t < sub_instructions[i + 3]) span = static_cast<int>(i);
+    std::string span_text = "–";
+    if (span >= 0) {
+      int ts = sub_instructions[static_cast<size_t>(span)], te = sub_instructions[static_cast<size_t>(span) + 1];
+      // Weight up to the span's start (executed before it) and inside it; spans are clipped to the words.
+      double before = 0, in = 0;
+      for (int l = 0; l < std::min(te, L); ++l) (l < ts ? before : in) += row[static_cast<size_t>(l)];
+      mass += row_total > 0 ? in / row_total : 0;
+      uniform += static_cast<double>(te - ts) / L;
+      executed += row_total > 0 ? (before + in) / row_total : 0;
+      uniform_executed += static_cast<double>(te) / L;
+      top1 += order.front() >= ts && order.front() < te;
+      r.aligned_steps += 1;
+      span_text = "tokens " + std::to_string(ts) + "–" + std::to_string(te - 1);
+    }
+    md += "| " + std::to_string(t) + " | " + span_text + " | " + cell + " |\n";
+  }
+  if (r.aligned_steps > 0) {
+    r.aligned_mass = mass / r.aligned_steps;
+    r.uniform_mass = uniform / r.aligned_steps;
+    r.top1_in_span = top1 / r.aligned_steps;
+    r.executed_mass = executed / r.aligned_steps;
+    r.uniform_executed_mass = uniform_executed / r.aligned_steps;
+  }
+  r.centroid_correlation = pearson_with_index(centroid);
+  if (markdown) *markdown = std::move(md);
+}
+
 GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRecord& rec,
                                        const std::vector<std::string>& words, const std::string& out_dir,
                                        const TrajectoryRecord* swap_from) {
@@ -226,62 +286,11 @@ GroundingReport draw_grounding_figures(model::Policy& policy, const TrajectoryRe
     for (int l = 0; l < L; ++l) w[static_cast<size_t>(t)][static_cast<size_t>(l)] = ww[t][l].item<double>();
 
   GroundingReport r;
-  r.steps = T;
   r.action_agreement = action_agreement(out, rec);
   r.swapped_action_agreement = swapped_agreement;
   measure_isr_state(out, rec, r);
-  std::string md = "# Top-6 weighted words per step (" + rec.key + ")\n\n| step | sub-instruction | words (weight) |\n|---|---|---|\n";
-  double mass = 0, uniform = 0, top1 = 0, executed = 0, uniform_executed = 0;
-  std::vector<double> centroid(static_cast<size_t>(T), 0.0);
-  for (int t = 0; t < T; ++t) {
-    std::vector<int> order(static_cast<size_t>(L));
-    for (int l = 0; l < L; ++l) order[static_cast<size_t>(l)] = l;
-    const auto& row = w[static_cast<size_t>(t)];
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return row[static_cast<size_t>(a)] > row[static_cast<size_t>(b)]; });
-    std::vector<std::pair<std::string, double>> top;
-    std::string cell;
-    for (int k = 0; k < std::min(6, L); ++k) {
-      int l = order[static_cast<size_t>(k)];
-      top.emplace_back(words[static_cast<size_t>(l)], row[static_cast<size_t>(l)]);
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "%s%s (%.2f)", k ? ", " : "", words[static_cast<size_t>(l)].c_str(), row[static_cast<size_t>(l)]);
-      cell += buf;
-    }
-    r.top_words.push_back(top);
-    double row_total = 0;
-    for (int l = 0; l < L; ++l) {
-      row_total += row[static_cast<size_t>(l)];
-      centroid[static_cast<size_t>(t)] += l * row[static_cast<size_t>(l)];
-    }
-    if (row_total > 0) centroid[static_cast<size_t>(t)] /= row_total;
-    // The sub-instruction whose steps contain t.
-    int span = -1;
-    for (size_t i = 0; i + 3 < rec.sub_instructions.size(); i += 4)
-      if (t >= rec.sub_instructions[i + 2] && t < rec.sub_instructions[i + 3]) span = static_cast<int>(i);
-    std::string span_text = "–";
-    if (span >= 0) {
-      int ts = rec.sub_instructions[static_cast<size_t>(span)], te = rec.sub_instructions[static_cast<size_t>(span) + 1];
-      // Weight up to the span's start (executed before it) and inside it; spans are clipped to the words.
-      double before = 0, in = 0;
-      for (int l = 0; l < std::min(te, L); ++l) (l < ts ? before : in) += row[static_cast<size_t>(l)];
-      mass += row_total > 0 ? in / row_total : 0;
-      uniform += static_cast<double>(te - ts) / L;
-      executed += row_total > 0 ? (before + in) / row_total : 0;
-      uniform_executed += static_cast<double>(te) / L;
-      top1 += order.front() >= ts && order.front() < te;
-      r.aligned_steps += 1;
-      span_text = "tokens " + std::to_string(ts) + "–" + std::to_string(te - 1);
-    }
-    md += "| " + std::to_string(t) + " | " + span_text + " | " + cell + " |\n";
-  }
-  if (r.aligned_steps > 0) {
-    r.aligned_mass = mass / r.aligned_steps;
-    r.uniform_mass = uniform / r.aligned_steps;
-    r.top1_in_span = top1 / r.aligned_steps;
-    r.executed_mass = executed / r.aligned_steps;
-    r.uniform_executed_mass = uniform_executed / r.aligned_steps;
-  }
-  r.centroid_correlation = pearson_with_index(centroid);
+  std::string md;
+  measure_word_weights(w, words, rec.sub_instructions, rec.key, r, &md);
   if (write) {
     draw_word_weights(w, words, rec.sub_instructions, (fs::path(out_dir) / "word_weights.png").string());
     write_file_atomic((fs::path(out_dir) / "top_words.md").string(), md);

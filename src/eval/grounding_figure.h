@@ -4,6 +4,7 @@
 // alignment drawn over it, the six most weighted words per step, a number for how well the weights follow
 // the alignment, and the predicted against the true egocentric semantic map at a few steps. The policy runs
 // teacher-forced over the recorded steps (forward_batch, eval mode), so the figures show the expert's path.
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,6 +59,14 @@ struct GroundingReport {
   double map_miou = -1, prior_miou = -1, miou_diff_lo = 0, miou_diff_hi = 0;
 };
 Json to_json(const GroundingReport& r);
+
+// The word-weight numbers of GroundingReport (steps, aligned_steps, aligned / uniform / executed masses,
+// top1_in_span, centroid_correlation, top_words) from W_t per step `w` [T][L] over `words`, against the
+// alignment `sub_instructions` (4 per span: token_start, token_end, step_start, step_end); the top-6
+// table as Markdown into `markdown` when given (titled with `key`).
+void measure_word_weights(const std::vector<std::vector<double>>& w, const std::vector<std::string>& words,
+                          const std::vector<int32_t>& sub_instructions, const std::string& key, GroundingReport& r,
+                          std::string* markdown = nullptr);
 
 // Writes word_weights.png, top_words.md, ego_map_t<N>.png and grounding.json into out_dir (an empty out_dir:
 // measure only, write nothing). `words` are the record's instruction tokens as text. Error naming the record

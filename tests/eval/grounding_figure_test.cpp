@@ -70,6 +70,56 @@ TEST(GroundingFigure, WeightsAgainstTheAlignmentTopWordsAndMaps) {
   EXPECT_THROW(draw_grounding_figures(*policy, test::synthetic_record("ep", 10, 1), words, out.string()), Error);
 }
 
+TEST(GroundingFigure, WordWeightNumbersByHand) {
+  // 4 words, 4 steps; spans: words [0, 2) on steps [0, 2), words [2, 4) on steps [2, 4).
+  const std::vector<std::string> words{"go", "left", "then", "stop"};
+  const std::vector<int32_t> spans{0, 2, 0, 2, 2, 4, 2, 4};
+  // W_t all on word t: inside the span at every step, the centroid moves forward one word per step.
+  std::vector<std::vector<double>> diagonal(4, std::vector<double>(4, 0.0));
+  for (int t = 0; t < 4; ++t) diagonal[t][t] = 1.0;
+  GroundingReport d;
+  std::string md;
+  measure_word_weights(diagonal, words, spans, "ep", d, &md);
+  EXPECT_EQ(d.steps, 4);
+  EXPECT_EQ(d.aligned_steps, 4);
+  EXPECT_NEAR(d.aligned_mass, 1.0, 1e-12);
+  EXPECT_NEAR(d.uniform_mass, 0.5, 1e-12);  // each span holds 2 of the 4 words
+  EXPECT_NEAR(d.top1_in_span, 1.0, 1e-12);
+  EXPECT_NEAR(d.centroid_correlation, 1.0, 1e-12);
+  EXPECT_NEAR(d.executed_mass, 1.0, 1e-12);
+  EXPECT_NEAR(d.uniform_executed_mass, (0.5 + 0.5 + 1 + 1) / 4, 1e-12);
+  ASSERT_EQ(d.top_words.size(), 4u);
+  EXPECT_EQ(d.top_words[2].front().first, "then");
+  EXPECT_NE(md.find("| 2 | tokens 2–3 | then (1.00)"), std::string::npos) << md;
+  // Reversed (word 3 − t): never inside the span, the centroid moves backwards.
+  std::vector<std::vector<double>> reversed(4, std::vector<double>(4, 0.0));
+  for (int t = 0; t < 4; ++t) reversed[t][3 - t] = 1.0;
+  GroundingReport b;
+  measure_word_weights(reversed, words, spans, "ep", b);
+  EXPECT_NEAR(b.aligned_mass, 0.0, 1e-12);
+  EXPECT_NEAR(b.top1_in_span, 0.0, 1e-12);
+  EXPECT_NEAR(b.centroid_correlation, -1.0, 1e-12);
+  // Steps 0–1 weigh words 3 and 2 (not executed yet), steps 2–3 weigh words 1 and 0 (executed before the span).
+  EXPECT_NEAR(b.executed_mass, 0.5, 1e-12);
+  // Uniform weights score exactly the uniform share, and a constant centroid correlates 0.
+  std::vector<std::vector<double>> flat(4, std::vector<double>(4, 0.25));
+  GroundingReport u;
+  measure_word_weights(flat, words, spans, "ep", u);
+  EXPECT_NEAR(u.aligned_mass, u.uniform_mass, 1e-12);
+  EXPECT_NEAR(u.centroid_correlation, 0.0, 1e-12);
+  // Weights of 3:1 inside vs outside the span: 3/4 of the mass inside.
+  std::vector<std::vector<double>> skewed{{3, 3, 1, 1}, {3, 3, 1, 1}, {1, 1, 3, 3}, {1, 1, 3, 3}};
+  GroundingReport k;
+  measure_word_weights(skewed, words, spans, "ep", k);
+  EXPECT_NEAR(k.aligned_mass, 0.75, 1e-12);
+  // A step no span covers counts toward steps, not toward the aligned numbers.
+  GroundingReport part;
+  measure_word_weights(diagonal, words, {0, 2, 0, 2}, "ep", part);
+  EXPECT_EQ(part.steps, 4);
+  EXPECT_EQ(part.aligned_steps, 2);
+  EXPECT_NEAR(part.aligned_mass, 1.0, 1e-12);
+}
+
 TEST(GroundingFigure, AnEmptyFolderMeasuresOnlyAndReportsAverageWithEachRecordOnce) {
   torch::manual_seed(0);
   auto policy = model::make_policy(test::tiny_options());

@@ -222,3 +222,54 @@ TEST(Modules, GradientsReachEveryParameterOfEveryEnabledHead) {
     EXPECT_TRUE(dead.empty()) << type << ": " << join(dead);
   }
 }
+
+// Values, not shapes: what the language side's outputs may and may not depend on.
+TEST(Modules, LanguageSideIgnoresPaddingButNotWordOrder) {
+  torch::manual_seed(4);
+  const int64_t d = 32, hw = 16;
+  InstructionEncoder text(InstructionEncoderOptions{d, 50, 32, 1, 2, 64, 0.0});
+  Fusion fusion(FusionOptions{d, 2, 2, 64, 0.0});
+  ProgressTracker prog(ProgressTrackerOptions{d});
+  text->eval();
+  fusion->eval();
+  prog->eval();
+  torch::NoGradGuard ng;
+  auto grids = torch::randn({1, hw, d});
+  auto run = [&](const std::vector<int64_t>& ids) {
+    auto tokens = torch::tensor(ids, torch::kLong).view({1, -1});
+    auto pad = tokens == 0;
+    auto words = text->forward(tokens, pad);
+    auto fused = fusion->forward(fusion->prepare(words, pad), pad, grids, nullptr);
+    auto [w, p] = prog->forward(fused, pad);
+    return std::make_tuple(words, fused, w, p);
+  };
+  // The same four words with 3 or 9 pads after them: identical outputs on the words, the same progress.
+  auto [w3, f3, ww3, p3] = run({5, 6, 7, 8, 0, 0, 0});
+  auto [w9, f9, ww9, p9] = run({5, 6, 7, 8, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  EXPECT_TRUE(torch::allclose(w3.narrow(1, 0, 4), w9.narrow(1, 0, 4), 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(f3.narrow(1, 0, 4), f9.narrow(1, 0, 4), 1e-5, 1e-5));
+  EXPECT_TRUE(torch::allclose(ww3.narrow(1, 0, 4), ww9.narrow(1, 0, 4), 1e-5, 1e-5));
+  EXPECT_NEAR(p3.item<float>(), p9.item<float>(), 1e-5);
+  EXPECT_EQ(ww9.narrow(1, 4, 9).abs().sum().item<float>(), 0.0f);  // pads get no weight
+  // The same bag of words in another order is another instruction (position embeddings): a word's
+  // output depends on where it stands.
+  auto [r, fr, wr, pr] = run({8, 7, 6, 5, 0, 0, 0});
+  EXPECT_FALSE(torch::allclose(w3[0][0], r[0][3], 1e-3, 1e-3));  // word 5 first vs last
+  // The progress tracker pools the words by W_t, an order-free sum: only μ_t (DESIGN §6.8, `position`),
+  // the weighted position of the attended words, tells p where in the instruction they stand.
+  auto fused = torch::randn({1, 4, d});
+  auto mirrored = fused.flip(1);
+  auto no_pad = torch::zeros({1, 4}, torch::kBool);
+  for (bool position : {false, true}) {
+    torch::manual_seed(5);
+    ProgressTracker tracker(ProgressTrackerOptions{d, position});
+    tracker->eval();
+    auto [wa, pa] = tracker->forward(fused, no_pad);
+    auto [wb, pb] = tracker->forward(mirrored, no_pad);
+    EXPECT_TRUE(torch::allclose(wa.flip(1), wb, 1e-6, 1e-6));  // W_t is per word
+    if (position)
+      EXPECT_GT(std::abs(pa.item<float>() - pb.item<float>()), 1e-6) << "p ignores where the weighted words are";
+    else
+      EXPECT_NEAR(pa.item<float>(), pb.item<float>(), 1e-5);
+  }
+}
