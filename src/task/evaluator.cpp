@@ -41,7 +41,11 @@ SimConfig task_sim_config(TaskKind task, SimConfig base) {
   return base;
 }
 
-std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt, const std::string& gt_source) {
+namespace {
+
+// eval_episodes naming the file that holds the episodes too, when an episode lacks its ground truth.
+std::vector<EvalEpisode> vln_eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt, const std::string& gt_source,
+                                           const std::string& episodes_source) {
   std::vector<EvalEpisode> out;
   out.reserve(set.episodes.size());
   for (const auto& ep : set.episodes) {
@@ -54,7 +58,8 @@ std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTru
       e.reference = it->second.locations;
       e.expert_steps = static_cast<int>(it->second.actions.size());
     } else if (!gt.empty()) {
-      fail(gt_source, "episode " + ep.episode_id, "", "missing (the episodes file has it; its nDTW would change silently)");
+      fail(gt_source, "episode " + ep.episode_id, "",
+           "missing (" + episodes_source + " has it; its nDTW would change silently)");
     } else {
       e.reference = ep.reference_path;  // sparse, as R2R's; nDTW against it is coarser
     }
@@ -65,6 +70,12 @@ std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTru
     out.push_back(std::move(e));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<EvalEpisode> eval_episodes(const VlnEpisodeSet& set, const GroundTruthSet& gt, const std::string& gt_source) {
+  return vln_eval_episodes(set, gt, gt_source, "the episodes file");
 }
 
 std::vector<EvalEpisode> eval_episodes(const ObjectNavEpisodeSet& set) {
@@ -123,7 +134,7 @@ std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKi
   std::string gt_path = dot == std::string::npos ? "" : path.substr(0, dot) + "_gt" + path.substr(dot);
   VlnEpisodeSet set = load_vln_episodes(path);
   GroundTruthSet gt = !gt_path.empty() && std::filesystem::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
-  return eval_episodes(set, gt, gt_path);
+  return vln_eval_episodes(set, gt, gt_path, path);
 }
 
 std::string SceneCache::path_of(const std::string& scene_id) const {

@@ -40,11 +40,13 @@ InstructionSwapSummary write_swapped_split(const std::string& in_dataset, const 
   if (fs::weakly_canonical(in_dir) == fs::weakly_canonical(out_dir))
     fail(out_dir.string(), "", "--out", "is the input dataset: the swapped split must not replace the original");
   VlnEpisodeSet set = load_vln_episodes((in_dir / (split + ".json.gz")).string());
+  // The expert paths are the episodes' own: the _gt file is copied unchanged, but read and checked against
+  // the episodes first, so that a corrupt or incomplete one is refused before anything is written.
+  const fs::path gt = in_dir / (split + "_gt.json.gz");
+  if (fs::exists(gt)) check_ground_truth(set, load_ground_truth(gt.string()), gt.string());
   InstructionSwapSummary s = swap_instructions(set, seed);
   fs::create_directories(out_dir);
   save_vln_episodes((out_dir / (split + ".json.gz")).string(), set);
-  // The expert paths are the episodes' own: the _gt file is copied unchanged.
-  const fs::path gt = in_dir / (split + "_gt.json.gz");
   if (fs::exists(gt))
     write_atomic_with((out_dir / gt.filename()).string(), [&](const std::string& tmp) {
       fs::copy_file(gt, tmp, fs::copy_options::overwrite_existing);

@@ -65,6 +65,9 @@ TEST(EpisodeHostile, GroundTruthLackingAnEpisodeIsAnError) {
   });
   const std::string err = error_of([&] { load_eval_episodes_file(path, TaskKind::kVln); });
   EXPECT_EQ(err.rfind((dir / "val_unseen_gt.json.gz").string() + ": episode " + dropped + ": missing", 0), 0u) << err;
+  // The mutation run (issue 23) changed an episode_id in the episodes file: the line named only the _gt
+  // file, which was not the one changed. It names both.
+  EXPECT_NE(err.find("missing (" + path + " has it;"), std::string::npos) << err;
 }
 
 TEST(EpisodeHostile, OverflowingNumbersAndHugeRadiiNameTheFile) {

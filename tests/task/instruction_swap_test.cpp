@@ -2,10 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 
+#include "core/error.h"
+#include "core/json_io.h"
+#include "test_support.h"
+
 using namespace rvinav;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -58,4 +64,41 @@ TEST(InstructionSwap, EveryEpisodeOfAHouseGetsAnotherOfItsInstructionsExactlyOnc
     differs |= other.episodes[i].instruction.instruction_text != after.episodes[i].instruction.instruction_text;
   }
   EXPECT_TRUE(differs) << "the seed should change the pairing of house a";
+}
+
+// Mutation run (issue 23): swap-instructions copied the _gt file unread, after writing the swapped episodes,
+// so a gzip with bytes appended, or one that lacks an episode, went into the new dataset without a word.
+TEST(InstructionSwap, ACorruptOrIncompleteGroundTruthIsRefusedBeforeAnythingIsWritten) {
+  const fs::path dir = test::scratch_dir("swap_gt"), in = dir / "in" / "val_unseen", out = dir / "out";
+  fs::create_directories(in);
+  const fs::path vlnce = test::shared_dir() / "data" / "vlnce";
+  Json j = read_json((vlnce / "val_unseen.json.gz").string());
+  const Json all_gt = read_json((vlnce / "val_unseen_gt.json.gz").string());
+  j["episodes"] = Json(std::vector<Json>(j["episodes"].begin(), j["episodes"].begin() + 3));
+  Json gt = Json::object();
+  for (const auto& e : j["episodes"]) {
+    const std::string id = e["episode_id"].is_string() ? e["episode_id"].get<std::string>() : e["episode_id"].dump();
+    gt[id] = all_gt[id];
+  }
+  write_json((in / "val_unseen.json.gz").string(), j);
+  const std::string gt_file = (in / "val_unseen_gt.json.gz").string();
+  const std::string whole = gzip_compress(gt.dump());
+  auto write_gt = [&](const std::string& bytes) {
+    FILE* f = std::fopen(gt_file.c_str(), "wb");
+    std::fwrite(bytes.data(), 1, bytes.size(), f);
+    std::fclose(f);
+  };
+  write_gt(whole + "junk");
+  std::string err = test::error_of([&] { write_swapped_split((dir / "in").string(), "val_unseen", out.string(), 1); });
+  EXPECT_EQ(err.rfind(gt_file + ": 4 bytes of trailing garbage", 0), 0u) << err;
+  EXPECT_FALSE(fs::exists(out / "val_unseen")) << "nothing may be written";
+  Json lacking = gt;
+  lacking.erase(lacking.begin());
+  write_gt(gzip_compress(lacking.dump()));
+  err = test::error_of([&] { write_swapped_split((dir / "in").string(), "val_unseen", out.string(), 1); });
+  EXPECT_EQ(err.rfind(gt_file + ": episode " + gt.begin().key() + ": no ground truth", 0), 0u) << err;
+  EXPECT_FALSE(fs::exists(out / "val_unseen"));
+  write_gt(whole);
+  write_swapped_split((dir / "in").string(), "val_unseen", out.string(), 1);
+  EXPECT_EQ(test::read_text(out / "val_unseen" / "val_unseen_gt.json.gz"), whole);
 }
