@@ -355,6 +355,9 @@ Scene load_scene(const std::string& glb_path) {
     room.id = r.integer(rooms[i], rec, "id");
     room.type = r.str(rooms[i], rec, "type");
     for (const auto& p : r.array(rooms[i], rec, "polygon")) room.polygon.push_back(r.vec2(p, rec, "polygon"));
+    // A room outlined by fewer than 3 points encloses nothing: no point would be found in it.
+    if (room.polygon.size() < 3)
+      fail(side_path, rec, "polygon", "needs at least 3 points, got " + std::to_string(room.polygon.size()));
     room.floor_height = r.num(rooms[i], rec, "floor_height");
     room.ceiling_height = r.num(rooms[i], rec, "ceiling_height");
     room.floor_material = r.integer(rooms[i], rec, "floor_material");
@@ -416,9 +419,13 @@ Scene load_scene(const std::string& glb_path) {
     next_tri += f.triangle_count;
     s.surfaces.push_back(std::move(f));
   }
-  const double num_vertices = r.num(j, "scene", "num_vertices");
+  const int num_vertices = r.integer(j, "scene", "num_vertices");
   if (static_cast<double>(next_tri) != r.num(j, "scene", "num_triangles"))
     fail(side_path, "scene", "num_triangles", "differs from the sum of surface triangle counts");
+  if (num_vertices < 0 || (num_vertices == 0 && next_tri > 0))
+    fail(side_path, "scene", "num_vertices", std::to_string(num_vertices) + " for " + std::to_string(next_tri) + " triangles");
+  // A disagreement between the two files names both: the glb as the place, the sidecar in the problem.
+  const std::string sidecar_says = "sidecar " + side_path + " says";
 
   // --- glb ---
   std::string bytes;
@@ -435,7 +442,7 @@ Scene load_scene(const std::string& glb_path) {
     fail(glb_path, "", "", "corrupt glb: " + (err.empty() ? std::string("unreadable") : err));
   }
   if (m.nodes.size() != s.surfaces.size())
-    fail(glb_path, "", "nodes", "glb has " + std::to_string(m.nodes.size()) + " nodes but the sidecar lists " +
+    fail(glb_path, "", "nodes", "glb has " + std::to_string(m.nodes.size()) + " nodes but " + sidecar_says + " " +
                                      std::to_string(s.surfaces.size()) + " surfaces");
   // Positions: the shared view 0, float32 xyz.
   if (num_vertices > 0) {
@@ -444,10 +451,10 @@ Scene load_scene(const std::string& glb_path) {
     if (pv.buffer < 0 || pv.buffer >= static_cast<int>(m.buffers.size()) ||
         pv.byteOffset + pv.byteLength > m.buffers[pv.buffer].data.size() || pv.byteLength % 12 != 0)
       fail(glb_path, "bufferView 0", "byteLength", "malformed position view");
-    if (static_cast<double>(pv.byteLength / 12) != num_vertices)
+    if (pv.byteLength / 12 != static_cast<size_t>(num_vertices))
       fail(glb_path, "bufferView 0", "byteLength",
-           "glb holds " + std::to_string(pv.byteLength / 12) + " vertices, the sidecar says " +
-               std::to_string(static_cast<size_t>(num_vertices)));
+           "glb holds " + std::to_string(pv.byteLength / 12) + " vertices, " + sidecar_says + " " +
+               std::to_string(num_vertices));
     const unsigned char* p = m.buffers[pv.buffer].data.data() + pv.byteOffset;
     s.vertices.resize(pv.byteLength / 12);
     for (size_t v = 0; v < s.vertices.size(); ++v) {
@@ -460,13 +467,19 @@ Scene load_scene(const std::string& glb_path) {
     const Surface& f = s.surfaces[k];
     const tinygltf::Node& node = m.nodes[k];
     const std::string rec = "node " + std::to_string(k);
-    if (node.name != f.name) fail(glb_path, rec, "name", "glb says '" + node.name + "', sidecar says '" + f.name + "'");
-    if (extra_int(node, "category", glb_path, rec) != f.category) fail(glb_path, rec, "extras.category", "differs from the sidecar");
-    if (extra_int(node, "instance_id", glb_path, rec) != f.instance_id) fail(glb_path, rec, "extras.instance_id", "differs from the sidecar");
-    if (extra_int(node, "room_id", glb_path, rec) != f.room_id) fail(glb_path, rec, "extras.room_id", "differs from the sidecar");
-    if (extra_int(node, "material", glb_path, rec) != f.material) fail(glb_path, rec, "extras.material", "differs from the sidecar");
+    if (node.name != f.name) fail(glb_path, rec, "name", "glb says '" + node.name + "', " + sidecar_says + " '" + f.name + "'");
+    auto same = [&](const char* key, int value) {
+      const int in_glb = extra_int(node, key, glb_path, rec);
+      if (in_glb != value)
+        fail(glb_path, rec, std::string("extras.") + key,
+             "glb says " + std::to_string(in_glb) + ", " + sidecar_says + " " + std::to_string(value));
+    };
+    same("category", f.category);
+    same("instance_id", f.instance_id);
+    same("room_id", f.room_id);
+    same("material", f.material);
     if (f.triangle_count == 0) {
-      if (node.mesh >= 0) fail(glb_path, rec, "mesh", "sidecar says the surface is empty");
+      if (node.mesh >= 0) fail(glb_path, rec, "mesh", sidecar_says + " the surface is empty");
       continue;
     }
     if (node.mesh < 0 || node.mesh >= static_cast<int>(m.meshes.size()) || m.meshes[node.mesh].primitives.size() != 1)

@@ -49,3 +49,33 @@ TEST(SceneSidecarHostile, OutOfRangeIdsAreRefusedNamingRecordAndField) {
   EXPECT_NE(err.find("surface 0: first_triangle"), std::string::npos) << err;
   EXPECT_NE(err.find("out of range"), std::string::npos) << err;
 }
+
+// Mutation run (issue 23): a room whose polygon was emptied loaded silently, and every point in it was then
+// in no room (instructions, ObjectNav's room sweeps).
+TEST(SceneSidecarHostile, ARoomPolygonOfFewerThanThreePointsIsRefused) {
+  auto err = load_error_after("side_poly_empty", [](Json& j) { j["rooms"][2]["polygon"] = Json::array(); });
+  EXPECT_NE(err.find(".scene.json: room 2: polygon: needs at least 3 points, got 0"), std::string::npos) << err;
+  err = load_error_after("side_poly_two", [](Json& j) {
+    Json& poly = j["rooms"][0]["polygon"];
+    poly = Json(std::vector<Json>(poly.begin(), poly.begin() + 2));
+  });
+  EXPECT_NE(err.find("room 0: polygon: needs at least 3 points, got 2"), std::string::npos) << err;
+}
+
+// Mutation run (issue 23): `num_vertices` 3.5 in the sidecar was read as 3 and the error named only the glb;
+// 0 skipped the vertices. A disagreement between the two files now names the sidecar too.
+TEST(SceneSidecarHostile, AVertexCountThatIsNotACountOrDisagreesWithTheGlbNamesTheSidecar) {
+  auto err = load_error_after("side_nv_frac", [](Json& j) { j["num_vertices"] = 3.5; });
+  EXPECT_NE(err.find(".scene.json: scene: num_vertices: expected an integer"), std::string::npos) << err;
+  err = load_error_after("side_nv_zero", [](Json& j) { j["num_vertices"] = 0; });
+  EXPECT_NE(err.find(".scene.json: scene: num_vertices: 0 for "), std::string::npos) << err;
+  err = load_error_after("side_nv_three", [](Json& j) { j["num_vertices"] = 3; });
+  EXPECT_NE(err.find(".glb: bufferView 0: byteLength: glb holds "), std::string::npos) << err;
+  EXPECT_NE(err.find("side_nv_three/"), std::string::npos) << err;
+  EXPECT_NE(err.find(".scene.json says 3"), std::string::npos) << err;
+  err = load_error_after("side_room_id", [](Json& j) {
+    j["surfaces"][0]["room_id"] = j["surfaces"][0]["room_id"].get<int>() == -1 ? 0 : -1;
+  });
+  EXPECT_NE(err.find("node 0: extras.room_id: glb says "), std::string::npos) << err;
+  EXPECT_NE(err.find(".scene.json says "), std::string::npos) << err;
+}
