@@ -359,7 +359,7 @@ def hostile_ids(rng, base):
     ep = doc["episodes"][rng.randrange(len(doc["episodes"]))]
     field = rng.choice(["episode_id", "episode_id", "episode_id", "trajectory_id", "scene_id"])
     v = rng.choice(HOSTILE_IDS + ["synth/synth_000001/synth_000001.glb", "2", 2, -5, "a b", "ü/ß"])
-    old = ep[field]
+    old, record = ep[field], ep["episode_id"]
     ep[field] = v
     files = {VLN_GZ: gz(dumps(doc).encode())}
     if field == "episode_id":
@@ -370,7 +370,7 @@ def hostile_ids(rng, base):
     if field == "episode_id" and "\0" not in str(v):  # an argument cannot hold a NUL
         choices.append([[str(v) if a == "1" else a for a in SHOW_EP]])
     commands = rng.choice(choices)
-    return files, f"episode {old}: {field} = {shown!r}" + (" (and its _gt key)" if field == "episode_id" else ""), commands
+    return files, f"episode {record}: {field} = {shown!r}" + (" (and its _gt key)" if field == "episode_id" else ""), commands
 
 
 def mutate(rng, kind, base):

@@ -39,11 +39,18 @@ InstructionSwapSummary write_swapped_split(const std::string& in_dataset, const 
   const fs::path in_dir = fs::path(in_dataset) / split, out_dir = fs::path(out_dataset) / split;
   if (fs::weakly_canonical(in_dir) == fs::weakly_canonical(out_dir))
     fail(out_dir.string(), "", "--out", "is the input dataset: the swapped split must not replace the original");
-  VlnEpisodeSet set = load_vln_episodes((in_dir / (split + ".json.gz")).string());
+  const std::string episodes_file = (in_dir / (split + ".json.gz")).string();
+  VlnEpisodeSet set = load_vln_episodes(episodes_file);
   // The expert paths are the episodes' own: the _gt file is copied unchanged, but read and checked against
   // the episodes first, so that a corrupt or incomplete one is refused before anything is written.
   const fs::path gt = in_dir / (split + "_gt.json.gz");
-  if (fs::exists(gt)) check_ground_truth(set, load_ground_truth(gt.string()), gt.string());
+  if (fs::exists(gt)) {
+    const GroundTruthSet truth = load_ground_truth(gt.string());
+    for (const auto& ep : set.episodes)
+      if (!truth.count(ep.episode_id))
+        fail(gt.string(), "episode " + ep.episode_id, "", "missing (" + episodes_file + " has it)");
+    check_ground_truth(set, truth, gt.string());
+  }
   InstructionSwapSummary s = swap_instructions(set, seed);
   fs::create_directories(out_dir);
   save_vln_episodes((out_dir / (split + ".json.gz")).string(), set);

@@ -96,7 +96,8 @@ TEST(InstructionSwap, ACorruptOrIncompleteGroundTruthIsRefusedBeforeAnythingIsWr
   lacking.erase(lacking.begin());
   write_gt(gzip_compress(lacking.dump()));
   err = test::error_of([&] { write_swapped_split((dir / "in").string(), "val_unseen", out.string(), 1); });
-  EXPECT_EQ(err.rfind(gt_file + ": episode " + gt.begin().key() + ": no ground truth", 0), 0u) << err;
+  EXPECT_EQ(err.rfind(gt_file + ": episode " + gt.begin().key() + ": missing (" + (in / "val_unseen.json.gz").string() +
+                         " has it)", 0), 0u) << err;
   EXPECT_FALSE(fs::exists(out / "val_unseen"));
   write_gt(whole);
   write_swapped_split((dir / "in").string(), "val_unseen", out.string(), 1);
