@@ -279,21 +279,22 @@ def glb_mutations():
         n = rng.randrange(len(data))
         return data[:n], f"truncated to {n} of {len(data)} bytes"
 
+    def flip_within(rng, data, start, length, counts):
+        b = bytearray(data)
+        at = [start + rng.randrange(length) for _ in range(rng.choice(counts))]
+        for i in at:
+            b[i] ^= 1 << rng.randrange(8)
+        return bytes(b), at
+
     def flip_json_chunk(rng, data):
         s, n, _, _ = glb_chunks(data)
-        b = bytearray(data)
-        at = [s + rng.randrange(n) for _ in range(rng.choice([1, 2, 4]))]
-        for i in at:
-            b[i] ^= 1 << rng.randrange(8)
-        return bytes(b), f"bit flips in the JSON chunk at {at}"
+        out, at = flip_within(rng, data, s, n, [1, 2, 4])
+        return out, f"bit flips in the JSON chunk at {at}"
 
     def flip_bin_chunk(rng, data):
-        s, _, bs, bn = glb_chunks(data)
-        b = bytearray(data)
-        at = [bs + rng.randrange(bn) for _ in range(rng.choice([1, 4, 32]))]
-        for i in at:
-            b[i] ^= 1 << rng.randrange(8)
-        return bytes(b), f"{len(at)} bit flips in the BIN chunk"
+        _, _, bs, bn = glb_chunks(data)
+        out, at = flip_within(rng, data, bs, bn, [1, 4, 32])
+        return out, f"{len(at)} bit flips in the BIN chunk"
 
     def header(rng, data):
         b = bytearray(data)
