@@ -11,6 +11,7 @@
 #include "core/json_io.h"
 #include "scene/gltf_import.h"
 #include "scene/hm3d_semantics.h"
+#include "scene/mp3d_semantics.h"
 
 #include "scene/detail/byte_buffer.h"
 #include "scene/detail/tiny_gltf_model.h"
@@ -316,7 +317,14 @@ Scene load_scene(const std::string& glb_path) {
     const bool has_glb = std::filesystem::exists(sem_glb), has_txt = std::filesystem::exists(sem_txt);
     if (has_glb != has_txt)
       fail(has_glb ? sem_txt : sem_glb, "", "", "HM3D semantics need both .semantic.glb and .semantic.txt; this one is missing");
+    const std::string house = mp3d_house_path(glb_path), ply = mp3d_semantic_ply_path(glb_path);
+    const bool has_house = std::filesystem::exists(house), has_ply = std::filesystem::exists(ply);
+    if (has_house != has_ply)
+      fail(has_house ? ply : house, "", "", "MP3D semantics need both .house and _semantic.ply; this one is missing");
+    if (has_house && has_glb)
+      fail(glb_path, "", "", "both MP3D (.house, _semantic.ply) and HM3D (.semantic.glb, .semantic.txt) semantics lie beside it: keep one");
     if (has_glb) load_hm3d_semantics(scan, sem_glb, sem_txt, scene_frame_for(glb_path));
+    if (has_house) load_mp3d_semantics(scan, house, ply, scene_frame_for(glb_path));
     return scan;
   }
 

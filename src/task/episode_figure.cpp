@@ -123,12 +123,17 @@ void draw_plan(Canvas& c, const Scene& scene) {
     c.colour(room_colour(room.type));
     cairo_fill(cr);
   }
-  // Walls, doors and windows: their boxes' top faces project to their footprints.
-  for (size_t t = 0; t < scene.num_triangles(); ++t) {
-    int cat = scene.triangle_category(t);
+  // Walls, doors and windows: their boxes' top faces project to their footprints. A scan's labels are on
+  // its semantic mesh, not on the render mesh.
+  const SemanticMesh& sm = scene.semantic_mesh;
+  const bool semantic = sm.num_triangles() > 0;
+  const size_t triangles = semantic ? sm.num_triangles() : scene.num_triangles();
+  for (size_t t = 0; t < triangles; ++t) {
+    int cat = semantic ? sm.category[t] : scene.triangle_category(t);
     if (cat != kMpcatWall && cat != kMpcatDoor && cat != kMpcatWindow) continue;
     Vec2 p[3];
-    for (int k = 0; k < 3; ++k) p[k] = habitat_to_planar(scene.vertices[scene.indices[3 * t + k]]);
+    for (int k = 0; k < 3; ++k)
+      p[k] = habitat_to_planar(semantic ? sm.vertices[sm.indices[3 * t + k]] : scene.vertices[scene.indices[3 * t + k]]);
     if (std::abs((p[1] - p[0]).cross(p[2] - p[0])) < 1e-6) continue;  // vertical faces
     c.move(p[0]);
     c.line(p[1]);
@@ -143,7 +148,14 @@ void draw_plan(Canvas& c, const Scene& scene) {
     cairo_fill(cr);
   }
   // Objects as footprints in their category colour, with their names when they are big enough to read.
+  // A scan annotates its structure as objects too (MP3D and HM3D: walls, floors, ceilings, doors,
+  // windows): drawn above or as the rooms, they are not footprints. Rugs (floor category) are.
+  auto structure = [](const Object& o) {
+    return o.category == kMpcatWall || o.category == kMpcatCeiling || o.category == kMpcatDoor || o.category == kMpcatWindow ||
+           (o.category == kMpcatFloor && o.name == "floor");
+  };
   for (const auto& o : scene.objects) {
+    if (structure(o)) continue;
     Vec2 a = habitat_to_planar(o.bbox.lo), b = habitat_to_planar(o.bbox.hi);
     double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
     auto col = mpcat40_color(o.category);
@@ -156,6 +168,7 @@ void draw_plan(Canvas& c, const Scene& scene) {
   }
   c.colour({0.1, 0.1, 0.1});
   for (const auto& o : scene.objects) {
+    if (structure(o)) continue;
     Vec2 a = habitat_to_planar(o.bbox.lo), b = habitat_to_planar(o.bbox.hi);
     if (std::max(std::abs(a.x - b.x), std::abs(a.y - b.y)) * c.ppm() < 28) continue;
     c.text_centered(o.name, c.u((a.x + b.x) / 2), c.v((a.y + b.y) / 2), 9);

@@ -56,3 +56,36 @@ TEST(ScenesCli, UnknownGeneratorKeyFailsWithExitCode2) {
   EXPECT_EQ(run("--set house.max_rooms=12 scenes generate --out " + dir.string() + " --count 1", &out), 2);
   EXPECT_NE(out.find("max_rooms"), std::string::npos) << out;
 }
+
+// Houses exported as MP3D scans with their .house + _semantic.ply are labelled scenes for the tools:
+// ObjectNav episode generation finds goals on them and `show --plan` draws their rooms and objects.
+TEST(ScenesCli, ExportedMp3dScansCarryLabelsForObjectNavAndShow) {
+  namespace fs = std::filesystem;
+  auto dir = test::scratch_dir("cli_export_mp3d");
+  std::string out;
+  ASSERT_EQ(run("scenes generate --out " + (dir / "synth").string() + " --count 3", &out), 0) << out;
+  ASSERT_EQ(run("scenes export --scenes " + (dir / "synth").string() + " --out " + (dir / "scans").string(), &out), 0) << out;
+  EXPECT_NE(out.find("(semantics: mp3d)"), std::string::npos) << out;
+  const fs::path scan = dir / "scans" / "mp3d" / "synth_000000";
+  EXPECT_TRUE(fs::exists(scan / "synth_000000.house"));
+  EXPECT_TRUE(fs::exists(scan / "synth_000000_semantic.ply"));
+  ASSERT_EQ(run("episodes generate --task objectnav --scenes " + (dir / "scans" / "mp3d").string() + " --out " +
+                    (dir / "eps").string() + " --per-scene 2",
+                &out),
+            0)
+      << out;
+  EXPECT_TRUE(fs::exists(dir / "eps" / "val_unseen" / "val_unseen.json.gz")) << out;
+  ASSERT_EQ(run("show --plan " + (scan / "synth_000000.glb").string() + " --out " + (dir / "plan.png").string(), &out), 0) << out;
+  EXPECT_GT(fs::file_size(dir / "plan.png"), 10000u);
+  // Without semantics the same scan is unlabelled and episode generation refuses it in one line.
+  ASSERT_EQ(run("scenes export --semantics none --scenes " + (dir / "synth").string() + " --out " + (dir / "bare").string(), &out), 0)
+      << out;
+  EXPECT_EQ(run("episodes generate --task objectnav --scenes " + (dir / "bare" / "mp3d").string() + " --out " +
+                    (dir / "eps2").string() + " --per-scene 2",
+                &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("semantic labels"), std::string::npos) << out;
+  EXPECT_EQ(run("scenes export --semantics ply --scenes " + (dir / "synth").string() + " --out " + (dir / "x").string(), &out), 2);
+  EXPECT_NE(out.find("--semantics"), std::string::npos) << out;
+}

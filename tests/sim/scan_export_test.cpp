@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/rng.h"
 #include "habitat_navmesh_file.h"
@@ -88,6 +89,95 @@ TEST(ScanExport, FiveExportedHousesMatchTheNativeOnesInSemanticsGeodesicsAndDept
   // Bilinear and mip filtering of the baked patterns against the native nearest-texel patterns: close,
   // not equal. A misread texture axis or colour encoding falls far below this.
   EXPECT_GT(psnr, 25.0);
+}
+
+TEST(ScanExport, Mp3dSemanticsReadBackGiveTheNativeSemanticAndInstanceImagesRoomsObjectsAndDoorways) {
+  const fs::path root = test::scratch_dir("scan_export_mp3d");
+  HouseGenerator gen(HouseGeneratorConfig{});
+  CameraSpec cam;
+  const RenderFlags flags{true, true, true, true};
+  size_t structure_pixels = 0;
+  for (uint64_t h = 0; h < 5; ++h) {
+    const Scene native = gen.generate(h);
+    const std::string path = mp3d_scan_path(root.string(), native.id);
+    export_gltf_scan(native, path);
+    export_mp3d_semantics(native, path);  // <scan>.house + <scan>_semantic.ply beside it
+    const Scene scan = load_scene(path);
+    ASSERT_TRUE(scan.labelled);
+    EXPECT_EQ(scan.generator_params["semantics"]["format"], "mp3d");
+    EXPECT_EQ(scan.semantic_mesh.num_triangles(), native.num_triangles());
+    // Rooms: one region each, the same id, type, outline and heights.
+    ASSERT_EQ(scan.rooms.size(), native.rooms.size());
+    for (size_t i = 0; i < native.rooms.size(); ++i) {
+      const Room &a = native.rooms[i], &b = scan.rooms[i];
+      ASSERT_EQ(a.id, static_cast<int>(i)) << native.id;  // native room ids are their positions
+      EXPECT_EQ(b.id, a.id);
+      EXPECT_EQ(b.type, a.type);
+      ASSERT_EQ(b.polygon.size(), a.polygon.size()) << native.id << " room " << i;
+      for (size_t k = 0; k < a.polygon.size(); ++k) {
+        EXPECT_EQ(b.polygon[k].x, a.polygon[k].x);
+        EXPECT_EQ(b.polygon[k].y, a.polygon[k].y);
+      }
+      EXPECT_EQ(b.floor_height, a.floor_height);
+      EXPECT_EQ(b.ceiling_height, a.ceiling_height);
+    }
+    // Objects keep id, category, name, room and bounds; structure adds one object per (category, room).
+    std::set<int> native_ids;
+    for (const Object& o : native.objects) {
+      native_ids.insert(o.instance_id);
+      const Object* found = scan.object(o.instance_id);
+      ASSERT_NE(found, nullptr) << native.id << " object " << o.instance_id;
+      EXPECT_EQ(found->category, o.category);
+      EXPECT_EQ(found->name, o.name);
+      EXPECT_EQ(found->room_id, o.room_id);
+      EXPECT_EQ(found->bbox.lo.x, o.bbox.lo.x);
+      EXPECT_EQ(found->bbox.hi.y, o.bbox.hi.y);
+      EXPECT_EQ(found->bbox.lo.z, o.bbox.lo.z);
+    }
+    ASSERT_GT(scan.objects.size(), native.objects.size());
+    ASSERT_EQ(scan.doorways.size(), native.doorways.size());
+    for (size_t i = 0; i < native.doorways.size(); ++i) {
+      EXPECT_EQ(scan.doorways[i].room_a, native.doorways[i].room_a);
+      EXPECT_EQ(scan.doorways[i].room_b, native.doorways[i].room_b);
+      EXPECT_NEAR(scan.doorways[i].center.x, native.doorways[i].center.x, 1e-9);
+      EXPECT_NEAR(scan.doorways[i].center.y, native.doorways[i].center.y, 1e-9);
+      EXPECT_NEAR(scan.doorways[i].width, native.doorways[i].width, 1e-9);
+    }
+    const NavMesh nav = NavMesh::build(native);
+    const Renderer r_native(native), r_scan(scan);
+    Rng rng(2000 + h);
+    Frame fa, fb;
+    for (int pose = 0; pose < 20; ++pose) {
+      const Vec3 a = nav.random_point(rng);
+      const double heading = rng.uniform(-kPi, kPi);
+      r_native.render(a, heading, cam, flags, fa);
+      r_scan.render(a, heading, cam, flags, fb);
+      ASSERT_EQ(fa.semantic.data, fb.semantic.data) << native.id << " pose " << pose;
+      // Instance images: objects identical; where the native house shows structure (-1), the scan shows
+      // one of its structure objects, never a native object's id and never nothing.
+      for (size_t i = 0; i < fa.instance.data.size(); ++i) {
+        const int32_t want = fa.instance.data[i], got = fb.instance.data[i];
+        if (want >= 0 || fa.semantic.data[i] == 0) {
+          ASSERT_EQ(got, want) << native.id << " pose " << pose << " pixel " << i;
+          continue;
+        }
+        ASSERT_GE(got, 0) << native.id << " pose " << pose << " pixel " << i;
+        ASSERT_EQ(native_ids.count(got), 0u) << native.id << " pose " << pose << " pixel " << i;
+        ASSERT_EQ(scan.object(got)->category, fa.semantic.data[i]);
+        ++structure_pixels;
+      }
+    }
+  }
+  EXPECT_GT(structure_pixels, 0u);
+}
+
+TEST(ScanExport, Mp3dExportIsByteIdenticalForTheSameHouse) {
+  const fs::path root = test::scratch_dir("scan_export_mp3d_bytes");
+  HouseGenerator gen(HouseGeneratorConfig{});
+  export_mp3d_semantics(gen.generate(3), (root / "a" / "s.glb").string());
+  export_mp3d_semantics(gen.generate(3), (root / "b" / "s.glb").string());
+  EXPECT_EQ(test::read_text(root / "a" / "s.house"), test::read_text(root / "b" / "s.house"));
+  EXPECT_EQ(test::read_text(root / "a" / "s_semantic.ply"), test::read_text(root / "b" / "s_semantic.ply"));
 }
 
 TEST(ScanExport, AScanWalksOnHabitatsNavmeshBesideItAndBuildsItsOwnOnlyWithoutOne) {
