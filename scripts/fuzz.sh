@@ -13,7 +13,8 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 
 TARGETS=(vln_episodes vln_episodes_gz ground_truth objectnav_episodes scene_json glb navmesh navgraph
-         external_labels config parse trajectory_record scan_glb hm3d_semantic_txt habitat_navmesh)
+         external_labels config parse trajectory_record scan_glb hm3d_semantic_txt habitat_navmesh mp3d_house
+         semantic_ply)
 
 if [ "${1:-}" = "--list" ]; then
   printf '%s\n' "${TARGETS[@]}"
@@ -120,6 +121,12 @@ for i in range(6):
     scan_glb)
       "$build/rvinav" scenes export --scenes "$houses" --out "$build/scans" >/dev/null
       find "$build/scans" -name '*.glb' -exec cp {} "$corpus/$t/" \; ;;
+    mp3d_house|semantic_ply)
+      # The exporter's MP3D files for the seed houses (one .house and one _semantic.ply each).
+      [ -d "$build/scans_mp3d" ] || "$build/rvinav" scenes export --semantics mp3d --scenes "$houses" --out "$build/scans_mp3d" >/dev/null
+      pattern='*_semantic.ply'
+      [ "$t" = mp3d_house ] && pattern='*.house'
+      find "$build/scans_mp3d" -name "$pattern" -exec cp {} "$corpus/$t/" \; ;;
     hm3d_semantic_txt)
       seed_python "$t" "
 put('objects.txt', 'HM3D Semantic Annotations\\n1,FFFFFF,\"wall\",0\\n2,FF8040,\"couch\",0\\n7,0A0B0C,\"kitchen cabinet, upper\",3\\n')

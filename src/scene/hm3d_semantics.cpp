@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/json_io.h"
+#include "scene/detail/scan_files.h"
 #include "scene/mpcat40.h"
 
 namespace rvinav {
@@ -20,12 +21,6 @@ constexpr const char* kHeader = "HM3D Semantic Annotations";
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-std::string stem_path(const std::string& glb_path) {
-  std::string p = glb_path;
-  if (p.size() >= 4 && p.compare(p.size() - 4, 4, ".glb") == 0) p.resize(p.size() - 4);
-  return p;
 }
 
 // Raw names HM3D annotators use most, beyond mpcat40's own names (which map to themselves).
@@ -63,16 +58,11 @@ int hm3d_category(const std::string& raw_name) {
   return it != raw_name_table().end() ? it->second : kMpcatUnlabeled;
 }
 
-std::string hm3d_semantic_glb_path(const std::string& glb_path) { return stem_path(glb_path) + ".semantic.glb"; }
-std::string hm3d_semantic_txt_path(const std::string& glb_path) { return stem_path(glb_path) + ".semantic.txt"; }
+std::string hm3d_semantic_glb_path(const std::string& glb_path) { return detail::scan_stem(glb_path) + ".semantic.glb"; }
+std::string hm3d_semantic_txt_path(const std::string& glb_path) { return detail::scan_stem(glb_path) + ".semantic.txt"; }
 
 std::vector<Hm3dObject> read_hm3d_semantic_txt(const std::string& path) {
-  std::string text;
-  try {
-    text = read_file(path);
-  } catch (const Error& e) {
-    throw Error(where(path, "", "", e.what()));
-  }
+  const std::string text = detail::read_scan_file(path);
   std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) fail(path, "line 1", "header", "empty file (expected \"" + std::string(kHeader) + "\")");

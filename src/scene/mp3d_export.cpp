@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "scene/detail/scan_files.h"
 #include "scene/mp3d_house.h"
 #include "scene/mp3d_semantics.h"
 #include "scene/mpcat40.h"
@@ -16,10 +17,7 @@ namespace rvinav {
 void export_mp3d_semantics(const Scene& s, const std::string& glb_path, const SceneFrame& frame) {
   const std::array<Vec3, 3> rot = frame_rotation(frame, glb_path);
   const std::string rec = "scene " + s.id;
-  if (s.indices.size() % 3 != 0 || s.triangle_surface.size() != s.num_triangles())
-    fail(glb_path, rec, "indices", "inconsistent triangle tables");
-  for (uint32_t i : s.indices)
-    if (i >= s.vertices.size()) fail(glb_path, rec, "indices", "index out of range");
+  detail::check_triangle_tables(s, glb_path);
   auto to_file = [&](const Vec3& p) { return rot[0] * p.x + rot[1] * p.y + rot[2] * p.z; };  // transpose of the rotation
   auto file_box = [&](const Aabb& b) {
     Aabb out;

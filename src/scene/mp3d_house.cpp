@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/json_io.h"
+#include "scene/detail/scan_files.h"
 
 namespace rvinav {
 namespace {
@@ -94,12 +94,7 @@ char mp3d_region_label(const std::string& room_type) {
 }
 
 Mp3dHouse read_mp3d_house(const std::string& path) {
-  std::string text;
-  try {
-    text = read_file(path);
-  } catch (const Error& e) {
-    throw Error(where(path, "", "", e.what()));
-  }
+  const std::string text = detail::read_scan_file(path);
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);

@@ -5,18 +5,13 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "scene/detail/scan_files.h"
 #include "scene/mp3d_house.h"
 #include "scene/mpcat40.h"
 #include "scene/semantic_ply.h"
 
 namespace rvinav {
 namespace {
-
-std::string stem_path(const std::string& glb_path) {
-  std::string p = glb_path;
-  if (p.size() >= 4 && p.compare(p.size() - 4, 4, ".glb") == 0) p.resize(p.size() - 4);
-  return p;
-}
 
 struct ToHabitat {
   std::array<Vec3, 3> rot;
@@ -65,8 +60,8 @@ Room region_room(const Mp3dRegion& g, int id, const ToHabitat& to) {
 
 }  // namespace
 
-std::string mp3d_house_path(const std::string& glb_path) { return stem_path(glb_path) + ".house"; }
-std::string mp3d_semantic_ply_path(const std::string& glb_path) { return stem_path(glb_path) + "_semantic.ply"; }
+std::string mp3d_house_path(const std::string& glb_path) { return detail::scan_stem(glb_path) + ".house"; }
+std::string mp3d_semantic_ply_path(const std::string& glb_path) { return detail::scan_stem(glb_path) + "_semantic.ply"; }
 
 void load_mp3d_semantics(Scene& scan, const std::string& house_path, const std::string& ply_path, const SceneFrame& frame) {
   const Mp3dHouse house = read_mp3d_house(house_path);

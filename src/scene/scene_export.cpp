@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "scene/detail/byte_buffer.h"
+#include "scene/detail/scan_files.h"
 #include "scene/detail/tiny_gltf_model.h"
 #include "scene/hm3d_semantics.h"
 #include "scene/mpcat40.h"
@@ -51,10 +52,7 @@ std::string mp3d_scan_path(const std::string& scenes_root, const std::string& sc
 void export_gltf_scan(const Scene& s, const std::string& glb_path, const SceneFrame& frame) {
   const std::array<Vec3, 3> rot = frame_rotation(frame, glb_path);
   const std::string rec = "scene " + s.id;
-  if (s.indices.size() % 3 != 0 || s.triangle_surface.size() != s.num_triangles())
-    fail(glb_path, rec, "indices", "inconsistent triangle tables");
-  for (uint32_t i : s.indices)
-    if (i >= s.vertices.size()) fail(glb_path, rec, "indices", "index out of range");
+  detail::check_triangle_tables(s, glb_path);
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = "rvinav scan exporter";  // not "rvinav": this file must load as a scan, without a sidecar

@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/json_io.h"
 #include "scene/detail/byte_buffer.h"
+#include "scene/detail/scan_files.h"
 
 namespace rvinav {
 namespace {
@@ -142,12 +142,7 @@ bool integer_type(const std::string& t) { return t != "float" && t != "float32" 
 }  // namespace
 
 SemanticPly read_semantic_ply(const std::string& path) {
-  std::string bytes;
-  try {
-    bytes = read_file(path);
-  } catch (const Error& e) {
-    throw Error(where(path, "", "", e.what()));
-  }
+  const std::string bytes = detail::read_scan_file(path);
   size_t start = 0;
   const std::vector<Element> elements = read_header(path, bytes, start);
   const Element *vert = nullptr, *face = nullptr;
