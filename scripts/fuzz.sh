@@ -126,7 +126,17 @@ for i in range(6):
       [ -d "$build/scans_mp3d" ] || "$build/rvinav" scenes export --semantics mp3d --scenes "$houses" --out "$build/scans_mp3d" >/dev/null
       pattern='*_semantic.ply'
       [ "$t" = mp3d_house ] && pattern='*.house'
-      find "$build/scans_mp3d" -name "$pattern" -exec cp {} "$corpus/$t/" \; ;;
+      find "$build/scans_mp3d" -name "$pattern" -exec cp {} "$corpus/$t/" \;
+      # A small PLY too (the exporter's are ~0.3 MiB): MP3D's header, a quad as a 4-vertex face, one void face.
+      [ "$t" = semantic_ply ] && seed_python "$t" "
+import struct
+h = 'ply\\nformat binary_little_endian 1.0\\nelement vertex 4\\nproperty float x\\nproperty float y\\nproperty float z\\n'
+h += 'property uchar red\\nproperty uchar green\\nproperty uchar blue\\nelement face 2\\n'
+h += 'property list uchar int vertex_indices\\nproperty int object_id\\nproperty int category_id\\nend_header\\n'
+b = b''.join(struct.pack('<3f3B', x, y, 0.0, 1, 2, 3) for x, y in [(0, 0), (1, 0), (1, 1), (0, 1)])
+b += struct.pack('<B4iii', 4, 0, 1, 2, 3, 0, 5) + struct.pack('<B3iii', 3, 0, 1, 2, -1, 0)
+put('quad.ply', h.encode() + b)
+" ;;
     hm3d_semantic_txt)
       seed_python "$t" "
 put('objects.txt', 'HM3D Semantic Annotations\\n1,FFFFFF,\"wall\",0\\n2,FF8040,\"couch\",0\\n7,0A0B0C,\"kitchen cabinet, upper\",3\\n')

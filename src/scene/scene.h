@@ -78,9 +78,10 @@ struct Doorway {
   double width = 0.9;             // metres
 };
 
-// A scan's semantic mesh (HM3D `.semantic.glb` + `.semantic.txt`): a separate triangle soup, not labels of
-// the render mesh, whose triangles carry the mpcat40 category and object instance id they belong to. When
-// present, semantic and instance images are rendered from it (a second BVH), as habitat-sim does.
+// A scan's semantic mesh (HM3D `.semantic.glb` + `.semantic.txt`, or MP3D `_semantic.ply` + `.house`): a
+// separate triangle soup, not labels of the render mesh, whose triangles carry the mpcat40 category and
+// object instance id they belong to. When present, semantic and instance images are rendered from it (a
+// second BVH), as habitat-sim does.
 struct SemanticMesh {
   std::vector<Vec3> vertices;            // habitat world, metres
   std::vector<uint32_t> indices;         // 3 per triangle
