@@ -23,6 +23,10 @@ model::PolicyOptions policy_options(const std::string& preset) {
   Config c = resolved_config();
   Json section = c.has("model") ? c.at("model") : Json::object();
   if (!preset.empty()) section["preset"] = preset;
+  // The command line trains the grounding-v3 model (issue 20: the one whose decisions depend on its
+  // instruction) unless the config says `model.grounding: v2`. PolicyOptions' own defaults stay v2, so
+  // checkpoints and experiment specs written before v3 keep their meaning and their run keys.
+  if (section.is_object() && !section.contains("grounding")) section["grounding"] = "v3";
   return model::resolve_policy_options(section, "config model");
 }
 

@@ -27,7 +27,8 @@ std::string scenes_path(const std::string& data);                         // <da
 // LOCAL_RANK, MASTER_ADDR, MASTER_PORT fill what the command line leaves out), --dist-timeout, --backend.
 void add_distributed_options(CLI::App* cmd, DistConfig& d);
 
-// resolve_policy_options over the config's `model` section, with --preset when given.
+// resolve_policy_options over the config's `model` section, with --preset when given; grounding v3
+// unless the section names one.
 model::PolicyOptions policy_options(const std::string& preset = "");
 
 // Validation on the first `episodes` episodes of `split` (0: none → an empty Validator), split over the

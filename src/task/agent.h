@@ -34,6 +34,7 @@ struct EvalEpisode {
   std::vector<SubInstruction> sub_instructions;  // gold sub-instruction alignment (may be empty)
   int expert_steps = 0;             // length of the expert's action sequence when known (0: unknown)
   int goal_category = 0;            // ObjectNav: mpcat40 index of the goal category (0: VLN or unknown)
+  std::string source;               // the episodes file it was read from (named by errors about its fields); may be empty
 };
 
 // One active episode at one decision: its state, its observation (null when the agent does not need
@@ -66,6 +67,10 @@ class Agent {
   // What the agent can tell about its last act() for the episode in `slot`, for per-step records
   // (`eval --record-steps`): an object, empty when it has nothing to add.
   virtual Json step_details(size_t slot) const { return Json::object(); }
+  // Whether step_details will be asked for (the evaluator sets it from EvalConfig::record_steps before the
+  // first episode): agents whose details cost something per step (a policy's word weights copied off the
+  // device) keep them only when they will be read, not in every DAgger rollout and validation pass.
+  virtual void keep_step_details(bool keep) {}
   // The waypoint-space agent behind this one (its decisions and stats), or null in the low-level space.
   virtual const WaypointAgent* waypoint_agent() const { return nullptr; }
   // True: the evaluator starts new episodes only once every slot is free, so that all episodes in flight

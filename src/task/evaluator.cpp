@@ -117,10 +117,20 @@ void check_scenes_present(const std::vector<EvalEpisode>& episodes, const std::s
   for (size_t i = 0; i < std::min(count, episodes.size()); ++i) {
     const EvalEpisode& ep = episodes[i];
     if (!seen.insert(ep.scene_id).second) continue;
-    const std::string path = scene_file_for(scenes_dir, ep.scene_id, "episode " + ep.episode_id);
+    // The error names the file that holds the id when the episode came from one (the field to mend is
+    // there), and the scene path looked for.
+    const std::string record = "episode " + ep.episode_id;
+    std::string path;
+    try {
+      path = scene_file_for(scenes_dir, ep.scene_id, record);
+    } catch (const Error& e) {
+      if (ep.source.empty()) throw;
+      throw Error(ep.source + ": " + e.what());
+    }
     if (!std::filesystem::is_regular_file(path))
-      fail(path, "episode " + ep.episode_id, "scene_id",
-           "scene not found ('" + ep.scene_id + "' under --scenes " + scenes_dir + "; rvinav ships no scans, see README)");
+      fail(ep.source.empty() ? path : ep.source, record, "scene_id",
+           "scene not found (" + (ep.source.empty() ? "'" + ep.scene_id + "'" : path) + " under --scenes " + scenes_dir +
+               "; rvinav ships no scans, see README)");
   }
 }
 
@@ -129,12 +139,18 @@ std::vector<EvalEpisode> load_eval_episodes(const std::string& dataset_dir, cons
 }
 
 std::vector<EvalEpisode> load_eval_episodes_file(const std::string& path, TaskKind task) {
-  if (task == TaskKind::kObjectNav) return eval_episodes(load_objectnav_episodes(path));
-  auto dot = path.rfind(".json");
-  std::string gt_path = dot == std::string::npos ? "" : path.substr(0, dot) + "_gt" + path.substr(dot);
-  VlnEpisodeSet set = load_vln_episodes(path);
-  GroundTruthSet gt = !gt_path.empty() && std::filesystem::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
-  return vln_eval_episodes(set, gt, gt_path, path);
+  std::vector<EvalEpisode> out;
+  if (task == TaskKind::kObjectNav) {
+    out = eval_episodes(load_objectnav_episodes(path));
+  } else {
+    auto dot = path.rfind(".json");
+    std::string gt_path = dot == std::string::npos ? "" : path.substr(0, dot) + "_gt" + path.substr(dot);
+    VlnEpisodeSet set = load_vln_episodes(path);
+    GroundTruthSet gt = !gt_path.empty() && std::filesystem::exists(gt_path) ? load_ground_truth(gt_path) : GroundTruthSet{};
+    out = vln_eval_episodes(set, gt, gt_path, path);
+  }
+  for (EvalEpisode& e : out) e.source = path;
+  return out;
 }
 
 SceneCache::SceneCache(std::string scenes_dir, SimConfig cfg, std::string cache_dir)
@@ -146,9 +162,11 @@ SceneCache::SceneCache(std::string scenes_dir, SimConfig cfg, std::string cache_
   }
 }
 
-std::string SceneCache::derived_dir_of(const std::string& scene_id) const {
+std::string SceneCache::derived_dir_of(const std::string& scene_id) const { return derived_dir_for(path_of(scene_id)); }
+
+std::string SceneCache::derived_dir_for(const std::string& scene_path) const {
   namespace fs = std::filesystem;
-  const fs::path rel = fs::path(path_of(scene_id)).lexically_relative(dir_);  // checked by path_of: no ".."
+  const fs::path rel = fs::path(scene_path).lexically_relative(dir_);  // checked by path_of: no ".."
   return (fs::path(cache_dir_) / "scenes" / rel.parent_path()).string();
 }
 
@@ -160,7 +178,8 @@ std::string SceneCache::path_of(const std::string& scene_id) const {
 std::shared_ptr<const SceneModel> SceneCache::get(const std::string& scene_id) {
   auto it = models_.find(scene_id);
   if (it != models_.end()) return it->second;
-  auto model = SceneModel::load(path_of(scene_id), cfg_, derived_dir_of(scene_id));
+  const std::string path = path_of(scene_id);
+  auto model = SceneModel::load(path, cfg_, derived_dir_for(path));
   models_[scene_id] = model;
   return model;
 }
@@ -188,6 +207,7 @@ EvalResult evaluate(Agent& agent, const std::vector<EvalEpisode>& input, const S
   if (cfg.max_episodes >= 0) n = std::min(n, static_cast<size_t>(cfg.max_episodes));
   // Every scene must be there before the first episode runs: a missing scan stops the run in one line.
   check_scenes_present(input, cfg.scenes_dir, n);
+  agent.keep_step_details(cfg.record_steps);
   // Run episodes grouped by scene so that few scene models are in memory at once; results keep input order.
   std::vector<size_t> order(n);
   for (size_t i = 0; i < n; ++i) order[i] = i;

@@ -59,8 +59,9 @@ std::string episodes_file_for(const std::string& dataset, const std::string& spl
 // are an Error naming `record`.
 std::string scene_file_for(const std::string& scenes_dir, const std::string& scene_id, const std::string& record);
 
-// Error "<scene path>: episode <id>: scene_id: scene not found ..." for the first episode (in order) whose
-// scene file is missing, so that an evaluation stops before it runs or writes anything.
+// Error "<episodes file>: episode <id>: scene_id: scene not found (<scene path> ...)" for the first episode
+// (in order) whose scene file is missing, so that an evaluation stops before it runs or writes anything
+// (the scene path in front when the episode has no EvalEpisode::source).
 void check_scenes_present(const std::vector<EvalEpisode>& episodes, const std::string& scenes_dir, size_t count);
 
 // The episodes of episodes_file_for(dataset_dir, split) (VLN: with the _gt file's dense paths when present).
@@ -93,6 +94,7 @@ class SceneCache {
   std::string derived_dir_of(const std::string& scene_id) const;
 
  private:
+  std::string derived_dir_for(const std::string& scene_path) const;  // scene_path: a checked path_of
   std::string dir_;
   std::string cache_dir_;
   SimConfig cfg_;

@@ -56,6 +56,7 @@ class CheckpointAgent final : public Agent {
   void act(const std::vector<AgentStep>& s, std::vector<int>& a) override { inner_->act(s, a); }
   void finish(size_t slot, const AgentState& st, const EpisodeMetrics& m) override { inner_->finish(slot, st, m); }
   Json step_details(size_t slot) const override { return inner_->step_details(slot); }
+  void keep_step_details(bool keep) override { inner_->keep_step_details(keep); }
   const WaypointAgent* waypoint_agent() const override { return waypoint_.get(); }
 
  private:

@@ -87,10 +87,12 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
   auto logits = step.logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
-  if (step.word_weights.defined()) {
+  if (keep_details_ && step.word_weights.defined()) {
     const auto w = step.word_weights.to(torch::kCPU).to(torch::kFloat);
-    for (size_t k = 0; k < steps.size(); ++k)
-      slots_.at(steps[k].slot)->word_weights = row_word_weights(w, rows[k], *slots_.at(steps[k].slot)->episode);
+    for (size_t k = 0; k < steps.size(); ++k) {
+      SlotState& s = *slots_.at(steps[k].slot);
+      s.word_weights = row_word_weights(w, rows[k], *s.episode);
+    }
   }
   return out;
 }

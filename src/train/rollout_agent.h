@@ -40,6 +40,7 @@ class RolloutAgent final : public Agent {
   void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
   // {"word_weights": W_t over the instruction's tokens} when the policy acted at this step and reports them.
   Json step_details(size_t slot) const override;
+  void keep_step_details(bool keep) override { keep_details_ = keep; }
 
  private:
   struct SlotState;
@@ -56,6 +57,7 @@ class RolloutAgent final : public Agent {
   std::map<size_t, std::unique_ptr<SlotState>> slots_;
   std::vector<size_t> wave_;  // slots of the policy's current batch, in row order
   bool wave_pending_ = false;
+  bool keep_details_ = false;  // copy W_t off the policy at each act (only when step_details will be read)
 };
 
 }  // namespace rvinav

@@ -133,7 +133,7 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
   auto logits = step.logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
-  if (step.word_weights.defined()) {
+  if (keep_details_ && step.word_weights.defined()) {
     const auto w = step.word_weights.to(torch::kCPU).to(torch::kFloat);
     for (size_t k = 0; k < steps.size(); ++k) {
       SlotState& s = *slots_.at(steps[k].slot);

@@ -35,6 +35,7 @@ class WaypointRolloutAgent final : public WaypointAgent {
   // WaypointAgent's {"decision": i}, plus "word_weights" (W_t over the instruction's tokens) when the
   // policy took that decision and reports them (the viewer and the videos shade the words with them).
   Json step_details(size_t slot) const override;
+  void keep_step_details(bool keep) override { keep_details_ = keep; }
 
  protected:
   void choose(const std::vector<AgentStep>& steps, const std::vector<std::vector<Waypoint>>& candidates,
@@ -59,6 +60,7 @@ class WaypointRolloutAgent final : public WaypointAgent {
   std::map<size_t, std::unique_ptr<SlotState>> slots_;
   std::vector<size_t> wave_;  // slots of the policy's current batch, in row order
   bool wave_pending_ = false;
+  bool keep_details_ = false;  // copy W_t off the policy at each act (only when step_details will be read)
 };
 
 // The executed move between two decisions as the waypoint policies read it (DESIGN §4a): sin, cos of the

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "test_support.h"
@@ -39,7 +40,9 @@ TEST(RealScenesCli, EvalWithoutScansStopsInOneLineNamingTheFirstMissingScanAndWr
   EXPECT_EQ(rc, 2);
   const std::string out = rvinav::test::read_text(log);
   EXPECT_EQ(out.find('\n'), out.size() - 1) << out;  // exactly one line
-  EXPECT_NE(out.find((root / "scenes" / "mp3d" / "zsNo4HB9uLZ" / "zsNo4HB9uLZ.glb").string() + ": episode 1: scene_id"),
+  // The episodes file holding the id first (the file to mend), then the scene path looked for.
+  EXPECT_NE(out.find((split_dir() / "val_unseen.json.gz").string() + ": episode 1: scene_id: scene not found (" +
+                     (root / "scenes" / "mp3d" / "zsNo4HB9uLZ" / "zsNo4HB9uLZ.glb").string()),
             std::string::npos)
       << out;
   EXPECT_FALSE(fs::exists(root / "data")) << "nothing may be written";
@@ -58,6 +61,10 @@ TEST(RealScenesCli, ExportedStandInsUnderTheRealScanNamesAreFoundAndLoaded) {
   for (const char* scan : {"2azQ1b91cZZ", "8194nk5LbLH", "EU6Fwq7SyZv", "QUCTc6BB5sX", "TbHJrupSAjP", "X7HyMhZNoso",
                            "Z6MFQCViBuw", "oLBMNvg9in8", "pLe4wQe7qrG", "x8F5xyUWy9e", "zsNo4HB9uLZ"})
     EXPECT_TRUE(fs::is_regular_file(root / "scenes" / "mp3d" / scan / (std::string(scan) + ".glb"))) << scan;
+  // What a scan is (the .glb with MP3D's .house and _semantic.ply, as the exporter writes them), before eval.
+  std::set<std::string> scan_files;
+  for (const auto& e : fs::recursive_directory_iterator(root / "scenes")) scan_files.insert(e.path().string());
+  EXPECT_EQ(scan_files.size(), 11u * 4u) << "a folder and three files per scan";
   // Every scene_id resolves, so the run gets past the scene check and loads the first scan of the sorted
   // order; the real start poses are not on a stand-in house, which is where it stops, naming the pose.
   const fs::path log = root / "eval.log";
@@ -73,5 +80,5 @@ TEST(RealScenesCli, ExportedStandInsUnderTheRealScanNamesAreFoundAndLoaded) {
   EXPECT_TRUE(fs::exists(cache / "2azQ1b91cZZ.rvinav.navmesh"));
   EXPECT_TRUE(fs::exists(cache / "2azQ1b91cZZ.navgraph.json"));
   for (const auto& e : fs::recursive_directory_iterator(root / "scenes"))
-    EXPECT_EQ(e.path().extension(), e.is_directory() ? "" : ".glb") << e.path() << " written beside a scan";
+    EXPECT_TRUE(scan_files.count(e.path().string())) << e.path() << " written beside a scan";
 }

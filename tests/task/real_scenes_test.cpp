@@ -34,6 +34,21 @@ TEST(RealScenes, WithoutScansTheFirstMissingScanAndItsEpisodeAreNamed) {
   EXPECT_NE(e.find("episode " + eps.front().episode_id), std::string::npos) << e;
   EXPECT_NE(e.find("scene not found"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  // The episodes file that holds the scene_id comes first: that is the file to mend (mutation run case 258).
+  const std::string file = (test::shared_dir() / "data" / "vlnce" / "val_unseen.json.gz").string();
+  EXPECT_EQ(e.rfind(file + ": episode " + eps.front().episode_id + ": scene_id: ", 0), 0u) << e;
+  // So does an id that would leave the scenes folder.
+  std::vector<EvalEpisode> hostile(eps.begin(), eps.begin() + 1);
+  hostile[0].scene_id = "../../etc/passwd";
+  const std::string h = test::error_of([&] { check_scenes_present(hostile, scenes.string(), 1); });
+  EXPECT_EQ(h.rfind(file + ": ", 0), 0u) << h;
+  EXPECT_NE(h.find("scene_id"), std::string::npos) << h;
+  // Episodes made in memory name no file: the scene path leads.
+  hostile[0] = eps.front();
+  hostile[0].source.clear();
+  EXPECT_EQ(test::error_of([&] { check_scenes_present(hostile, scenes.string(), 1); })
+                .rfind((scenes / "mp3d" / scan / (scan + ".glb")).string(), 0),
+            0u);
 }
 
 TEST(RealScenes, ExportedStandInsUnderTheRealScanNamesResolveEverySceneId) {

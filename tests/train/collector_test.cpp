@@ -239,6 +239,19 @@ TEST(Collector, PolicyEvaluationRecordsTheWordWeightsOfEveryStep) {
       }
     }
   }
+  // Without step records the agent copies no weights off the policy at all (they would only be dropped).
+  {
+    RolloutOptions ro;
+    ro.expert_probability = 0;
+    ro.batch = 2;
+    RolloutAgent agent(sim, *f.encoders, policy, ro);
+    PolicyEvalConfig quiet = pc;
+    quiet.record_steps = false;
+    evaluate(agent, f.episodes, sim, quiet);
+    EXPECT_TRUE(agent.step_details(0).empty());
+    evaluate(agent, f.episodes, sim, pc);
+    EXPECT_TRUE(agent.step_details(0).contains("word_weights")) << "kept again once steps are recorded";
+  }
   // A policy without a progress tracker reports none.
   auto o = model::preset_options("tiny");
   o.rgb_dim = 16;

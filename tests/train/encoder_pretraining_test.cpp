@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "core/error.h"
@@ -159,6 +160,42 @@ TEST(EncoderPretraining, FullTargetsTrainResidualNetworksAndProbeEverything) {
   auto f = features_of(e, root);
   EXPECT_EQ(f.first.size(2), 32);
   EXPECT_EQ(f.second.size(2), 16);
+}
+
+// A learnable toy set: the probe scores views of the very houses the encoders were trained on (other
+// points of them: the probe's poses have their own seed), so a network that learned its targets must beat
+// its own initial weights and the constant guess there. The depth targets are held to it; at this size
+// the RGB probes do not separate from random init (room type 0.78 vs 0.78, object mAP 0.41 vs 0.41: issue
+// 19's finding at scale), so for RGB only its loss must fall. Fails when training does not move the
+// weights (tried with lr 1e-8: trained == random init at every probe, three checks fail), with scrambled
+// targets, or when the probe scores the untrained copy.
+TEST(EncoderPretraining, OnTheHousesItLearnedFromTrainedDepthFeaturesBeatRandomInitAndTheConstantGuess) {
+  const fs::path root = test::scratch_dir("enc_pretrain_toy");
+  EncoderPretrainConfig c = tiny_config(root);
+  c.num_scenes = 3;
+  c.views_per_scene = 160;
+  c.epochs = 4;
+  c.probe_views_per_scene = 60;
+  c.probe_iters = 200;
+  c.probe_scenes_dir = c.scenes_dir;
+  c.probe_scene_ids = {"synth_900000/synth_900000.glb", "synth_900001/synth_900001.glb",
+                       "synth_900002/synth_900002.glb"};
+  const EncoderPretrainReport r = run_encoder_pretraining(c, (root / "t" / "encoders.pt").string());
+  ASSERT_EQ(r.probes.size(), 4u);
+  for (const ProbeResult& p : r.probes)
+    std::printf("%-24s trained %.3f  random init %.3f  %s %.3f\n", p.task.c_str(), p.trained, p.random_init,
+                p.baseline_name.c_str(), p.baseline);
+  const ProbeResult& blocked = r.probes[2];  // accuracy; measured 0.878 vs 0.811 random init, 0.817 majority
+  ASSERT_EQ(blocked.task, "blocked_ahead (depth)");
+  EXPECT_GT(blocked.trained, blocked.random_init + 0.03);
+  EXPECT_GT(blocked.trained, blocked.baseline + 0.03);
+  const ProbeResult& free_space = r.probes[3];  // R2; measured 0.562 vs 0.483 random init, 0.003 train mean
+  ASSERT_EQ(free_space.task, "free_space (depth)");
+  EXPECT_GT(free_space.trained, free_space.random_init + 0.03);
+  EXPECT_GT(free_space.trained, free_space.baseline + 0.3);
+  ASSERT_EQ(r.rgb_loss.size(), 4u);
+  EXPECT_LT(r.rgb_loss.back(), r.rgb_loss.front());
+  EXPECT_LT(r.depth_loss.back(), r.depth_loss.front());
 }
 
 TEST(EncoderPretraining, PresetsAreTheV0DefaultsAndTheShippedV1) {
