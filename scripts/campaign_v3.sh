@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Protocol v3's campaign (issue 22): full, CMA+PM and history seed by seed, then every other row of Table 1,
-# the ablation (Table 3), Table 4, Table 5, the sensitivity figure and ObjectNav's Table 2 (each experiment
-# seed-major), all by one frozen binary; last span_vln (all + L_Span), which needs a binary at or after the
+# Protocol v3's campaign (issue 22), in the issue's order: full, CMA+PM and history seed by seed, then the
+# ablation (Table 3), then the rest — every other row of Table 1, Table 4, Table 5, the sensitivity figure
+# and ObjectNav's Table 2 (each experiment seed-major), all by one frozen binary; last span_vln (all + L_Span), which needs a binary at or after the
 # commit that added L_Span and therefore has its own. Resumable: finished (run, seed) records are kept and
 # training resumes from checkpoints, so rerun it after an interruption. Rows that equal another
 # experiment's row (same protocol, options and seed: ablation `all`, priority `scene`, decoupling `gold`,
@@ -16,8 +16,8 @@ run() { nice -n 10 "$bin" --threads 2 experiment "$@"; }
 for _ in 0 1 2; do
   for row in full cma_pm history; do run baselines_vln --only "$row" --max-runs 1; done
 done
-run baselines_vln
 run ablation_vln
+run baselines_vln
 run priority_vln
 run decoupling_vln
 run sensitivity_vln
