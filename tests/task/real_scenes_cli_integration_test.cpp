@@ -64,7 +64,7 @@ TEST(RealScenesCli, ExportedStandInsUnderTheRealScanNamesAreFoundAndLoaded) {
   // What a scan is (the .glb with MP3D's .house and _semantic.ply, as the exporter writes them), before eval.
   std::set<std::string> scan_files;
   for (const auto& e : fs::recursive_directory_iterator(root / "scenes")) scan_files.insert(e.path().string());
-  EXPECT_EQ(scan_files.size(), 11u * 4u) << "a folder and three files per scan";
+  EXPECT_EQ(scan_files.size(), 1u + 11u * 4u) << "mp3d/, and per scan a folder and three files";
   // Every scene_id resolves, so the run gets past the scene check and loads the first scan of the sorted
   // order; the real start poses are not on a stand-in house, which is where it stops, naming the pose.
   const fs::path log = root / "eval.log";
