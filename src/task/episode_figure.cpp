@@ -6,6 +6,8 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -223,20 +225,33 @@ void draw_legend_and_scale(Canvas& c, const std::string& title, bool has_agent, 
   cairo_set_font_size(cr, 10);
   cairo_move_to(cr, 14 + c.ppm(), y + 4);
   cairo_show_text(cr, "1 m");
-  double x = 70 + c.ppm();
-  auto key = [&](const Rgb& col, const std::string& label) {
+  std::vector<std::pair<Rgb, std::string>> keys = {{{0.15, 0.35, 0.85}, "reference"}};
+  if (has_agent) keys.push_back({{0.85, 0.15, 0.15}, agent_label});
+  keys.push_back({{0.10, 0.65, 0.20}, "start"});
+  keys.push_back({{0.95, 0.60, 0.05}, "goal"});
+  // Each entry is a 14 px swatch, a 4 px gap, its label and 12 px before the next. Measured at 10 px; on a
+  // map too narrow for them (a small house, a long agent label) the whole key is set smaller rather than
+  // cut off at the image's edge.
+  const double x0 = 70 + c.ppm();
+  double need = 0;
+  for (const auto& k : keys) {
+    cairo_text_extents(cr, k.second.c_str(), &ext);
+    need += 30 + ext.x_advance;
+  }
+  const double avail = room + 10 - x0;
+  const double f = need > avail && avail > 0 ? std::max(0.6, avail / need) : 1.0;
+  cairo_set_font_size(cr, 10 * f);
+  double x = x0;
+  for (const auto& [col, label] : keys) {
     c.colour(col);
-    cairo_rectangle(cr, x, y - 5, 14, 6);
+    cairo_rectangle(cr, x, y - 5, 14 * f, 6);
     cairo_fill(cr);
     c.colour({0, 0, 0});
-    cairo_move_to(cr, x + 18, y + 2);
+    cairo_move_to(cr, x + 18 * f, y + 2);
     cairo_show_text(cr, label.c_str());
-    x += 30 + 6.0 * static_cast<double>(label.size());
-  };
-  key({0.15, 0.35, 0.85}, "reference");
-  if (has_agent) key({0.85, 0.15, 0.15}, agent_label);
-  key({0.10, 0.65, 0.20}, "start");
-  key({0.95, 0.60, 0.05}, "goal");
+    cairo_text_extents(cr, label.c_str(), &ext);
+    x += 30 * f + ext.x_advance;
+  }
 }
 
 void draw_graph(Canvas& c, const NavGraph& g) {
