@@ -67,6 +67,9 @@ struct StepObservation {
   // [B] bool, true = this row acts now (undefined: all). The others keep their state and step counter: in
   // the waypoint space episodes decide at different simulator steps, between decisions they execute.
   torch::Tensor active;
+  // Also decode the map head at this step (StepOutput::map): one more decoder pass, which only the viewer's
+  // step records want (`eval --record-steps`); acting never needs it.
+  bool decode_map = false;
 };
 
 struct StepOutput {
@@ -74,6 +77,10 @@ struct StepOutput {
   torch::Tensor progress;  // [B] p̂_t (undefined when the policy has no progress head)
   torch::Tensor affinity;  // [B, L, hw] ISR only: last cross-attention, head-averaged
   torch::Tensor word_weights;  // [B, L] W_t of this step (policies with the progress tracker), 0 on pads
+  // [B, H, W] int64 argmax over the map head's C classes of this step's SLI logits (the L_Map target's
+  // classes: 0 free, else mpcat40), on the policy's device. Only with obs.decode_map and a map head that
+  // L_Map trains (the ISR policy with loss.map on); undefined otherwise.
+  torch::Tensor map;
 };
 
 // What forward_batch computes; heads whose loss is switched off are left undefined.

@@ -50,6 +50,9 @@ StepOutput IsrPolicy::act(const StepObservation& obs_in) {
                                 both_ways() ? &scene : nullptr);
   out.logits = decide(fused, pad_, m, tokens, scene, obs.view_heading, obs.candidates, obs.candidate_mask);
   std::tie(out.word_weights, out.progress) = progress_->forward(fused, pad_);
+  // The SLI decoder reads M^t and feeds nothing back, so decoding it changes no other output. Without L_Map
+  // the head is untrained and its argmax would mean nothing: no map then.
+  if (obs.decode_map && loss_enabled(options_.loss, "map")) out.map = sli_->forward(m).argmax(1);  // [B, H, W]
   m_ = keep_inactive(obs.active, m, m_);
   advance_rows(obs.active);
   return out;

@@ -112,6 +112,7 @@ StepObservation Policy::prepare_step(const StepObservation& obs) const {
     check("prev_action", obs.prev_action, {B});
   }
   StepObservation o;
+  o.decode_map = obs.decode_map;
   o.rgb = obs.rgb.to(device_, torch::kFloat32);
   o.depth = obs.depth.to(device_, torch::kFloat32);
   o.view_heading = obs.view_heading.to(device_, torch::kFloat32);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -10,6 +11,7 @@
 #include "core/path_guard.h"
 #include "eval/training_plot.h"
 #include "nav/waypoint_heatmap.h"
+#include "scene/mpcat40.h"
 #include "scene/scene_io.h"
 #include "sim/scene_model.h"
 #include "core/png_bytes.h"
@@ -55,6 +57,32 @@ void scan(const fs::path& root, const fs::path& sub, const ViewerLimits& lim, Ma
     }
     if (it->is_regular_file(ec)) match(it->path());
   }
+}
+
+// A step's "ego_map" detail (train/trajectory_recording.h: ego_map_details) must be whole for the page to
+// draw it: two size × size grids of class indices.
+void check_ego_map(const Json& m, const std::string& file, const std::string& id) {
+  const auto bad = [&](const std::string& what) { fail(file, "episode " + id, "steps.ego_map", what); };
+  if (!m.is_object() || !m.contains("size") || !m["size"].is_number_integer()) bad("no integer size");
+  const int64_t n = m["size"].get<int64_t>();
+  if (n < 1 || n > 1024) bad("size " + std::to_string(n) + " outside [1, 1024]");
+  for (const char* grid : {"true", "predicted"})
+    if (!m.contains(grid) || !m[grid].is_array() || static_cast<int64_t>(m[grid].size()) != n * n)
+      bad(std::string(grid) + ": not " + std::to_string(n * n) + " cells");
+}
+
+// The classes of the ego maps' cells with the colours write_ego_map_png draws them in (render/ego_map.h):
+// 0 free, 1..40 mpcat40 (41 unlabeled is counted as 40 misc); -1, never observed, is the page's own grey.
+Json ego_map_classes() {
+  Json out = Json::array();
+  out.push_back({{"name", "free"}, {"color", "#e0e0e0"}});
+  for (int c = 1; c <= kMpcatMisc; ++c) {
+    const auto rgb = mpcat40_color(c);
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
+    out.push_back({{"name", std::string(mpcat40_name(c))}, {"color", hex}});
+  }
+  return out;
 }
 
 }  // namespace
@@ -291,12 +319,18 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
     if (!all.is_object() || !all.contains(id) || !all[id].is_array())
       fail(relative_to(*steps, root_), "episode " + id, "", "no step records");
     Json list = Json::array();
+    bool maps = false;
     for (Json s : all[id]) {
       if (!s.is_object()) fail(relative_to(*steps, root_), "episode " + id, "steps", "not an object");
       s.erase("position");  // the path above holds the poses
       s.erase("heading");
+      if (s.contains("ego_map")) {
+        check_ego_map(s["ego_map"], relative_to(*steps, root_), id);
+        maps = true;
+      }
       list.push_back(std::move(s));
     }
+    if (maps) out["ego_map_classes"] = ego_map_classes();
     if (list.size() + 1 != path.size())
       fail(relative_to(*steps, root_), "episode " + id, "steps",
            std::to_string(list.size()) + " records for " + std::to_string(path.size() - 1) + " predicted actions");

@@ -52,7 +52,9 @@ class ViewerData {
   // "goals", "success_radius", "reference", "path": [{"x", "y", "heading", "stop"}], "decisions" (when
   // the agent decided over waypoints: [{"step", "x", "y", "heading", "candidates": [{"x", "y",
   // "distance", "score"}], "choice"}]), "steps" (with --record-steps: [{"action", "collided", ...}]),
-  // "video" (a relative path when one was written)}; planar metres (x, -z).
+  // "ego_map_classes" (when a step carries an "ego_map": [{"name", "color"}] for class 0 free and 1..40
+  // mpcat40, the colours of write_ego_map_png), "video" (a relative path when one was written)}; planar
+  // metres (x, -z).
   Json episode(const std::string& dir, const std::string& split, const std::string& tag, const std::string& id) const;
   // PNG of what the agent saw at action `step` of an episode (0: the start): the panorama rendered again at the
   // recorded pose with the evaluation's camera and number of views, side by side from behind-left through

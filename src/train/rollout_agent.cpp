@@ -19,12 +19,18 @@ struct RolloutAgent::SlotState {
   double d0 = -1;  // geodesic start → goal, set at the first step
   std::unique_ptr<SearchExpert> search;  // the episode's searching expert (expert = search), built at step 0
   std::vector<float> word_weights;  // the policy's W_t at this step (empty: it reports none)
+  std::vector<int16_t> predicted_map;  // the map head's argmax at this step (empty: the policy has none)
+  Json ego_map;                        // this step's "ego_map" detail (null: none)
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
 
 RolloutAgent::RolloutAgent(const Simulator& sim, const FrozenEncoders& encoders,
                            std::shared_ptr<model::Policy> policy, RolloutOptions options, Sink sink)
     : sim_(sim), encoders_(encoders), policy_(std::move(policy)), options_(std::move(options)), sink_(std::move(sink)) {
+  // Without records the ego map is built only for the step details: at the map head's size, so that the
+  // true and predicted grids of a step compare cell by cell.
+  // (A 1-cell head is below EgoMapSpec's minimum: its steps then carry no maps, ego_map_details' size check.)
+  if (policy_ && !options_.record && policy_->options().map_size >= 2) options_.ego_map.size = policy_->options().map_size;
   check_rollout_options(options_, policy_ != nullptr, sink_ != nullptr, sim_.config());
   if (options_.expert != "shortest" && options_.expert != "search")
     fail("rollout", "", "expert", "unknown expert '" + options_.expert + "' (shortest|search)");
@@ -45,6 +51,8 @@ void RolloutAgent::reset(size_t slot, const EvalEpisode& episode) {
   s->d0 = -1;
   s->search.reset();
   s->word_weights.clear();
+  s->predicted_map.clear();
+  s->ego_map = Json();
   if (policy_) {
     if (!wave_pending_) wave_.clear();
     wave_pending_ = true;
@@ -82,16 +90,19 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
     set_observation_row(obs, row, steps[k], rgb[static_cast<int64_t>(k)], depth[static_cast<int64_t>(k)]);
     obs.prev_action[row] = steps[k].state->prev_action;
   }
+  obs.decode_map = keep_details_;
   torch::NoGradGuard no_grad;
   const model::StepOutput step = policy_->act(obs);
   auto logits = step.logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
-  if (keep_details_ && step.word_weights.defined()) {
-    const auto w = step.word_weights.to(torch::kCPU).to(torch::kFloat);
+  if (keep_details_) {
+    const auto w = step.word_weights.defined() ? step.word_weights.to(torch::kCPU).to(torch::kFloat) : torch::Tensor();
+    const auto maps = step.map.defined() ? step.map.to(torch::kCPU) : torch::Tensor();
     for (size_t k = 0; k < steps.size(); ++k) {
       SlotState& s = *slots_.at(steps[k].slot);
-      s.word_weights = row_word_weights(w, rows[k], *s.episode);
+      if (w.defined()) s.word_weights = row_word_weights(w, rows[k], *s.episode);
+      if (maps.defined()) s.predicted_map = row_map(maps, rows[k]);
     }
   }
   return out;
@@ -99,8 +110,11 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
 
 Json RolloutAgent::step_details(size_t slot) const {
   auto it = slots_.find(slot);
-  if (it == slots_.end() || it->second->word_weights.empty()) return Json::object();
-  return {{"word_weights", it->second->word_weights}};
+  Json d = Json::object();
+  if (it == slots_.end()) return d;
+  if (!it->second->word_weights.empty()) d["word_weights"] = it->second->word_weights;
+  if (!it->second->ego_map.is_null()) d["ego_map"] = it->second->ego_map;
+  return d;
 }
 
 void RolloutAgent::record_step(SlotState& s, const AgentStep& step, const torch::Tensor& rgb,
@@ -146,11 +160,21 @@ void RolloutAgent::act(const std::vector<AgentStep>& steps, std::vector<int>& ac
                       (options_.expert_probability > 0 && steps[k].rng->uniform() < options_.expert_probability);
     actions[k] = use_expert ? expert[k] : policy[k];
   }
-  if (!options_.record) return;
   // The labels (map projection, VSP counts, geodesics) are per-episode work: spread over the cores.
-  parallel_for(steps.size(), [&](size_t k) {
-    record_step(*slots_.at(steps[k].slot), steps[k], rgb, depth, static_cast<int64_t>(k), expert[k], actions[k]);
-  });
+  if (options_.record)
+    parallel_for(steps.size(), [&](size_t k) {
+      record_step(*slots_.at(steps[k].slot), steps[k], rgb, depth, static_cast<int64_t>(k), expert[k], actions[k]);
+    });
+  // The step's true map next to the predicted one: a record's map is built already (record_step), else it is
+  // projected here, every step the policy decodes one, so it holds all the episode observed so far.
+  if (keep_details_)
+    parallel_for(steps.size(), [&](size_t k) {
+      SlotState& s = *slots_.at(steps[k].slot);
+      s.ego_map = Json();
+      if (s.predicted_map.empty()) return;
+      if (options_.record || observe_ego_map(s.maps, s.map, steps[k], sim_.config()))
+        s.ego_map = ego_map_details(s.map, s.predicted_map);
+    });
 }
 
 void RolloutAgent::finish(size_t slot, const AgentState&, const EpisodeMetrics&) {

@@ -38,7 +38,9 @@ class RolloutAgent final : public Agent {
   void reset(size_t slot, const EvalEpisode& episode) override;
   void act(const std::vector<AgentStep>& steps, std::vector<int>& actions) override;
   void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
-  // {"word_weights": W_t over the instruction's tokens} when the policy acted at this step and reports them.
+  // {"word_weights": W_t over the instruction's tokens} when the policy acted at this step and reports them,
+  // and "ego_map" (trajectory_recording's ego_map_details: the true map at the pose it acted from and the
+  // map head's argmax) when the policy has a map head and the scene semantic labels.
   Json step_details(size_t slot) const override;
   void keep_step_details(bool keep) override { keep_details_ = keep; }
 
@@ -57,7 +59,9 @@ class RolloutAgent final : public Agent {
   std::map<size_t, std::unique_ptr<SlotState>> slots_;
   std::vector<size_t> wave_;  // slots of the policy's current batch, in row order
   bool wave_pending_ = false;
-  bool keep_details_ = false;  // copy W_t off the policy at each act (only when step_details will be read)
+  // Copy W_t and the decoded map off the policy and build the true map at each act (only when step_details
+  // will be read: the map costs a decoder pass and a projection per step).
+  bool keep_details_ = false;
 };
 
 }  // namespace rvinav

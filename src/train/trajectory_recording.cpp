@@ -112,6 +112,25 @@ std::vector<float> row_word_weights(const torch::Tensor& weights, int64_t row, c
   return std::vector<float>(p, p + n);
 }
 
+std::vector<int16_t> row_map(const torch::Tensor& maps, int64_t row) {
+  const auto r = maps[row].to(torch::kShort).contiguous();
+  const int16_t* p = r.data_ptr<int16_t>();
+  return std::vector<int16_t>(p, p + r.numel());
+}
+
+bool observe_ego_map(EgoMapBuilder& maps, EgoMap& map, const AgentStep& step, const SimConfig& sim) {
+  const AgentState& st = *step.state;
+  if (!sim.render_semantic || !step.observation || (st.scene && !st.scene->scene().labelled)) return false;
+  maps.observe(step.observation->panorama, st.position, sim.camera);
+  maps.map(st.position, st.heading, map);
+  return true;
+}
+
+Json ego_map_details(const EgoMap& truth, const std::vector<int16_t>& predicted) {
+  if (truth.size <= 0 || truth.cells.size() != predicted.size()) return Json();
+  return {{"size", truth.size}, {"true", truth.cells}, {"predicted", predicted}};
+}
+
 torch::Tensor instruction_batch(const std::vector<const EvalEpisode*>& episodes, int64_t max_len) {
   // Cut to the policy's L: an instruction longer than any seen in training has no position embedding.
   size_t L = 1;

@@ -45,6 +45,21 @@ std::vector<int32_t> unpadded_tokens(const std::vector<int>& tokens);
 // (the first L of them: instruction_batch's cut); the rollout agents' per-step "word_weights".
 std::vector<float> row_word_weights(const torch::Tensor& weights, int64_t row, const EvalEpisode& episode);
 
+// Row `row` of a step's map head argmax ([B, H, W] int64, StepOutput::map on the CPU) as H × W cells.
+std::vector<int16_t> row_map(const torch::Tensor& maps, int64_t row);
+
+// The true ego map of a step for the step details of an agent that builds no record: `maps` observes the
+// step's panorama and `map` is read out at its pose, the projection append_observation makes for the
+// L_Map target. False, with nothing observed, where there are no semantic labels to project (the simulator
+// renders none, or a scan without semantic files).
+bool observe_ego_map(EgoMapBuilder& maps, EgoMap& map, const AgentStep& step, const SimConfig& sim);
+
+// The rollout agents' per-step "ego_map" detail: {"size": S, "true": `truth`'s cells (-1 never observed,
+// 0 free, else mpcat40), "predicted": `predicted` (the map head's class per cell, 0..C−1)}, both S × S,
+// row-major, row 0 ahead of the agent. Null when the two sizes differ (a recording agent whose store's map
+// size is not the head's: the trainer refuses such a pair anyway).
+Json ego_map_details(const EgoMap& truth, const std::vector<int16_t>& predicted);
+
 // A record with the episode's fields and dimensions set and no steps.
 TrajectoryRecord start_record(const EvalEpisode& episode, const std::string& key_prefix, const std::string& labels,
                               int views, const FrozenEncoders& encoders, int map_size);

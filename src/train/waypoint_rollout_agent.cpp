@@ -23,6 +23,8 @@ struct WaypointRolloutAgent::SlotState {
   int last_taken = -1;      // its action (0 STOP, 1 + i); −1 before the first decision
   std::vector<int> reference_step;  // per decision: nearest reference point, as an expert step (spans)
   std::vector<float> word_weights;  // the policy's W_t at its last decision (empty: it reports none)
+  std::vector<int16_t> predicted_map;  // the map head's argmax at its last decision (empty: the policy has none)
+  Json ego_map;                        // the last decision's "ego_map" detail (null: none)
   explicit SlotState(const EgoMapSpec& spec) : maps(spec) {}
 };
 
@@ -64,6 +66,9 @@ WaypointRolloutAgent::WaypointRolloutAgent(const Simulator& sim, const FrozenEnc
                                            int max_decisions)
     : WaypointAgent(std::move(source), sim.config(), max_decisions),
       sim_(sim), encoders_(encoders), policy_(std::move(policy)), options_(std::move(options)), sink_(std::move(sink)) {
+  // As RolloutAgent: without records the ego map exists only for the step details, at the map head's size.
+  // (A 1-cell head is below EgoMapSpec's minimum: its steps then carry no maps, ego_map_details' size check.)
+  if (policy_ && !options_.record && policy_->options().map_size >= 2) options_.ego_map.size = policy_->options().map_size;
   check_rollout_options(options_, policy_ != nullptr, sink_ != nullptr, sim_.config());
   if (policy_ && !policy_->waypoint_space())
     fail("rollout", "", "action_space", "the policy acts in the " + policy_->options().action_space +
@@ -88,6 +93,8 @@ void WaypointRolloutAgent::on_reset(size_t slot, const EvalEpisode& episode) {
   s->last_taken = -1;
   s->reference_step.clear();
   s->word_weights.clear();
+  s->predicted_map.clear();
+  s->ego_map = Json();
   if (policy_) {
     if (!wave_pending_) wave_.clear();
     wave_pending_ = true;
@@ -128,16 +135,19 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
     }
     obs.active[row] = true;
   }
+  obs.decode_map = keep_details_;
   torch::NoGradGuard no_grad;
   const model::StepOutput step = policy_->act(obs);
   auto logits = step.logits.to(torch::kCPU).to(torch::kFloat).contiguous();
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
-  if (keep_details_ && step.word_weights.defined()) {
-    const auto w = step.word_weights.to(torch::kCPU).to(torch::kFloat);
+  if (keep_details_) {
+    const auto w = step.word_weights.defined() ? step.word_weights.to(torch::kCPU).to(torch::kFloat) : torch::Tensor();
+    const auto maps = step.map.defined() ? step.map.to(torch::kCPU) : torch::Tensor();
     for (size_t k = 0; k < steps.size(); ++k) {
       SlotState& s = *slots_.at(steps[k].slot);
-      s.word_weights = row_word_weights(w, rows[k], *s.episode);
+      if (w.defined()) s.word_weights = row_word_weights(w, rows[k], *s.episode);
+      if (maps.defined()) s.predicted_map = row_map(maps, rows[k]);
     }
   }
   return out;
@@ -146,8 +156,9 @@ std::vector<int> WaypointRolloutAgent::policy_choices(const std::vector<AgentSte
 Json WaypointRolloutAgent::step_details(size_t slot) const {
   Json d = WaypointAgent::step_details(slot);
   auto it = slots_.find(slot);
-  if (d.contains("decision") && it != slots_.end() && !it->second->word_weights.empty())
-    d["word_weights"] = it->second->word_weights;
+  if (!d.contains("decision") || it == slots_.end()) return d;
+  if (!it->second->word_weights.empty()) d["word_weights"] = it->second->word_weights;
+  if (!it->second->ego_map.is_null()) d["ego_map"] = it->second->ego_map;
   return d;
 }
 
@@ -221,6 +232,16 @@ void WaypointRolloutAgent::choose(const std::vector<AgentStep>& steps,
     parallel_for(steps.size(), [&](size_t k) {
       record_decision(*slots_.at(steps[k].slot), steps[k], candidates[k], rgb, depth, static_cast<int64_t>(k),
                       teacher[k], taken[k]);
+    });
+  // The decision's true map next to the predicted one, from the decision panoramas as the L_Map target
+  // (a record's is built already, else projected here at every decision).
+  if (keep_details_)
+    parallel_for(steps.size(), [&](size_t k) {
+      SlotState& s = *slots_.at(steps[k].slot);
+      s.ego_map = Json();
+      if (s.predicted_map.empty()) return;
+      if (options_.record || observe_ego_map(s.maps, s.map, steps[k], sim_.config()))
+        s.ego_map = ego_map_details(s.map, s.predicted_map);
     });
   for (size_t k = 0; k < steps.size(); ++k) {
     SlotState& s = *slots_.at(steps[k].slot);

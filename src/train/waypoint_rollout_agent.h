@@ -33,7 +33,8 @@ class WaypointRolloutAgent final : public WaypointAgent {
   bool refill_together() const override { return policy_ != nullptr; }
   void finish(size_t slot, const AgentState& final_state, const EpisodeMetrics& metrics) override;
   // WaypointAgent's {"decision": i}, plus "word_weights" (W_t over the instruction's tokens) when the
-  // policy took that decision and reports them (the viewer and the videos shade the words with them).
+  // policy took that decision and reports them (the viewer and the videos shade the words with them), and
+  // "ego_map" (the true map at the decision and the map head's argmax) when the policy has a map head.
   Json step_details(size_t slot) const override;
   void keep_step_details(bool keep) override { keep_details_ = keep; }
 
@@ -60,7 +61,9 @@ class WaypointRolloutAgent final : public WaypointAgent {
   std::map<size_t, std::unique_ptr<SlotState>> slots_;
   std::vector<size_t> wave_;  // slots of the policy's current batch, in row order
   bool wave_pending_ = false;
-  bool keep_details_ = false;  // copy W_t off the policy at each act (only when step_details will be read)
+  // Copy W_t and the decoded map off the policy and build the true map at each decision (only when
+  // step_details will be read).
+  bool keep_details_ = false;
 };
 
 // The executed move between two decisions as the waypoint policies read it (DESIGN §4a): sin, cos of the

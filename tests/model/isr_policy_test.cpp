@@ -375,3 +375,57 @@ TEST(IsrPolicy, RowsThatDoNotActKeepTheirState) {
     for (int64_t r = 0; r < 3; ++r) EXPECT_EQ(next[r], len[r].item<int64_t>()) << type;
   }
 }
+
+// The viewer's predicted ego map (issue 25): act() decodes the map head only when asked, and asking changes
+// no other output; the map is the argmax of the same logits the batched forward trains (L_Map's), one class
+// per cell. Policies without a map head (or with L_Map off, an untrained head) return none.
+TEST(IsrPolicy, ActDecodesTheMapHeadOnlyWhenAsked) {
+  for (std::string type : {"isr", "isr v3", "isr no_map", "seq2seq", "cma", "history"}) {
+    torch::manual_seed(8);
+    auto o = tiny(type.substr(0, type.find(' ')));
+    if (type == "isr v3") apply_grounding_v3(o);
+    if (type == "isr no_map") o.loss.map = false;
+    o.loss.map_weighting = "mean";  // v3's class weights come from a train store
+    auto policy = make_policy(o);
+    policy->eval();
+    auto batch = synthetic_batch(o, {2, 6, 4, 12, 5, 14, 9});
+    BatchOutput trained;
+    {
+      torch::NoGradGuard g;
+      trained = policy->forward_batch(batch);
+    }
+    const bool has_map = type == "isr" || type == "isr v3";
+    ASSERT_EQ(trained.map_logits.defined(), has_map) << type;
+    // The episode twice: once as acting does it, once asking for the maps.
+    std::vector<StepOutput> acted;
+    policy->reset(batch.instruction);
+    for (int64_t t = 0; t < batch.steps(); ++t) acted.push_back(policy->act(step_of(batch, t)));
+    policy->reset(batch.instruction);
+    const auto real = trained.real_steps;
+    for (int64_t t = 0; t < batch.steps(); ++t) {
+      auto obs = step_of(batch, t);
+      obs.decode_map = true;
+      const StepOutput& a = acted[static_cast<size_t>(t)];
+      const StepOutput b = policy->act(obs);
+      EXPECT_TRUE(torch::equal(a.logits, b.logits)) << type << " t=" << t;
+      if (a.word_weights.defined()) EXPECT_TRUE(torch::equal(a.word_weights, b.word_weights)) << type;
+      EXPECT_FALSE(a.map.defined()) << type;
+      ASSERT_EQ(b.map.defined(), has_map) << type;
+      if (!has_map) continue;
+      ASSERT_EQ(b.map.sizes().vec(), (std::vector<int64_t>{2, o.map_size, o.map_size})) << type;
+      ASSERT_EQ(b.map.scalar_type(), torch::kLong);
+      EXPECT_GE(b.map.min().item<int64_t>(), 0);
+      EXPECT_LT(b.map.max().item<int64_t>(), o.map_classes);
+      // Each real row's class has the largest of the batched forward's logits at that cell (up to ties
+      // within float noise: the two paths sum in another order).
+      for (int64_t row = 0; row < 2; ++row) {
+        if (!batch.step_mask[row][t].item<bool>()) continue;
+        const int64_t flat = row * batch.steps() + t;
+        const int64_t n = (real == flat).nonzero().item<int64_t>();
+        const auto logits = trained.map_logits[0][n];  // [C, H, W]
+        const auto chosen = logits.gather(0, b.map[row].unsqueeze(0)).squeeze(0);
+        EXPECT_LT((std::get<0>(logits.max(0)) - chosen).max().item<double>(), 1e-4) << type << " t=" << t;
+      }
+    }
+  }
+}

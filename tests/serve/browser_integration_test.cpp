@@ -127,3 +127,50 @@ TEST(ViewerBrowser, EpisodePageDrawsMapAndSliderWithoutScriptErrors) {
   // The map's floor colour (#f4f1e8) covers a real part of the picture.
   EXPECT_GT(colours[0xf4f1e8], 10000u);
 }
+
+namespace {
+
+// The value of `attribute` on the element with id `id` in a DOM dump ("" when either is missing).
+std::string attribute_of(const std::string& dom, const std::string& id, const std::string& attribute) {
+  const size_t at = dom.find("id=\"" + id + "\"");
+  if (at == std::string::npos) return "";
+  const size_t open = dom.rfind('<', at), close = dom.find('>', at);
+  const std::string element = dom.substr(open, close - open);
+  const size_t a = element.find(" " + attribute + "=\"");
+  if (a == std::string::npos) return "";
+  const size_t from = a + attribute.size() + 3;
+  return element.substr(from, element.find('"', from) - from);
+}
+
+}  // namespace
+
+// Issue 25: an ISR checkpoint's step records carry the true and predicted ego maps, and the episode page
+// draws both side by side at the slider's step (canvases whose pixels hold the cells' colours) with a
+// legend; the oracle's page, whose records have none, leaves them out.
+TEST(ViewerBrowser, EpisodePageDrawsTheTrueAndPredictedEgoMaps) {
+  ASSERT_EQ(std::system("command -v chromium > /dev/null"), 0) << "chromium is not installed (scripts/setup.sh installs it)";
+  test::ServedViewer v(test::viewer_run());
+  const fs::path dir = test::scratch_dir("viewer_browser_ego_maps");
+  const std::string base = "http://127.0.0.1:" + std::to_string(v.port()) + "/";
+  const std::string id = test::viewer_episode_id("isr-tiny");
+  BrowserRun r = chromium(base + "#/episode?dir=results/isr-tiny&split=train&tag=0&id=" + id, "--dump-dom", dir);
+  ASSERT_EQ(r.status, 0) << r.console.substr(0, 2000);
+  ASSERT_NE(r.dom.find("data-rendered=\"episode\""), std::string::npos) << r.dom.substr(0, 3000);
+  EXPECT_EQ(r.dom.find("class=\"js-error\""), std::string::npos) << r.dom.substr(r.dom.find("js-errors"), 600);
+  EXPECT_TRUE(console_errors(r.console).empty()) << console_errors(r.console).front();
+  // The true map has observed and never-observed cells at the last step: two colours at least; the
+  // predicted map a class in every cell: one at least (a canvas nothing was drawn on has none).
+  const std::string truth = attribute_of(r.dom, "ego-map-true", "data-colours");
+  const std::string predicted = attribute_of(r.dom, "ego-map-predicted", "data-colours");
+  ASSERT_FALSE(truth.empty()) << "no drawn true map";
+  ASSERT_FALSE(predicted.empty()) << "no drawn predicted map";
+  EXPECT_GE(std::stoi(truth), 2);
+  EXPECT_GE(std::stoi(predicted), 1);
+  EXPECT_NE(r.dom.find("id=\"ego-map-legend\""), std::string::npos);
+  EXPECT_NE(r.dom.find("not observed"), std::string::npos);  // the legend names the true map's unseen cells
+
+  BrowserRun oracle = chromium(base + "#/episode?dir=results/oracle-graph&split=train&tag=0&id=" + test::viewer_episode_id(),
+                               "--dump-dom", dir);
+  ASSERT_NE(oracle.dom.find("data-rendered=\"episode\""), std::string::npos);
+  EXPECT_EQ(oracle.dom.find("id=\"ego-maps\""), std::string::npos);
+}

@@ -15,7 +15,10 @@
 #include <stdexcept>
 
 #include "core/json_io.h"
+#include "model/checkpoint.h"
+#include "model/policy.h"
 #include "test_support.h"
+#include "train/frozen_encoders.h"
 
 namespace fs = std::filesystem;
 
@@ -39,6 +42,30 @@ fs::path make_run() {
   run_rvinav("--set sim.num_views=4 eval --data " + R + " --agent oracle-graph --split train --episodes 4 --record-steps --video " + R +
                  "/results/oracle-graph/videos --video-ids 2",
              log);
+  // An untrained tiny ISR checkpoint (low-level space) over random 4-view encoders, evaluated with step
+  // records: its steps carry the true and predicted ego maps (the oracle's carry none). Episodes end after 30
+  // actions, where an untrained policy rarely stops by itself.
+  {
+    fs::create_directories(root / "encoders");
+    fs::create_directories(root / "checkpoints" / "isr-tiny");
+    torch::manual_seed(0);
+    FrozenEncoders enc(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 16, 8}),
+                       std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 8, 8}));
+    enc.save(R + "/encoders/random.pt");
+    auto o = model::preset_options("tiny");
+    o.rgb_dim = 16;
+    o.depth_dim = 8;
+    const Json episodes = read_json(R + "/datasets/r2r_synth/train/train.json.gz");
+    o.vocab_size = static_cast<int>(episodes.at("instruction_vocab").at("word_list").size());
+    auto policy = model::make_policy(o);
+    model::TrainCounters counters;
+    counters.extra["encoders_fingerprint"] = enc.weights_fingerprint();
+    model::save_checkpoint(R + "/checkpoints/isr-tiny/ckpt.0.pt", *policy, nullptr, counters);
+  }
+  run_rvinav("--set sim.num_views=4 --set sim.max_steps=30 eval --data " + R + " --agent ckpt:" + R +
+                 "/checkpoints/isr-tiny/ckpt.0.pt --encoders " + R + "/encoders/random.pt --split train --episodes 2 "
+                 "--run isr-tiny --record-steps",
+             log);
   // A training log as the trainer writes it (train/trainer.cpp): train lines with loss terms, one validation.
   fs::create_directories(root / "checkpoints" / "tiny");
   std::ofstream f(root / "checkpoints" / "tiny" / "train_log.jsonl");
@@ -57,9 +84,11 @@ const fs::path& viewer_run() {
   return root;
 }
 
-std::string viewer_episode_id() {
-  const Json stats = read_json((viewer_run() / "results" / "oracle-graph" / "stats_ep_ckpt_0_train.json").string());
-  return stats.begin().key();
+std::string viewer_episode_id(const std::string& run) {
+  const fs::path dir = viewer_run() / "results" / run;
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.path().filename().string().rfind("stats_ep_ckpt_", 0) == 0) return read_json(f.path().string()).begin().key();
+  throw std::runtime_error("no per-episode stats in " + dir.string());
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #pragma once
 // What the viewer's tests share: a small generated run (3 houses, episodes, an oracle-graph evaluation
-// with per-step records, a video of episode 2, and a training log in the trainer's format), a raw-socket HTTP exchange (the
+// with per-step records, a video of episode 2, an untrained ISR checkpoint's evaluation with per-step ego
+// maps, and a training log in the trainer's format), a raw-socket HTTP exchange (the
 // fuzz test sends bytes no client library would), and the server on a free loopback port.
 #include <filesystem>
 #include <memory>
@@ -10,12 +11,13 @@
 
 namespace rvinav::test {
 
-// The data folder of the generated run (made once per test binary, with `rvinav` itself); its evaluation is
-// results/oracle-graph (split train, tag 0) and its training log checkpoints/tiny/train_log.jsonl.
+// The data folder of the generated run (made once per test binary, with `rvinav` itself); its evaluations
+// are results/oracle-graph (split train, tag 0) and results/isr-tiny (an untrained ISR checkpoint, split
+// train, whose step records carry ego maps), its training log checkpoints/tiny/train_log.jsonl.
 const std::filesystem::path& viewer_run();
 
-// The first episode id of that evaluation.
-std::string viewer_episode_id();
+// The first episode id of an evaluation of that run.
+std::string viewer_episode_id(const std::string& run = "oracle-graph");
 
 // Sends `request` as it is to 127.0.0.1:port, closes the sending side and returns everything the server
 // answered until it closed (at most `max_bytes`; "" when nothing came within `timeout_s`).

@@ -47,6 +47,34 @@ TEST(ViewerLoopback, AnEpisodeCarriesItsMapPathsDecisionsAndSteps) {
   if (id != "2") EXPECT_FALSE(ep.contains("video"));  // none was written: none is shown
 }
 
+// An ISR checkpoint's steps carry the true and predicted ego maps as evaluated, and the episode names their
+// classes' colours; the oracle's, which has no map head, neither.
+TEST(ViewerLoopback, AnIsrEpisodeCarriesTheEgoMapsOfItsStepsAndTheirClasses) {
+  test::ServedViewer v(test::viewer_run());
+  const std::string id = test::viewer_episode_id("isr-tiny");
+  const std::string r = test::http_get(v.port(), "/api/episode?dir=results/isr-tiny&split=train&tag=0&id=" + id);
+  ASSERT_EQ(test::http_status(r), 200) << r.substr(0, 400);
+  const Json ep = Json::parse(test::http_body(r));
+  ASSERT_EQ(ep["steps"].size(), ep["path"].size() - 1);
+  const Json recorded = read_json((test::viewer_run() / "results" / "isr-tiny" / "steps_train.json").string());
+  for (size_t t = 0; t < ep["steps"].size(); ++t) {
+    const Json& m = ep["steps"][t]["ego_map"];
+    ASSERT_EQ(m["size"], 8) << t;  // the tiny preset's map head
+    EXPECT_EQ(m["true"].size(), 64u);
+    EXPECT_EQ(m["predicted"].size(), 64u);
+    EXPECT_EQ(m, recorded[id][t]["ego_map"]) << t;
+  }
+  ASSERT_EQ(ep["ego_map_classes"].size(), 41u);
+  EXPECT_EQ(ep["ego_map_classes"][0]["name"], "free");
+  EXPECT_EQ(ep["ego_map_classes"][1]["name"], "wall");
+  EXPECT_EQ(ep["ego_map_classes"][40]["name"], "misc");
+  const std::string o = test::http_get(v.port(), "/api/episode?dir=results/oracle-graph&split=train&tag=0&id=" +
+                                                     test::viewer_episode_id());
+  const Json oracle = Json::parse(test::http_body(o));
+  EXPECT_FALSE(oracle.contains("ego_map_classes"));
+  for (const Json& s : oracle["steps"]) EXPECT_FALSE(s.contains("ego_map"));
+}
+
 TEST(ViewerLoopback, AnEpisodeWithAVideoLinksItAndTheVideoStreamsInRanges) {
   test::ServedViewer v(test::viewer_run());
   const std::string r = test::http_get(v.port(), "/api/episode?dir=results/oracle-graph&split=train&tag=0&id=2");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/error.h"
@@ -12,6 +13,7 @@
 #include "test_support.h"
 #include "model/checkpoint.h"
 #include "core/json_io.h"
+#include "task/evaluator.h"
 #include "task/objectnav_episode.h"
 #include "train/batch_builder.h"
 #include "train/checkpoint_agent.h"
@@ -262,6 +264,94 @@ TEST(Collector, PolicyEvaluationRecordsTheWordWeightsOfEveryStep) {
   EvalResult s = evaluate_policy(plain, *f.encoders, f.episodes, sim, pc);
   for (const auto& [id, steps] : s.steps)
     for (const auto& st : steps) EXPECT_FALSE(st.details.contains("word_weights")) << id;
+}
+
+// The viewer's ego maps (issue 25): with step records, every step of an ISR policy carries the true map —
+// exactly what an EgoMapBuilder makes from the panoramas at the poses the agent acted from — and the map
+// head's argmax at the head's size and classes; without step records, or for a policy without a map head,
+// none.
+TEST(Collector, PolicyEvaluationRecordsTheTrueAndPredictedEgoMapsOfEveryStep) {
+  const auto& f = fixture();
+  Simulator sim(f.sim_cfg);
+  auto policy = untrained_policy(3);
+  const int S = policy->options().map_size, C = policy->options().map_classes;
+  PolicyEvalConfig pc;
+  pc.scenes_dir = (f.root / "scene_datasets").string();
+  pc.batch_size = 2;
+  pc.progress = false;
+  pc.max_episodes = 2;
+  pc.record_steps = true;
+  EvalResult r = evaluate_policy(policy, *f.encoders, f.episodes, sim, pc);
+  ASSERT_EQ(r.steps.size(), 2u);
+  SceneCache cache(pc.scenes_dir, f.sim_cfg);
+  size_t changed = 0, compared = 0;
+  for (const auto& [id, steps] : r.steps) {
+    const EvalEpisode& ep = *std::find_if(f.episodes.begin(), f.episodes.end(), [&](const EvalEpisode& e) { return e.episode_id == id; });
+    auto scene = cache.get(ep.scene_id);
+    AgentState st = sim.reset(*scene, ep.start_position, ep.start_heading, "episode " + id);
+    EgoMapBuilder builder(EgoMapSpec{S});
+    Observation obs;
+    std::vector<int> previous;
+    for (size_t t = 0; t < steps.size(); ++t) {
+      const Json& d = steps[t].details;
+      ASSERT_TRUE(d.contains("ego_map")) << id << " step " << t;
+      const Json& m = d["ego_map"];
+      ASSERT_EQ(m["size"], S);
+      const auto truth = m["true"].get<std::vector<int>>(), predicted = m["predicted"].get<std::vector<int>>();
+      ASSERT_EQ(truth.size(), static_cast<size_t>(S * S));
+      ASSERT_EQ(predicted.size(), static_cast<size_t>(S * S));
+      for (int v : truth) ASSERT_TRUE(v >= -1 && v <= 40) << v;
+      for (int v : predicted) ASSERT_TRUE(v >= 0 && v < C) << v;
+      // The agent acted at step t from the pose the previous record left it in (the start at t = 0).
+      if (t > 0) {
+        st.position = steps[t - 1].position;
+        st.heading = steps[t - 1].heading;
+      }
+      sim.observe(st, obs);
+      builder.observe(obs.panorama, st.position, f.sim_cfg.camera);
+      const EgoMap expected = builder.map(st.position, st.heading);
+      EXPECT_EQ(truth, std::vector<int>(expected.cells.begin(), expected.cells.end())) << id << " step " << t;
+      ++compared;
+      if (!previous.empty() && previous != truth) ++changed;
+      previous = truth;
+    }
+  }
+  EXPECT_GT(compared, 2u);
+  EXPECT_GT(changed, 0u) << "the true map never changed along the episodes";
+  // Without step records the agent decodes and projects nothing.
+  {
+    RolloutOptions ro;
+    ro.batch = 2;
+    RolloutAgent agent(sim, *f.encoders, policy, ro);
+    PolicyEvalConfig quiet = pc;
+    quiet.record_steps = false;
+    evaluate(agent, f.episodes, sim, quiet);
+    EXPECT_FALSE(agent.step_details(0).contains("ego_map"));
+  }
+  EvalResult quiet = evaluate_policy(policy, *f.encoders, f.episodes, sim, [&] { auto c = pc; c.record_steps = false; return c; }());
+  EXPECT_TRUE(quiet.steps.empty());
+  // Seq2Seq has no map head: its steps carry none (the page then leaves the maps out).
+  auto o = model::preset_options("tiny");
+  o.rgb_dim = 16;
+  o.depth_dim = 8;
+  o.type = "seq2seq";
+  auto plain = model::make_policy(o);
+  plain->eval();
+  EvalResult s = evaluate_policy(plain, *f.encoders, f.episodes, sim, pc);
+  ASSERT_FALSE(s.steps.empty());
+  for (const auto& [id, steps] : s.steps)
+    for (const auto& st : steps) EXPECT_FALSE(st.details.contains("ego_map")) << id;
+  // Nor does an ISR policy whose map head L_Map does not train.
+  auto no_map = model::preset_options("tiny");
+  no_map.rgb_dim = 16;
+  no_map.depth_dim = 8;
+  no_map.loss.map = false;
+  torch::manual_seed(3);
+  auto untrained_head = model::make_policy(no_map);
+  untrained_head->eval();
+  EvalResult u = evaluate_policy(untrained_head, *f.encoders, f.episodes, sim, pc);
+  for (const auto& [id, steps] : u.steps)
+    for (const auto& st : steps) EXPECT_FALSE(st.details.contains("ego_map")) << id;
 }
 
 TEST(CheckpointAgent, DecidesLikeThePolicyItLoadedAndRefusesOtherEncoders) {

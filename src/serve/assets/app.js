@@ -166,6 +166,38 @@ function drawMap(ep, others) {
   return s;
 }
 
+// The egocentric maps of a step (DESIGN §6.5, agent at the centre facing up, row 0 ahead): one cell per
+// size × size entry, -1 never observed (the true map only), else a class of ep.ego_map_classes. Each
+// canvas keeps how many opaque colours its cells came out in (data-colours, read back from its pixels
+// before the agent is drawn), so a headless browser can tell a drawn map from a blank one.
+const UNOBSERVED = '#404040';
+function drawEgoMap(canvas, map, cells, classes) {
+  const n = map.size, px = canvas.width / n, ctx = canvas.getContext('2d');
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  for (let r = 0; r < n; ++r)
+    for (let c = 0; c < n; ++c) {
+      const v = cells[r * n + c];
+      ctx.fillStyle = v < 0 ? UNOBSERVED : (classes[v] ? classes[v].color : '#000');
+      ctx.fillRect(c * px, r * px, px, px);
+    }
+  const rgba = ctx.getImageData(0, 0, canvas.width, canvas.height).data, seen = new Set();
+  for (let i = 0; i < rgba.length; i += 4) if (rgba[i + 3] === 255) seen.add(rgba[i] << 16 | rgba[i + 1] << 8 | rgba[i + 2]);
+  canvas.dataset.colours = String(seen.size);
+  const m = canvas.width / 2, a = Math.max(3, 0.6 * px);
+  ctx.fillStyle = '#d62728';
+  ctx.beginPath(); ctx.moveTo(m, m - 1.2 * a); ctx.lineTo(m - 0.8 * a, m + 0.8 * a); ctx.lineTo(m + 0.8 * a, m + 0.8 * a);
+  ctx.closePath(); ctx.fill();
+}
+
+// The classes present in either map of the step, as swatches (the full palette has 41 entries).
+function egoMapLegend(map, classes) {
+  const present = new Set([...map.true, ...map.predicted]);
+  const items = [...present].sort((a, b) => a - b).map(v => el('span', {},
+    el('span', { class: 'sw', style: `background:${v < 0 ? UNOBSERVED : (classes[v] ? classes[v].color : '#000')}` }),
+    v < 0 ? 'not observed' : (classes[v] ? classes[v].name : 'class ' + v)));
+  return el('p', { class: 'legend', id: 'ego-map-legend' }, ...items);
+}
+
 function wordSpans(ep, weights) {
   const box = el('p', { class: 'instruction', id: 'instruction' });
   const words = ep.instruction.split(/\s+/).filter(Boolean);
@@ -187,16 +219,45 @@ async function pageEpisode(p) {
   const decisionAt = new Array(T + 1).fill(-1);
   // The word weights of the last step that reported them (a decision's W_t holds until the next decision).
   const weightsAt = new Array(T + 1).fill(undefined);
+  // The ego maps in force at each step, as the decision: those the agent had when it acted from there
+  // (record t was written when it acted at pose t; the last pose keeps the last record's).
+  const mapsAt = new Array(T + 1).fill(undefined);
   if (ep.steps) {
-    let d = -1, w;
+    let d = -1, w, e;
     ep.steps.forEach((s, t) => {
       if (s.decision !== undefined) d = s.decision;
       if (s.word_weights !== undefined) w = s.word_weights;
+      if (s.ego_map !== undefined) e = s.ego_map;
       decisionAt[t] = d;
       weightsAt[t] = w;
+      mapsAt[t] = e;
     });
     decisionAt[T] = d;
     weightsAt[T] = w;
+    mapsAt[T] = e;
+  }
+  // Only a policy with a map head reports maps (an ISR checkpoint); otherwise the page has no map panel.
+  const hasMaps = mapsAt.some(x => x !== undefined) && ep.ego_map_classes;
+  let egoPanel = null, egoTrue = null, egoPred = null;
+  if (hasMaps) {
+    const n = mapsAt.find(x => x !== undefined).size, side = Math.max(4, Math.floor(240 / n)) * n;
+    egoTrue = el('canvas', { id: 'ego-map-true', class: 'ego-map', width: side, height: side });
+    egoPred = el('canvas', { id: 'ego-map-predicted', class: 'ego-map', width: side, height: side });
+    egoPanel = el('div', { id: 'ego-maps' },
+      el('p', {}, 'egocentric maps at the step (agent at the centre facing up; ' + n + ' × ' + n + ' cells):'),
+      el('div', { class: 'ego-map-pair' },
+        el('figure', {}, egoTrue, el('figcaption', {}, 'true (observed so far)')),
+        el('figure', {}, egoPred, el('figcaption', {}, 'predicted (map head)'))),
+      el('p', { class: 'legend', id: 'ego-map-legend' }));
+  }
+  function showMaps(t) {
+    if (!egoPanel) return;
+    const e = mapsAt[t];
+    egoPanel.style.visibility = e ? 'visible' : 'hidden';  // steps before the first report
+    if (!e) return;
+    drawEgoMap(egoTrue, e, e.true, ep.ego_map_classes);
+    drawEgoMap(egoPred, e, e.predicted, ep.ego_map_classes);
+    egoPanel.querySelector('#ego-map-legend').replaceWith(egoMapLegend(e, ep.ego_map_classes));
   }
   const map = drawMap(ep, others);
   const slider = el('input', { type: 'range', id: 'step-slider', min: 0, max: T, value: T });
@@ -241,6 +302,7 @@ async function pageEpisode(p) {
     info.textContent = lines.join('\n');
     const weights = t > 0 ? weightsAt[t - 1] : undefined;
     app.querySelector('#instruction').replaceWith(wordSpans(ep, weights));
+    showMaps(t);
   }
   slider.oninput = () => show(Number(slider.value));
   slider.onchange = () => showViews(Number(slider.value));
@@ -249,7 +311,9 @@ async function pageEpisode(p) {
     `nDTW ${pct(m.ndtw)} · ${T} actions` + (ep.decisions ? ` · ${ep.decisions.length} decisions` : '') +
     (ep.steps ? '' : ' · no per-step records (eval --record-steps)'));
   const left = el('div', { class: 'panel episode-map' }, map, el('br'), slider, legend);
-  const right = el('div', { class: 'panel episode-step' }, info, el('p', {}, 'panorama (straight ahead in the middle) and depth at the step:'), pano, el('br'), depth);
+  const right = el('div', { class: 'panel episode-step' }, info);
+  if (egoPanel) right.append(egoPanel);
+  right.append(el('p', {}, 'panorama (straight ahead in the middle) and depth at the step:'), pano, el('br'), depth);
   if (ep.video) right.append(el('video', { id: 'video', controls: '', width: 480, src: 'files/' + ep.video }));
   app.replaceChildren(el('h2', {}, `episode ${ep.id} · ${ep.dir} · ${ep.split}`), head, wordSpans(ep),
     el('div', { class: 'episode-panels' }, left, right));
