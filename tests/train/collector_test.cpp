@@ -354,6 +354,55 @@ TEST(Collector, PolicyEvaluationRecordsTheTrueAndPredictedEgoMapsOfEveryStep) {
     for (const auto& st : steps) EXPECT_FALSE(st.details.contains("ego_map")) << id;
 }
 
+// The waypoint space: each decision of an ISR policy carries its true and predicted ego maps (the true one
+// from the decision panoramas, as its L_Map target), the steps that execute a waypoint none. The shipped
+// encoders and predictor propose the candidates (12 views, as the predictor reads).
+TEST(Collector, WaypointPolicyEvaluationRecordsTheEgoMapsOfEachDecision) {
+  const auto& f = fixture();
+  // RVINAV_DEFAULT_SHARED is "<checkout>/../shared": the checkout's models/ folder is beside its sources.
+  const fs::path models = fs::path(RVINAV_DEFAULT_SHARED).parent_path().parent_path() / "models";
+  const FrozenEncoders enc = FrozenEncoders::load((models / "encoders-v1.pt").string());
+  SimConfig cfg;
+  cfg.num_views = 12;
+  Simulator sim(cfg);
+  auto o = model::preset_options("tiny");
+  o.rgb_dim = enc.rgb_dim();
+  o.depth_dim = enc.depth_dim();
+  o.action_space = "waypoint";
+  torch::manual_seed(5);
+  auto policy = model::make_policy(o);
+  PolicyEvalConfig pc;
+  pc.scenes_dir = (f.root / "scene_datasets").string();
+  pc.batch_size = 2;
+  pc.progress = false;
+  pc.max_episodes = 2;
+  pc.record_steps = true;
+  pc.predictor = (models / "cwp-v1.pt").string();
+  EvalResult r = evaluate_policy(policy, enc, f.episodes, sim, pc);
+  size_t decisions = 0, observed = 0;
+  for (const auto& [id, steps] : r.steps)
+    for (const auto& s : steps) {
+      if (!s.details.contains("decision")) {
+        EXPECT_FALSE(s.details.contains("ego_map")) << id;
+        continue;
+      }
+      ASSERT_TRUE(s.details.contains("ego_map")) << id;
+      const Json& m = s.details["ego_map"];
+      ASSERT_EQ(m["size"], o.map_size);
+      const auto truth = m["true"].get<std::vector<int>>(), predicted = m["predicted"].get<std::vector<int>>();
+      ASSERT_EQ(truth.size(), static_cast<size_t>(o.map_size * o.map_size));
+      ASSERT_EQ(predicted.size(), truth.size());
+      for (int v : truth) EXPECT_TRUE(v >= -1 && v <= 40) << v;
+      for (int v : predicted) EXPECT_TRUE(v >= 0 && v < o.map_classes) << v;
+      // An 8 × 8 map (1.6 m) may hold nothing at the first decision (the floor in view starts further
+      // out); what the decision panoramas showed comes into it as the agent moves.
+      observed += std::any_of(truth.begin(), truth.end(), [](int v) { return v >= 0; });
+      ++decisions;
+    }
+  EXPECT_GE(decisions, 2u);
+  EXPECT_GT(observed, 0u) << decisions << " decisions";
+}
+
 TEST(CheckpointAgent, DecidesLikeThePolicyItLoadedAndRefusesOtherEncoders) {
   const auto& f = fixture();
   Simulator sim(f.sim_cfg);

@@ -183,10 +183,13 @@ function drawEgoMap(canvas, map, cells, classes) {
   const rgba = ctx.getImageData(0, 0, canvas.width, canvas.height).data, seen = new Set();
   for (let i = 0; i < rgba.length; i += 4) if (rgba[i + 3] === 255) seen.add(rgba[i] << 16 | rgba[i + 1] << 8 | rgba[i + 2]);
   canvas.dataset.colours = String(seen.size);
+  // The agent in black and white: every colour is some class's (the path's red is mpcat40's picture).
   const m = canvas.width / 2, a = Math.max(3, 0.6 * px);
-  ctx.fillStyle = '#d62728';
+  ctx.fillStyle = '#000';
+  ctx.strokeStyle = '#fff';
+  ctx.lineWidth = 1.5;
   ctx.beginPath(); ctx.moveTo(m, m - 1.2 * a); ctx.lineTo(m - 0.8 * a, m + 0.8 * a); ctx.lineTo(m + 0.8 * a, m + 0.8 * a);
-  ctx.closePath(); ctx.fill();
+  ctx.closePath(); ctx.fill(); ctx.stroke();
 }
 
 // The classes present in either map of the step, as swatches (the full palette has 41 entries).
