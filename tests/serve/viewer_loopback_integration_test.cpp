@@ -75,6 +75,24 @@ TEST(ViewerLoopback, AnIsrEpisodeCarriesTheEgoMapsOfItsStepsAndTheirClasses) {
   for (const Json& s : oracle["steps"]) EXPECT_FALSE(s.contains("ego_map"));
 }
 
+// A step whose ego map is not whole is a damaged file: a 500 naming the field, not a page drawing half a map.
+TEST(ViewerLoopback, ADamagedEgoMapIsA500NamingIt) {
+  const fs::path root = test::scratch_dir("viewer_damaged_ego_map");
+  fs::create_directories(root / "data" / "results");
+  fs::create_symlink(test::viewer_run() / "scene_datasets", root / "data" / "scene_datasets");
+  fs::create_symlink(test::viewer_run() / "datasets", root / "data" / "datasets");
+  fs::copy(test::viewer_run() / "results" / "isr-tiny", root / "data" / "results" / "isr-tiny", fs::copy_options::recursive);
+  const std::string id = test::viewer_episode_id("isr-tiny");
+  const fs::path steps = root / "data" / "results" / "isr-tiny" / "steps_train.json";
+  Json all = read_json(steps.string());
+  all[id][0]["ego_map"]["true"] = Json::array({0, 1, 2});
+  std::ofstream(steps) << all.dump();
+  test::ServedViewer v(root / "data");
+  const std::string r = test::http_get(v.port(), "/api/episode?dir=results/isr-tiny&split=train&tag=0&id=" + id);
+  EXPECT_EQ(test::http_status(r), 500) << r.substr(0, 400);
+  EXPECT_NE(test::http_body(r).find("steps.ego_map"), std::string::npos) << test::http_body(r);
+}
+
 TEST(ViewerLoopback, AnEpisodeWithAVideoLinksItAndTheVideoStreamsInRanges) {
   test::ServedViewer v(test::viewer_run());
   const std::string r = test::http_get(v.port(), "/api/episode?dir=results/oracle-graph&split=train&tag=0&id=2");
