@@ -2,11 +2,16 @@
 # libFuzzer runs of rvinav's file readers (issue 23; docs/RELIABILITY.md "Fuzzing and sanitizers").
 # Usage: scripts/fuzz.sh [target|all] [seconds per target]   (default: all, 60)
 #        scripts/fuzz.sh --list
+#        scripts/fuzz.sh --build-only        build every harness and write the seeds (scripts/setup.sh runs it)
+#        scripts/fuzz.sh --ci TARGET         the suite's short run (ctest -L fuzz): a fixed number of inputs,
+#                                            -seed=1, on the seeds only; fails when build-fuzz/ is missing
 # Builds build-fuzz/ with clang (libraries: -fsanitize=fuzzer-no-link,address,undefined; harnesses:
-# -fsanitize=fuzzer,address,undefined; no LibTorch, no tests), seeds build-fuzz/corpus/<target>/ from real
-# files (the shared VLN-CE split under $RVINAV_SHARED, default ../shared; two generated houses with their
-# navmesh and navigation graph), and runs each harness for the given seconds, one after another on one
-# core. A finding leaves its input in build-fuzz/artifacts/<target>/ and makes the script exit 1.
+# -fsanitize=fuzzer,address,undefined; no LibTorch except in the `checkpoint` and `encoders` harnesses, no
+# tests), writes build-fuzz/seeds/<target>/ once from real files (the shared VLN-CE split under
+# $RVINAV_SHARED, default ../shared; two generated houses with their navmesh and navigation graph; a tiny
+# checkpoint and tiny encoders written by rvinav's own writers), copies them into build-fuzz/corpus/<target>/
+# when that is empty, and runs each harness for the given seconds, one after another on one core. A finding
+# leaves its input in build-fuzz/artifacts/<target>/ and makes the script exit 1.
 # Environment: JOBS (build jobs, default 1), NICE (default 19), FUZZ_ARGS (extra libFuzzer flags).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,28 +19,91 @@ root=$(pwd)
 
 TARGETS=(vln_episodes vln_episodes_gz ground_truth objectnav_episodes scene_json glb navmesh navgraph
          external_labels config parse trajectory_record scan_glb hm3d_semantic_txt habitat_navmesh mp3d_house
-         semantic_ply)
+         semantic_ply checkpoint encoders)
+# The harnesses that link LibTorch; torch_seeds (fuzz/torch_seeds.cpp) writes their seeds.
+TORCH_TARGETS=(checkpoint encoders)
 
-if [ "${1:-}" = "--list" ]; then
-  printf '%s\n' "${TARGETS[@]}"
+build=$root/build-fuzz
+# Inputs up to 1 MiB (the seed houses' .glb files are ~0.3 MiB), 2 MiB for checkpoints (the seed with AdamW's
+# state is 1.4 MiB; libFuzzer would cut it); 10 s per input is a hang.
+limits() {
+  local max_len=1048576
+  [ "$1" = checkpoint ] && max_len=2097152
+  echo "-timeout=10 -rss_limit_mb=4096 -max_len=$max_len"
+}
+
+# Inputs per harness in the suite's run (--ci): a fixed count, so that a run is reproducible with -seed=1,
+# sized so that each harness takes a few seconds on the shared 2-core machine (docs/RELIABILITY.md). The
+# count includes the seeds, which libFuzzer runs first.
+ci_runs() {
+  case $1 in
+    trajectory_record) echo 20000 ;;                                      # ~20,000 inputs/s
+    glb|scan_glb|objectnav_episodes|semantic_ply|checkpoint|encoders) echo 200 ;;  # 20-70 inputs/s
+    *) echo 2000 ;;                                                       # 150-700 inputs/s
+  esac
+}
+
+mode=run
+case "${1:-}" in
+  --list) printf '%s\n' "${TARGETS[@]}"; exit 0 ;;
+  --build-only) mode=build; shift ;;
+  --ci) mode=ci; shift ;;
+esac
+
+if [ "$mode" = ci ]; then
+  t=${1:-}
+  found=0
+  for x in "${TARGETS[@]}"; do [ "$x" = "$t" ] && found=1; done
+  [ "$found" = 1 ] || { echo "fuzz.sh --ci: unknown target '$t' (scripts/fuzz.sh --list)" >&2; exit 2; }
+  exe=$build/fuzz/${t}_fuzz
+  seeds=$build/seeds/$t
+  # Missing is a failure, not a skip: CI must build the harnesses (scripts/setup.sh does).
+  if [ ! -x "$exe" ] || [ ! -d "$seeds" ] || [ -z "$(ls -A "$seeds" 2>/dev/null)" ]; then
+    echo "fuzz.sh --ci: $exe or its seeds $seeds/ missing: run scripts/setup.sh (it runs scripts/fuzz.sh --build-only)" >&2
+    exit 1
+  fi
+  house=$(find "$build/houses" -name '*.glb' 2>/dev/null | sort | head -1)
+  export RVINAV_FUZZ_HOUSE=$house
+  art=$build/artifacts/ci/$t
+  mkdir -p "$art" "$build/logs"
+  log=$build/logs/ci_$t.log
+  # New inputs go to a scratch corpus (the first folder), so the seeds stay as setup wrote them and every
+  # run starts from the same corpus.
+  scratch=$(mktemp -d)
+  trap 'rm -rf "$scratch"' EXIT
+  runs=$(ci_runs "$t")
+  rc=0
+  "$exe" -runs="$runs" -seed=1 $(limits "$t") -print_final_stats=1 -artifact_prefix="$art/" \
+    "$scratch" "$seeds" >"$log" 2>&1 || rc=$?
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  if [ "$rc" != 0 ]; then
+    tail -n 60 "$log"
+    echo "fuzz.sh --ci: $t: FINDING (libFuzzer exit $rc) after $execs inputs; input in $art/, log $log" >&2
+    exit 1
+  fi
+  echo "fuzz.sh --ci: $t: $execs inputs (-runs=$runs -seed=1), no finding"
   exit 0
 fi
-target=${1:-all}
-seconds=${2:-60}
-if [ "$target" = all ]; then
+
+if [ "$mode" = build ]; then
   run=("${TARGETS[@]}")
 else
-  found=0
-  for t in "${TARGETS[@]}"; do [ "$t" = "$target" ] && found=1; done
-  [ "$found" = 1 ] || { echo "fuzz.sh: unknown target '$target' (scripts/fuzz.sh --list)" >&2; exit 2; }
-  run=("$target")
+  target=${1:-all}
+  seconds=${2:-60}
+  if [ "$target" = all ]; then
+    run=("${TARGETS[@]}")
+  else
+    found=0
+    for t in "${TARGETS[@]}"; do [ "$t" = "$target" ] && found=1; done
+    [ "$found" = 1 ] || { echo "fuzz.sh: unknown target '$target' (scripts/fuzz.sh --list)" >&2; exit 2; }
+    run=("$target")
+  fi
 fi
 
 jobs=${JOBS:-1}
 nice_level=${NICE:-19}
 shared=${RVINAV_SHARED:-$root/../shared}
 vlnce=$shared/data/vlnce
-build=$root/build-fuzz
 
 # UBSan aborts at the first report (-fno-sanitize-recover) so that libFuzzer records it as a crash.
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
@@ -43,10 +111,14 @@ nice -n "$nice_level" cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CX
   -DCMAKE_BUILD_TYPE=Debug -DRVINAV_WITH_TORCH=OFF -DRVINAV_BUILD_TESTS=OFF -DRVINAV_BUILD_FUZZ=ON \
   "-DCMAKE_CXX_FLAGS=-O1 -g $san -fsanitize=fuzzer-no-link" "-DCMAKE_C_FLAGS=-O1 -g $san -fsanitize=fuzzer-no-link" \
   "-DCMAKE_EXE_LINKER_FLAGS=$san" >/dev/null
-# The CLI (same flags) generates the seed houses.
-nice -n "$nice_level" cmake --build "$build" -j"$jobs" --target rvinav $(printf '%s_fuzz ' "${run[@]}")
+# The CLI (same flags) generates the seed houses; torch_seeds the LibTorch harnesses' seeds.
+extra=()
+for t in "${run[@]}"; do
+  for x in "${TORCH_TARGETS[@]}"; do [ "$t" = "$x" ] && extra=(torch_seeds); done
+done
+nice -n "$nice_level" cmake --build "$build" -j"$jobs" --target rvinav $(printf '%s_fuzz ' "${run[@]}") "${extra[@]}"
 
-# ---- seed corpora (made once; libFuzzer adds what it finds to them) ----
+# ---- seeds (made once, kept as written: the suite's runs start from them) ----
 houses=$build/houses
 if [ ! -f "$houses/.done" ]; then
   rm -rf "$houses"
@@ -57,7 +129,7 @@ fi
 house=$(find "$houses" -name '*.glb' | sort | head -1)
 export RVINAV_FUZZ_HOUSE=$house
 
-corpus=$build/corpus
+corpus=$build/seeds
 seed_dir() { [ -d "$corpus/$1" ] && [ -n "$(ls -A "$corpus/$1")" ] && return 1; mkdir -p "$corpus/$1"; }
 seed_python() {
   # $1 = target, then python code run with `out` (the corpus folder) and `vlnce` defined.
@@ -157,7 +229,18 @@ EOF2
     navgraph) find "$houses" -name '*.navgraph.json' -exec cp {} "$corpus/$t/" \; ;;
     config) cp fuzz/seeds/config/* "$corpus/$t/" ;;
     trajectory_record) cp fuzz/seeds/trajectory_record/* "$corpus/$t/" ;;
+    checkpoint|encoders) "$build/fuzz/torch_seeds" "$t" "$corpus/$t" ;;
   esac
+done
+[ "$mode" = build ] && { echo "fuzz.sh: built $build/fuzz/ and the seeds in $corpus/"; exit 0; }
+
+# ---- corpora of the long runs: the seeds to start with; libFuzzer adds what it finds ----
+corpus=$build/corpus
+for t in "${run[@]}"; do
+  if [ ! -d "$corpus/$t" ] || [ -z "$(ls -A "$corpus/$t")" ]; then
+    mkdir -p "$corpus/$t"
+    cp "$build/seeds/$t/"* "$corpus/$t/"
+  fi
 done
 
 # ---- runs ----
@@ -168,10 +251,8 @@ for t in "${run[@]}"; do
   art=$build/artifacts/$t
   mkdir -p "$art"
   log=$build/logs/$t.log
-  # Inputs up to 1 MiB (the seed houses' .glb files are ~0.3 MiB); 10 s per input is a hang.
   rc=0
-  nice -n "$nice_level" "$build/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
-    -max_len=1048576 -print_final_stats=1 -artifact_prefix="$art/" ${FUZZ_ARGS:-} "$corpus/$t" >"$log" 2>&1 || rc=$?
+  nice -n "$nice_level" "$build/fuzz/${t}_fuzz" -max_total_time="$seconds" $(limits "$t") -print_final_stats=1 -artifact_prefix="$art/" ${FUZZ_ARGS:-} "$corpus/$t" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   size=$(ls "$corpus/$t" | wc -l)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package rvinav needs, then builds Release into build/.
+# Installs every Debian package rvinav needs, builds Release into build/, then the libFuzzer harnesses and
+# their seeds into build-fuzz/ (scripts/fuzz.sh --build-only): the suite's `fuzz` tests run each harness.
 # Usage: scripts/setup.sh [--no-install] [--jobs N]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,3 +45,6 @@ fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 echo "setup.sh: built build/rvinav"
+# The suite runs every harness for a short fixed budget (ctest -L fuzz; docs/RELIABILITY.md) and fails
+# without them. The seeds read the shared VLN-CE split ($RVINAV_SHARED, like the tests).
+JOBS="$jobs" bash scripts/fuzz.sh --build-only

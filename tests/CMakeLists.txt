@@ -48,3 +48,18 @@ if(RVINAV_WITH_TORCH)
   rvinav_tests(eval DEPS rvinav_eval EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
   rvinav_tests(serve DEPS rvinav_serve EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/serve/viewer_fixture.cpp)
 endif()
+
+# Every libFuzzer harness of `scripts/fuzz.sh --list` for a short fixed number of inputs (-seed=1) on its seeds,
+# one test each, labelled `fuzz` (issue 23: a regression in a reader shows in the suite). scripts/setup.sh
+# builds build-fuzz/ and the seeds; without them the tests fail, saying so.
+execute_process(COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --list OUTPUT_VARIABLE fuzz_targets
+                RESULT_VARIABLE fuzz_list_rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT fuzz_list_rc EQUAL 0)
+  message(FATAL_ERROR "scripts/fuzz.sh --list failed (${fuzz_list_rc})")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh)
+string(REPLACE "\n" ";" fuzz_targets "${fuzz_targets}")
+foreach(t ${fuzz_targets})
+  add_test(NAME Fuzz.${t} COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh --ci ${t})
+  set_tests_properties(Fuzz.${t} PROPERTIES LABELS fuzz TIMEOUT 300)
+endforeach()

@@ -36,6 +36,12 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
     a.load_from(path, torch::Device(torch::kCPU));
   } catch (const c10::Error& e) {
     fail(path, "", "", std::string("not a checkpoint: ") + e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    // The archive holds TorchScript source (archive/code/*.py) that LibTorch parses; a damaged one throws
+    // torch::jit::ErrorReport, which is no c10::Error (found by fuzz/checkpoint_fuzz.cpp). Its message
+    // quotes the source over several lines: the first is the reason.
+    const std::string why = e.what();
+    fail(path, "", "", "not a checkpoint: " + why.substr(0, why.find('\n')));
   }
   c10::IValue fmt;
   if (!a.try_read("format", fmt) || !fmt.isInt()) fail(path, "checkpoint", "format", "missing");

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/rng.h"
+#include "core/zip_integrity.h"
 #include "model/module_io.h"
 
 namespace rvinav {
@@ -111,6 +112,11 @@ void FrozenEncoders::save(const std::string& path) const {
 
 FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& device) {
   if (!std::filesystem::exists(path)) fail(path, "", "", "no such encoder file");
+  // LibTorch's reader ignores the zip entries' CRC-32 and parses the archive's TorchScript source
+  // (archive/code/*.py) before anything else; damaged source crashed its parser (a SEGV in
+  // ScriptTypeParser::parseClassConstant, found by fuzz/encoders_fuzz.cpp). Check every entry first, as
+  // checkpoints do, so that a damaged file is an error naming the entry.
+  verify_zip_crcs(path);
   torch::serialize::InputArchive a;
   try {
     a.load_from(path, torch::Device(torch::kCPU));
@@ -120,6 +126,13 @@ FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& 
     why = why.substr(0, why.find('\n'));
     fail(path, "", "", "not a readable encoder file (truncated or not a zip archive, " +
                            std::to_string(std::filesystem::file_size(path)) + " bytes): " + why);
+  } catch (const std::exception& e) {
+    // The archive holds TorchScript source (archive/code/*.py) that LibTorch parses; a damaged one throws
+    // torch::jit::ErrorReport, which is no c10::Error (found by fuzz/encoders_fuzz.cpp). Its message quotes
+    // the source over several lines: the first is the reason.
+    std::string why = e.what();
+    why = why.substr(0, why.find('\n'));
+    fail(path, "", "", "not a readable encoder file (its TorchScript records do not parse): " + why);
   }
   c10::IValue v;
   if (!a.try_read("file_kind", v) || !v.isString() || v.toStringRef() != kFileKind)

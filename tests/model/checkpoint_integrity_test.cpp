@@ -11,8 +11,11 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_io.h"
 #include "model/checkpoint.h"
 #include "test_support.h"
+// The fuzz harness's CRC rewriter: the damaged file below must pass the CRC check to reach LibTorch.
+#include "../../fuzz/zip_crc_fixup.h"
 
 using namespace rvinav;
 using namespace rvinav::model;
@@ -68,4 +71,36 @@ TEST(CheckpointIntegrity, AFailedWriteIsAnErrorAndLeavesNoTemporary) {
   }
   ASSERT_GT(pid, 0);
   EXPECT_EQ(test::wait_exit_within(pid, 120), 0);
+}
+
+// Found by fuzz/checkpoint_fuzz.cpp (issue 23): the archive carries TorchScript source for its records
+// (archive/code/*.py), which LibTorch parses at load; damaged source threw torch::jit::ErrorReport, no
+// c10::Error, which escaped load_checkpoint and terminated the process. The CRCs are rewritten so that the
+// damage is not caught first by the CRC check (a hostile file can carry correct CRCs).
+TEST(CheckpointIntegrity, TorchScriptSourceLibTorchCannotParseIsAnErrorNamingTheFile) {
+  torch::manual_seed(0);
+  auto policy = make_policy(preset_options("tiny"));
+  const fs::path dir = test::scratch_dir("ckpt_code");
+  const fs::path good = dir / "ckpt.1.pt";
+  save_checkpoint(good.string(), *policy, nullptr, TrainCounters{});
+  std::string bytes = read_file(good.string());
+  const std::string decl = "class Module(Module):";
+  const size_t at = bytes.find(decl);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + decl.size() - 1] = '?';  // same length: the archive's layout is unchanged
+  fuzz::fix_zip_crcs(bytes);
+  const fs::path bad = dir / "ckpt.2.pt";
+  std::ofstream(bad, std::ios::binary) << bytes;
+  for (int which = 0; which < 2; ++which) {
+    try {
+      if (which == 0) (void)read_checkpoint_options(bad.string());
+      else (void)load_checkpoint(bad.string());
+      FAIL() << "damaged TorchScript source loaded";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(bad.string() + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find("not a checkpoint"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
 }

@@ -10,6 +10,8 @@
 #include "sim/scene_model.h"
 #include "test_scenes.h"
 #include "test_support.h"
+// The fuzz harness's CRC rewriter: a hostile file carries correct CRCs.
+#include "../../fuzz/zip_crc_fixup.h"
 
 namespace rvinav {
 namespace {
@@ -188,9 +190,18 @@ TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
   const size_t at = bytes.find(pattern);
   ASSERT_NE(at, std::string::npos);
   bytes[at + 1] = static_cast<char>(bytes[at + 1] ^ 0x04);  // one bit of the bias's first value
+  // The zip entry's CRC-32 catches it first (checked before LibTorch reads the archive) ...
+  const std::string flipped_entry = (dir / "flipped_entry.pt").string();
+  std::ofstream(flipped_entry, std::ios::binary) << bytes;
+  std::string e = load_error(flipped_entry);
+  EXPECT_EQ(e.rfind(flipped_entry + ": archive/data/", 0), 0u) << e;
+  EXPECT_NE(e.find("crc: mismatch"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  // ... and with the CRC rewritten to match, the per-tensor checksum names the tensor.
+  fuzz::fix_zip_crcs(bytes);
   const std::string flipped = (dir / "flipped.pt").string();
   std::ofstream(flipped, std::ios::binary) << bytes;
-  std::string e = load_error(flipped);
+  e = load_error(flipped);
   EXPECT_NE(e.find(flipped), std::string::npos) << e;
   EXPECT_NE(e.find("proj.bias"), std::string::npos) << e;
   EXPECT_NE(e.find("checksum"), std::string::npos) << e;
@@ -203,6 +214,39 @@ TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
   e = load_error(cut);
   EXPECT_NE(e.find(cut), std::string::npos) << e;
   EXPECT_NE(e.find("truncated"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+// Found by fuzz/encoders_fuzz.cpp (issue 23): the archive carries TorchScript source for its records
+// (archive/code/*.py), which LibTorch parses at load; damaged source threw torch::jit::ErrorReport, no
+// c10::Error, which escaped FrozenEncoders::load and terminated the process (other damage crashed
+// LibTorch's parser outright). A damaged entry is now refused at its CRC-32; with the CRCs rewritten to
+// match (a hostile file), the parser's exception is an error naming the file.
+TEST(FrozenEncoders, TorchScriptSourceLibTorchCannotParseIsAnErrorNamingTheFile) {
+  const auto dir = test::scratch_dir("frozen_code");
+  torch::manual_seed(1);
+  const std::string good = (dir / "good.pt").string();
+  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "conv4"}),
+                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "conv4"}))
+      .save(good);
+  std::string bytes = read_file(good);
+  const std::string decl = "class Module(Module):";
+  const size_t at = bytes.find(decl);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + decl.size() - 1] = '?';  // same length: the archive's layout is unchanged
+  const std::string flipped = (dir / "flipped.pt").string();
+  std::ofstream(flipped, std::ios::binary) << bytes;
+  std::string e = load_error(flipped);
+  EXPECT_EQ(e.rfind(flipped + ": archive/code/", 0), 0u) << e;
+  EXPECT_NE(e.find("crc: mismatch"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+
+  fuzz::fix_zip_crcs(bytes);
+  const std::string bad = (dir / "bad.pt").string();
+  std::ofstream(bad, std::ios::binary) << bytes;
+  e = load_error(bad);
+  EXPECT_EQ(e.rfind(bad + ": ", 0), 0u) << e;
+  EXPECT_NE(e.find("TorchScript"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 }
 
