@@ -186,3 +186,54 @@ TEST(CliSmoke, DemoRunsEndToEndOnTinyData) {
   for (const char* row : {"random", "forward", "oracle-waypoint"}) EXPECT_NE(out.find(row), std::string::npos) << row << "\n" << out;
   EXPECT_NE(out.find("SR"), std::string::npos) << out;
 }
+
+// The waypoint issue's subcommands (issue 26: every subcommand run by a test): `scenes graph` builds each
+// house's navigation graph, `train waypoints` trains a (tiny) candidate waypoint predictor and reports its
+// metrics, `eval waypoints` scores it on the val_unseen house with Hong et al.'s metrics.
+TEST(CliSmoke, ScenesGraphTrainWaypointsAndEvalWaypoints) {
+  fs::path root = test::scratch_dir("cli_smoke_waypoints");
+  const std::string R = root.string();
+  fs::path log = root / "log.txt";
+  ASSERT_TRUE(test::make_tiny_vln_data(R, log, 3, 3)) << test::read_text(log);
+
+  ASSERT_EQ(test::run_cli("scenes graph " + R + "/scene_datasets/synth", log), 0) << test::read_text(log);
+  int graphs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(R + "/scene_datasets/synth")) {
+    if (e.path().extension() != ".glb") continue;
+    const fs::path g = fs::path(e.path()).replace_extension(".navgraph.json");
+    ASSERT_TRUE(fs::exists(g)) << g;
+    Json j = read_json(g.string());
+    ASSERT_TRUE(j.contains("nodes") && j.contains("edges")) << g;
+    EXPECT_GE(j.at("nodes").size(), 3u) << g;  // a node ~2 m apart plus one per doorway, in a 3+ room house
+    EXPECT_GE(j.at("edges").size(), j.at("nodes").size() - 1) << g << ": a connected graph";
+    ++graphs;
+  }
+  EXPECT_EQ(graphs, 3);
+
+  const std::string cwp = R + "/cwp.pt";
+  ASSERT_EQ(test::run_cli("train waypoints --data " + R + " --epochs 1 --batch 16 --path-points 40 --hidden 16 --out " + cwp, log), 0)
+      << test::read_text(log);
+  ASSERT_TRUE(fs::exists(cwp));
+  Json report = read_json(R + "/cwp.report.json");
+  ASSERT_TRUE(report.contains("val_metrics")) << report.dump();
+  EXPECT_TRUE(std::isfinite(report["val_metrics"].at("loss").get<double>())) << report.dump();
+
+  ASSERT_EQ(test::run_cli("eval waypoints --data " + R + " --predictor " + cwp + " --path-points 20 --json " + R + "/wp.json", log), 0)
+      << test::read_text(log);
+  Json m = read_json(R + "/wp.json");
+  const Json& all = m.at("all");
+  // Every graph node of the val_unseen house is a sample (the path poses come on top).
+  const std::string unseen =
+      read_json(R + "/datasets/r2r_synth/val_unseen/val_unseen.json.gz").at("episodes").at(0).at("scene_id").get<std::string>();
+  const size_t nodes = read_json(fs::path(R + "/scene_datasets/" + unseen).replace_extension(".navgraph.json").string())
+                           .at("nodes")
+                           .size();
+  EXPECT_GE(all.at("samples").get<size_t>(), nodes) << all.dump();
+  EXPECT_GT(all.at("mean_truth").get<double>(), 0.0) << all.dump();
+  for (const char* k : {"open", "recall_0_5m"}) {
+    EXPECT_GE(all.at(k).get<double>(), 0.0) << k;
+    EXPECT_LE(all.at(k).get<double>(), 1.0) << k;
+  }
+  for (const char* k : {"chamfer", "hausdorff", "abs_count_error"}) EXPECT_TRUE(std::isfinite(all.at(k).get<double>())) << k;
+  EXPECT_NE(test::read_text(log).find("%Open"), std::string::npos) << test::read_text(log);
+}
