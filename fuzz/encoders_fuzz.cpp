@@ -4,28 +4,16 @@
 // mutated tensor is still refused at the per-tensor checksum in `meta`). LibTorch is Debian's build, not
 // instrumented: ASan and UBSan watch rvinav's code and the harness; an exception LibTorch lets escape is a
 // finding all the same.
-#include <torch/torch.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "core/error.h"
-#include "fuzz_support.h"
 #include "train/frozen_encoders.h"
-#include "zip_crc_fixup.h"
+#include "torch_fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  // One thread: the fuzzer's timing and memory are per input, and the machine is shared.
-  static const bool threads = [] {
-    torch::set_num_threads(1);
-    return true;
-  }();
-  (void)threads;
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  rvinav::fuzz::fix_zip_crcs(bytes);
-  const std::string path = rvinav::fuzz::write_input(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(),
-                                                     "encoders.pt");
+  const std::string path = rvinav::fuzz::torch_input_file(data, size, "encoders.pt");
   try {
     rvinav::FrozenEncoders e = rvinav::FrozenEncoders::load(path);
     (void)e.weights_fingerprint();
