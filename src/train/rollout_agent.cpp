@@ -97,12 +97,10 @@ std::vector<int> RolloutAgent::policy_actions(const std::vector<AgentStep>& step
   std::vector<int> out(steps.size());
   for (size_t k = 0; k < steps.size(); ++k) out[k] = pick_action(logits[rows[k]], options_.sample, *steps[k].rng);
   if (keep_details_) {
-    const auto w = step.word_weights.defined() ? step.word_weights.to(torch::kCPU).to(torch::kFloat) : torch::Tensor();
-    const auto maps = step.map.defined() ? step.map.to(torch::kCPU) : torch::Tensor();
+    const StepDetailTensors details(step);
     for (size_t k = 0; k < steps.size(); ++k) {
       SlotState& s = *slots_.at(steps[k].slot);
-      if (w.defined()) s.word_weights = row_word_weights(w, rows[k], *s.episode);
-      if (maps.defined()) s.predicted_map = row_map(maps, rows[k]);
+      details.copy_row(rows[k], *s.episode, s.word_weights, s.predicted_map);
     }
   }
   return out;

@@ -118,6 +118,17 @@ std::vector<int16_t> row_map(const torch::Tensor& maps, int64_t row) {
   return std::vector<int16_t>(p, p + r.numel());
 }
 
+StepDetailTensors::StepDetailTensors(const model::StepOutput& step) {
+  if (step.word_weights.defined()) word_weights = step.word_weights.to(torch::kCPU).to(torch::kFloat);
+  if (step.map.defined()) map = step.map.to(torch::kCPU);
+}
+
+void StepDetailTensors::copy_row(int64_t row, const EvalEpisode& episode, std::vector<float>& weights_out,
+                                 std::vector<int16_t>& map_out) const {
+  if (word_weights.defined()) weights_out = row_word_weights(word_weights, row, episode);
+  if (map.defined()) map_out = row_map(map, row);
+}
+
 bool observe_ego_map(EgoMapBuilder& maps, EgoMap& map, const AgentStep& step, const SimConfig& sim) {
   const AgentState& st = *step.state;
   if (!sim.render_semantic || !step.observation || (st.scene && !st.scene->scene().labelled)) return false;

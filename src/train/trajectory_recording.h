@@ -14,8 +14,10 @@
 #include "train/trajectory_record.h"
 
 namespace rvinav {
+
 namespace model {
 struct StepObservation;
+struct StepOutput;
 }
 
 struct RolloutOptions {
@@ -47,6 +49,17 @@ std::vector<float> row_word_weights(const torch::Tensor& weights, int64_t row, c
 
 // Row `row` of a step's map head argmax ([B, H, W] int64, StepOutput::map on the CPU) as H × W cells.
 std::vector<int16_t> row_map(const torch::Tensor& maps, int64_t row);
+
+// What the rollout agents keep of one act for their step records (Agent::keep_step_details): the step's W_t
+// and decoded map, copied to the CPU once for all rows (each undefined when the policy reports none).
+struct StepDetailTensors {
+  explicit StepDetailTensors(const model::StepOutput& step);
+  // Row `row`'s share (row_word_weights, row_map) into the slot's vectors; a detail the policy does not
+  // report leaves its vector as it is.
+  void copy_row(int64_t row, const EvalEpisode& episode, std::vector<float>& word_weights,
+                std::vector<int16_t>& predicted_map) const;
+  torch::Tensor word_weights, map;
+};
 
 // The true ego map of a step for the step details of an agent that builds no record: `maps` observes the
 // step's panorama and `map` is read out at its pose, the projection append_observation makes for the
