@@ -12,8 +12,10 @@ endif()
 # ccache keeps rebuilds of LibTorch translation units cheap on a 2-core machine.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  # CCACHE_BASEDIR makes paths relative so that a second checkout (CI, a clean clone) hits the same cache.
-  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${CCACHE_PROGRAM})
+  # CCACHE_BASEDIR makes paths relative so that a second checkout (CI, a clean clone) hits the same cache;
+  # CCACHE_NOHASHDIR keeps the build folder out of the hash of -g objects (build-fuzz/ compiles with -g),
+  # which would otherwise miss in every clone — their debug info then names the first clone's folder.
+  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${CCACHE_PROGRAM})
 endif()
 
 option(RVINAV_WITH_TORCH "Build the LibTorch layers (model, train, eval)" ON)

@@ -2,6 +2,8 @@
 
 #include <zlib.h>
 
+#include <algorithm>
+
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -9,6 +11,7 @@
 
 #include "core/checksum.h"
 #include "core/error.h"
+#include "core/torch_archive_code.h"
 
 namespace rvinav {
 namespace {
@@ -43,7 +46,10 @@ class File {
   uint64_t size_ = 0;
 };
 
-uint32_t crc_of_inflated(const std::vector<unsigned char>& data, const std::string& path, const std::string& entry) {
+// The CRC-32 of a deflated entry's bytes; with `text`, also its first `keep` inflated bytes (LibTorch
+// deflates the larger TorchScript source entries, which the shape check then reads).
+uint32_t crc_of_inflated(const std::vector<unsigned char>& data, const std::string& path, const std::string& entry,
+                         std::string* text = nullptr, std::size_t keep = 0) {
   z_stream zs{};
   if (inflateInit2(&zs, -15) != Z_OK) fail(path, entry, "", "inflateInit2 failed");
   zs.next_in = const_cast<Bytef*>(data.data());
@@ -59,15 +65,19 @@ uint32_t crc_of_inflated(const std::vector<unsigned char>& data, const std::stri
       inflateEnd(&zs);
       fail(path, entry, "", "corrupt compressed data");
     }
-    crc = crc32(buf, sizeof(buf) - zs.avail_out, crc);
+    const std::size_t n = sizeof(buf) - zs.avail_out;
+    crc = crc32(buf, n, crc);
+    if (text && text->size() < keep) text->append(reinterpret_cast<const char*>(buf), std::min(n, keep - text->size()));
   } while (ret != Z_STREAM_END);
   inflateEnd(&zs);
   return crc;
 }
 
-}  // namespace
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
 
-void verify_zip_crcs(const std::string& path) {
+void scan_zip(const std::string& path, bool torch_code) {
   File f(path);
   const uint64_t size = f.size();
   if (size < 22) fail(path, "zip", "", "too short to be a zip archive (truncated?)");
@@ -123,19 +133,34 @@ void verify_zip_crcs(const std::string& path) {
     if (u32(lh.data()) != 0x04034b50) fail(path, name, "", "local header missing (corrupt archive)");
     const uint64_t data_at = local + 30 + u16(lh.data() + 26) + u16(lh.data() + 28);
     const auto data = f.read(data_at, comp, name);
+    const bool code = torch_code && ends_with(name, ".py");
+    std::string text;
     uint32_t actual;
     if (method == 0) {
       if (comp != uncomp) fail(path, name, "size", "stored entry with differing sizes");
       actual = crc32(data.data(), data.size());
+      if (code) text.assign(data.begin(), data.end());
     } else if (method == 8) {
-      actual = crc_of_inflated(data, path, name);
+      // One byte past the shape check's limit is enough for it to refuse an overlong entry.
+      actual = crc_of_inflated(data, path, name, code ? &text : nullptr, kTorchArchiveCodeMaxBytes + 1);
     } else {
+      if (code) fail(path, name, "", "TorchScript source stored with an unknown zip method");
       continue;  // a method this reader does not know: the loader will say so
     }
     if (actual != crc) {
       fail(path, name, "crc", "mismatch (stored " + crc32_hex(crc) + ", data " + crc32_hex(actual) + "): the file is corrupt");
     }
+    if (code) {
+      const std::string why = torch_archive_code_problem(text);
+      if (!why.empty()) fail(path, name, "", "TorchScript source not written by rvinav: " + why);
+    }
   }
 }
+
+}  // namespace
+
+void verify_zip_crcs(const std::string& path) { scan_zip(path, false); }
+
+void verify_torch_archive(const std::string& path) { scan_zip(path, true); }
 
 }  // namespace rvinav

@@ -11,4 +11,10 @@ namespace rvinav {
 // truncated file). Entries stored compressed are checked after inflating.
 void verify_zip_crcs(const std::string& path);
 
+// verify_zip_crcs, and every TorchScript source entry (*.py; stored or deflated) must have the shape
+// rvinav's OutputArchive writers give it (core/torch_archive_code.h): LibTorch parses that source when it
+// opens the archive and a crafted one crashes its parser. Error "<path>: <entry>: TorchScript source not
+// written by rvinav: line N: ...". For checkpoints and encoder files, before LibTorch reads them.
+void verify_torch_archive(const std::string& path);
+
 }  // namespace rvinav

@@ -30,7 +30,7 @@ Json parse_json(const std::string& path, const char* key, const std::string& tex
 torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!std::filesystem::exists(path)) fail(path, "", "", "no such checkpoint");
   // LibTorch's reader ignores the zip entries' CRC-32: check them first so a flipped bit is an error.
-  verify_zip_crcs(path);
+  verify_torch_archive(path);
   torch::serialize::InputArchive a;
   try {
     a.load_from(path, torch::Device(torch::kCPU));

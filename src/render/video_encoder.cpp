@@ -3,6 +3,7 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -84,6 +85,9 @@ VideoEncoder::VideoEncoder(const std::string& path, int width, int height, const
   std::error_code ec;
   if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
   m.tmp = temp_sibling(path);
+  // libx264 prints its whole option banner at libav's info level for every video it opens, which buried
+  // `eval --video`'s own lines; failures come back as return codes and are reported through fail().
+  av_log_set_level(AV_LOG_ERROR);
   // The container is named, not guessed from the temporary name's extension.
   m.check(avformat_alloc_output_context2(&m.format, nullptr, "mp4", m.tmp.c_str()), "MP4 muxer");
   const AVCodec* h264 = avcodec_find_encoder_by_name("libx264");

@@ -116,7 +116,7 @@ FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& 
   // (archive/code/*.py) before anything else; damaged source crashed its parser (a SEGV in
   // ScriptTypeParser::parseClassConstant, found by fuzz/encoders_fuzz.cpp). Check every entry first, as
   // checkpoints do, so that a damaged file is an error naming the entry.
-  verify_zip_crcs(path);
+  verify_torch_archive(path);
   torch::serialize::InputArchive a;
   try {
     a.load_from(path, torch::Device(torch::kCPU));

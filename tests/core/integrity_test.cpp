@@ -66,3 +66,23 @@ TEST(ZipIntegrity, IntactArchivePassesAFlippedBitNamesTheEntry) {
   write(dir / "empty.pt", "");
   EXPECT_THROW(verify_zip_crcs((dir / "empty.pt").string()), Error);
 }
+
+TEST(ZipIntegrity, TorchArchiveCheckRefusesTorchScriptSourceRvinavDoesNotWriteNamingTheEntry) {
+  auto dir = test::scratch_dir("zip_code");
+  const std::string head = "class Module(Module):\n  __parameters__ = []\n  __buffers__ = []\n";
+  const std::string ok = stored_zip({{"x/data.pkl", "pickle"}, {"x/code/__torch__.py", head + "  meta : str\n"}});
+  write(dir / "ok.pt", ok);
+  EXPECT_NO_THROW(verify_torch_archive((dir / "ok.pt").string()));
+  // Same length, CRCs written to match: only the shape check can see it.
+  const std::string crafted = stored_zip({{"x/data.pkl", "pickle"}, {"x/code/__torch__.py", head + "  meta = 123\n"}});
+  write(dir / "crafted.pt", crafted);
+  EXPECT_NO_THROW(verify_zip_crcs((dir / "crafted.pt").string()));
+  try {
+    verify_torch_archive((dir / "crafted.pt").string());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "crafted.pt").string() +
+                                         ": x/code/__torch__.py: TorchScript source not written by rvinav: line 4: "
+                                         "not of the form ident : Type");
+  }
+}

@@ -77,7 +77,7 @@ TEST(CheckpointIntegrity, AFailedWriteIsAnErrorAndLeavesNoTemporary) {
 // (archive/code/*.py), which LibTorch parses at load; damaged source threw torch::jit::ErrorReport, no
 // c10::Error, which escaped load_checkpoint and terminated the process. The CRCs are rewritten so that the
 // damage is not caught first by the CRC check (a hostile file can carry correct CRCs).
-TEST(CheckpointIntegrity, TorchScriptSourceLibTorchCannotParseIsAnErrorNamingTheFile) {
+TEST(CheckpointIntegrity, TorchScriptSourceRvinavDoesNotWriteIsRefusedBeforeLibTorchParsesIt) {
   torch::manual_seed(0);
   auto policy = make_policy(preset_options("tiny"));
   const fs::path dir = test::scratch_dir("ckpt_code");
@@ -99,7 +99,9 @@ TEST(CheckpointIntegrity, TorchScriptSourceLibTorchCannotParseIsAnErrorNamingThe
     } catch (const Error& e) {
       const std::string what = e.what();
       EXPECT_EQ(what.rfind(bad.string() + ": ", 0), 0u) << what;
-      EXPECT_NE(what.find("not a checkpoint"), std::string::npos) << what;
+      EXPECT_NE(what.find(": TorchScript source not written by rvinav: line 1: not 'class Module(Module):'"),
+                std::string::npos)
+          << what;
       EXPECT_EQ(what.find('\n'), std::string::npos) << what;
     }
   }

@@ -222,14 +222,19 @@ TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
 // c10::Error, which escaped FrozenEncoders::load and terminated the process (other damage crashed
 // LibTorch's parser outright). A damaged entry is now refused at its CRC-32; with the CRCs rewritten to
 // match (a hostile file), the parser's exception is an error naming the file.
-TEST(FrozenEncoders, TorchScriptSourceLibTorchCannotParseIsAnErrorNamingTheFile) {
+// LibTorch parses the archive's TorchScript source before anything else, and crashed on damaged source
+// (fuzz/encoders_fuzz.cpp: a SEGV in ScriptTypeParser::parseClassConstant, first with a bad CRC, then with
+// matching CRCs). A bad CRC is refused at the zip check; source with matching CRCs but another shape than
+// rvinav writes is refused at the shape check (core/torch_archive_code.h), before LibTorch sees it.
+TEST(FrozenEncoders, DamagedOrCraftedTorchScriptSourceIsRefusedBeforeLibTorchParsesIt) {
   const auto dir = test::scratch_dir("frozen_code");
   torch::manual_seed(1);
   const std::string good = (dir / "good.pt").string();
   FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "conv4"}),
                  std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "conv4"}))
       .save(good);
-  std::string bytes = read_file(good);
+  const std::string original = read_file(good);
+  std::string bytes = original;
   const std::string decl = "class Module(Module):";
   const size_t at = bytes.find(decl);
   ASSERT_NE(at, std::string::npos);
@@ -245,9 +250,28 @@ TEST(FrozenEncoders, TorchScriptSourceLibTorchCannotParseIsAnErrorNamingTheFile)
   const std::string bad = (dir / "bad.pt").string();
   std::ofstream(bad, std::ios::binary) << bytes;
   e = load_error(bad);
-  EXPECT_EQ(e.rfind(bad + ": ", 0), 0u) << e;
-  EXPECT_NE(e.find("TorchScript"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind(bad + ": archive/code/", 0), 0u) << e;
+  EXPECT_NE(e.find(": TorchScript source not written by rvinav: line 1: not 'class Module(Module):'"), std::string::npos)
+      << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+
+  // The input that crashed LibTorch's parser (build-fuzz/artifacts/encoders/crash-7817f312..., found again in
+  // 8 s by `scripts/fuzz.sh encoders` on the code before this check), its one change to TorchScript source:
+  // one byte of a parameter module's `__parameters__`, CRCs matching. An assignment without an annotation is
+  // read as a class constant, and parseClassConstant dereferences the annotation it does not have.
+  std::string crafted = original;
+  const std::string attr = "  __parameters__ = [\"weight\", \"bias\", ]\n";
+  const size_t m = crafted.find(attr);
+  ASSERT_NE(m, std::string::npos);
+  crafted.replace(m, attr.size(), "  __parametersA_ = [\"weight\", \"bias\", ]\n");
+  fuzz::fix_zip_crcs(crafted);
+  const std::string hostile = (dir / "hostile.pt").string();
+  std::ofstream(hostile, std::ios::binary) << crafted;
+  e = load_error(hostile);
+  EXPECT_EQ(e.rfind(hostile + ": archive/code/__torch__/___torch_mangle_", 0), 0u) << e;
+  EXPECT_NE(e.find(".py: TorchScript source not written by rvinav: line 2: not '__parameters__ = [\"name\", ...]'"),
+            std::string::npos)
+      << e;
 }
 
 TEST(FrozenEncoders, WeightsOfAnotherShapeThanTheOptionsNameTheTensor) {
