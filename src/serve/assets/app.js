@@ -275,6 +275,7 @@ async function pageEpisode(p) {
     depth.src = 'api/view?' + q + '&kind=depth';
   }
   const legend = el('p', { class: 'legend' },
+    el('span', {}, el('span', { class: 'sw', style: 'background:#1f77b4' }), 'start'),
     el('span', {}, el('span', { class: 'sw', style: 'background:#2ca02c' }), 'reference path, goal and success radius'),
     el('span', {}, el('span', { class: 'sw', style: 'background:#d62728' }), ep.dir + ' (this run)'),
     ...others.map((o, i) => el('span', {}, el('span', { class: 'sw', style: `background:${['#9467bd', '#ff7f0e'][i % 2]}` }), o.dir)),
