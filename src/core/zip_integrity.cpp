@@ -12,6 +12,7 @@
 #include "core/checksum.h"
 #include "core/error.h"
 #include "core/torch_archive_code.h"
+#include "core/torch_archive_pickle.h"
 
 namespace rvinav {
 namespace {
@@ -133,18 +134,21 @@ void scan_zip(const std::string& path, bool torch_code) {
     if (u32(lh.data()) != 0x04034b50) fail(path, name, "", "local header missing (corrupt archive)");
     const uint64_t data_at = local + 30 + u16(lh.data() + 26) + u16(lh.data() + 28);
     const auto data = f.read(data_at, comp, name);
+    // What LibTorch parses when it opens the archive: TorchScript source and pickles.
     const bool code = torch_code && ends_with(name, ".py");
+    const bool pickle = torch_code && (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl"));
+    const std::size_t keep = code ? kTorchArchiveCodeMaxBytes + 1 : kTorchArchivePickleMaxBytes + 1;
     std::string text;
     uint32_t actual;
     if (method == 0) {
       if (comp != uncomp) fail(path, name, "size", "stored entry with differing sizes");
       actual = crc32(data.data(), data.size());
-      if (code) text.assign(data.begin(), data.end());
+      if (code || pickle) text.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(std::min<uint64_t>(data.size(), keep)));
     } else if (method == 8) {
-      // One byte past the shape check's limit is enough for it to refuse an overlong entry.
-      actual = crc_of_inflated(data, path, name, code ? &text : nullptr, kTorchArchiveCodeMaxBytes + 1);
+      // One byte past a check's limit is enough for it to refuse an overlong entry.
+      actual = crc_of_inflated(data, path, name, code || pickle ? &text : nullptr, keep);
     } else {
-      if (code) fail(path, name, "", "TorchScript source stored with an unknown zip method");
+      if (code || pickle) fail(path, name, "", "stored with an unknown zip method");
       continue;  // a method this reader does not know: the loader will say so
     }
     if (actual != crc) {
@@ -153,6 +157,10 @@ void scan_zip(const std::string& path, bool torch_code) {
     if (code) {
       const std::string why = torch_archive_code_problem(text);
       if (!why.empty()) fail(path, name, "", "TorchScript source not written by rvinav: " + why);
+    }
+    if (pickle) {
+      const std::string why = torch_archive_pickle_problem(text);
+      if (!why.empty()) fail(path, name, "", "pickle not written by LibTorch's Pickler: " + why);
     }
   }
 }

@@ -11,10 +11,13 @@ namespace rvinav {
 // truncated file). Entries stored compressed are checked after inflating.
 void verify_zip_crcs(const std::string& path);
 
-// verify_zip_crcs, and every TorchScript source entry (*.py; stored or deflated) must have the shape
-// rvinav's OutputArchive writers give it (core/torch_archive_code.h): LibTorch parses that source when it
-// opens the archive and a crafted one crashes its parser. Error "<path>: <entry>: TorchScript source not
-// written by rvinav: line N: ...". For checkpoints and encoder files, before LibTorch reads them.
+// verify_zip_crcs, and what LibTorch parses when it opens the archive must look as its writers make it
+// (stored or deflated): every TorchScript source entry (*.py) the shape rvinav's OutputArchive writers give
+// it (core/torch_archive_code.h; a crafted one crashed LibTorch's parser), every pickle (*.pkl,
+// *.debug_pkl) the opcodes of LibTorch's Pickler with its lengths and memo ids in bounds
+// (core/torch_archive_pickle.h; a crafted length made the Unpickler allocate gigabytes). Error "<path>:
+// <entry>: TorchScript source not written by rvinav: line N: ..." / "...: pickle not written by LibTorch's
+// Pickler: byte N: ...". For checkpoints and encoder files, before LibTorch reads them.
 void verify_torch_archive(const std::string& path);
 
 }  // namespace rvinav
