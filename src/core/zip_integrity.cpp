@@ -108,6 +108,12 @@ void scan_zip(const std::string& path, bool torch_code) {
     cd_offset = u64(z.data() + 48);
   }
   const auto cd = f.read(cd_offset, cd_size, "zip central directory");
+  // LibTorch names its records "<first entry's folder>/<record>" and refuses, in a constructor whose throw
+  // leaks its zip reader (found by fuzz/checkpoint_fuzz.cpp), archives without entries, a first entry
+  // outside a folder, or a missing or unreadable version record: checked here instead.
+  if (torch_code && entries == 0) fail(path, "zip", "", "no entries (not a LibTorch archive)");
+  std::string folder;
+  bool version_seen = false, data_seen = false;
   size_t at = 0;
   for (uint64_t n = 0; n < entries; ++n) {
     if (at + 46 > cd.size() || u32(&cd[at]) != 0x02014b50) fail(path, "zip", "", "corrupt central directory");
@@ -130,6 +136,14 @@ void scan_zip(const std::string& path, bool torch_code) {
       x += 4 + len;
     }
     at += 46 + name_n + extra_n + comment_n;
+    if (torch_code && n == 0) {
+      const size_t slash = name.find('/');
+      if (slash == std::string::npos || slash == 0) fail(path, name, "", "first entry is not inside a folder (not a LibTorch archive)");
+      folder = name.substr(0, slash + 1);
+    }
+    const bool version = torch_code && name == folder + "version";
+    version_seen = version_seen || version;
+    data_seen = data_seen || (torch_code && name == folder + "data.pkl");
     const auto lh = f.read(local, 30, name);
     if (u32(lh.data()) != 0x04034b50) fail(path, name, "", "local header missing (corrupt archive)");
     const uint64_t data_at = local + 30 + u16(lh.data() + 26) + u16(lh.data() + 28);
@@ -137,18 +151,18 @@ void scan_zip(const std::string& path, bool torch_code) {
     // What LibTorch parses when it opens the archive: TorchScript source and pickles.
     const bool code = torch_code && ends_with(name, ".py");
     const bool pickle = torch_code && (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl"));
-    const std::size_t keep = code ? kTorchArchiveCodeMaxBytes + 1 : kTorchArchivePickleMaxBytes + 1;
+    const std::size_t keep = code ? kTorchArchiveCodeMaxBytes + 1 : version ? 16 : kTorchArchivePickleMaxBytes + 1;
     std::string text;
     uint32_t actual;
     if (method == 0) {
       if (comp != uncomp) fail(path, name, "size", "stored entry with differing sizes");
       actual = crc32(data.data(), data.size());
-      if (code || pickle) text.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(std::min<uint64_t>(data.size(), keep)));
+      if (code || pickle || version) text.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(std::min<uint64_t>(data.size(), keep)));
     } else if (method == 8) {
       // One byte past a check's limit is enough for it to refuse an overlong entry.
-      actual = crc_of_inflated(data, path, name, code || pickle ? &text : nullptr, keep);
+      actual = crc_of_inflated(data, path, name, code || pickle || version ? &text : nullptr, keep);
     } else {
-      if (code || pickle) fail(path, name, "", "stored with an unknown zip method");
+      if (code || pickle || version) fail(path, name, "", "stored with an unknown zip method");
       continue;  // a method this reader does not know: the loader will say so
     }
     if (actual != crc) {
@@ -162,7 +176,16 @@ void scan_zip(const std::string& path, bool torch_code) {
       const std::string why = torch_archive_pickle_problem(text);
       if (!why.empty()) fail(path, name, "", "pickle not written by LibTorch's Pickler: " + why);
     }
+    // LibTorch 1.13 reads file format versions 1 to 10 (it writes 3); one to three digits and a newline.
+    if (version) {
+      const bool digits = !text.empty() && text.size() <= 4 && text.find_first_not_of("0123456789\n") == std::string::npos &&
+                          text.find('\n') >= text.size() - 1 && text[0] != '\n';
+      const int v = digits ? std::stoi(text) : 0;
+      if (v < 1 || v > 10) fail(path, name, "", "not a LibTorch file format version from 1 to 10");
+    }
   }
+  if (torch_code && !version_seen) fail(path, folder + "version", "", "missing (not a LibTorch archive)");
+  if (torch_code && !data_seen) fail(path, folder + "data.pkl", "", "missing (not a LibTorch archive)");
 }
 
 }  // namespace

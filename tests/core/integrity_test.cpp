@@ -70,11 +70,12 @@ TEST(ZipIntegrity, IntactArchivePassesAFlippedBitNamesTheEntry) {
 TEST(ZipIntegrity, TorchArchiveCheckRefusesTorchScriptSourceRvinavDoesNotWriteNamingTheEntry) {
   auto dir = test::scratch_dir("zip_code");
   const std::string head = "class Module(Module):\n  __parameters__ = []\n  __buffers__ = []\n";
-  const std::string ok = stored_zip({{"x/data.pkl", "pickle"}, {"x/code/__torch__.py", head + "  meta : str\n"}});
+  const std::string pkl("\x80\x02).", 4);  // PROTO 2, EMPTY_TUPLE, STOP
+  const std::string ok = stored_zip({{"x/data.pkl", pkl}, {"x/code/__torch__.py", head + "  meta : str\n"}, {"x/version", "3\n"}});
   write(dir / "ok.pt", ok);
   EXPECT_NO_THROW(verify_torch_archive((dir / "ok.pt").string()));
   // Same length, CRCs written to match: only the shape check can see it.
-  const std::string crafted = stored_zip({{"x/data.pkl", "pickle"}, {"x/code/__torch__.py", head + "  meta = 123\n"}});
+  const std::string crafted = stored_zip({{"x/data.pkl", pkl}, {"x/code/__torch__.py", head + "  meta = 123\n"}, {"x/version", "3\n"}});
   write(dir / "crafted.pt", crafted);
   EXPECT_NO_THROW(verify_zip_crcs((dir / "crafted.pt").string()));
   try {
@@ -85,4 +86,36 @@ TEST(ZipIntegrity, TorchArchiveCheckRefusesTorchScriptSourceRvinavDoesNotWriteNa
                                          ": x/code/__torch__.py: TorchScript source not written by rvinav: line 4: "
                                          "not of the form ident : Type");
   }
+}
+
+// What LibTorch's reader refuses only in a constructor whose throw leaks its zip reader (fuzz/checkpoint_fuzz.cpp:
+// a zip without entries), and pickles that make its Unpickler allocate what the entry does not hold
+// (fuzz/encoders_fuzz.cpp: a 2 GiB string length), are refused by the archive check, naming the entry.
+TEST(ZipIntegrity, TorchArchiveCheckRefusesWhatLibTorchWouldLeakOrAllocateForNamingTheEntry) {
+  auto dir = test::scratch_dir("zip_torch");
+  const std::string pkl("\x80\x02).", 4);
+  auto refused = [&](const std::vector<std::pair<std::string, std::string>>& entries) -> std::string {
+    write(dir / "a.pt", stored_zip(entries));
+    try {
+      verify_torch_archive((dir / "a.pt").string());
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind((dir / "a.pt").string() + ": ", 0), 0u) << what;
+      return what.substr((dir / "a.pt").string().size() + 2);
+    }
+    return "";
+  };
+  EXPECT_EQ(refused({{"x/data.pkl", pkl}, {"x/version", "3\n"}}), "");
+  EXPECT_EQ(refused({}), "zip: no entries (not a LibTorch archive)");
+  EXPECT_EQ(refused({{"data.pkl", pkl}, {"version", "3\n"}}), "data.pkl: first entry is not inside a folder (not a LibTorch archive)");
+  EXPECT_EQ(refused({{"x/data.pkl", pkl}}), "x/version: missing (not a LibTorch archive)");
+  EXPECT_EQ(refused({{"x/version", "3\n"}}), "x/data.pkl: missing (not a LibTorch archive)");
+  for (const std::string v : {"", "0\n", "11\n", "3\n\n", "-3\n", "3 \n", "99999999999999999999"})
+    EXPECT_EQ(refused({{"x/data.pkl", pkl}, {"x/version", v}}), "x/version: not a LibTorch file format version from 1 to 10") << v;
+  std::string huge("\x80\x02X\xff\xff\xff\x7f", 7);  // BINUNICODE claiming 2 GiB, in an 8-byte entry
+  huge += ".";
+  EXPECT_EQ(refused({{"x/data.pkl", huge}, {"x/version", "3\n"}}),
+            "x/data.pkl: pickle not written by LibTorch's Pickler: byte 2: BINUNICODE of 2147483647 bytes, 1 left");
+  EXPECT_EQ(refused({{"x/data.pkl", pkl}, {"x/code/__torch__.py.debug_pkl", std::string("\x80\x02)", 3)}, {"x/version", "3\n"}}),
+            "x/code/__torch__.py.debug_pkl: pickle not written by LibTorch's Pickler: no STOP at the end");
 }

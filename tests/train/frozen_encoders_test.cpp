@@ -274,6 +274,35 @@ TEST(FrozenEncoders, DamagedOrCraftedTorchScriptSourceIsRefusedBeforeLibTorchPar
       << e;
 }
 
+// fuzz/encoders_fuzz.cpp's > 10 s input: a string length in data.pkl raised to 2 GiB (CRCs matching) made
+// LibTorch's Unpickler allocate and clear that much before it noticed the entry was short. The pickle walk
+// (core/torch_archive_pickle.h) refuses it first; and an archive without entries, which LibTorch refuses
+// only after leaking its zip reader (fuzz/checkpoint_fuzz.cpp), is refused too.
+TEST(FrozenEncoders, PickleLengthsTheFileCannotHoldAndEmptyArchivesAreRefusedBeforeLibTorchReadsThem) {
+  const auto dir = test::scratch_dir("frozen_pickle");
+  torch::manual_seed(1);
+  const std::string good = (dir / "good.pt").string();
+  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "conv4"}),
+                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "conv4"}))
+      .save(good);
+  std::string bytes = read_file(good);
+  const size_t meta = bytes.find("{\"");  // the meta JSON, a BINUNICODE string of data.pkl
+  ASSERT_NE(meta, std::string::npos);
+  ASSERT_EQ(bytes[meta - 5], 'X');
+  bytes.replace(meta - 4, 4, std::string("\xff\xff\xff\x7f", 4));
+  fuzz::fix_zip_crcs(bytes);
+  const std::string hostile = (dir / "hostile.pt").string();
+  std::ofstream(hostile, std::ios::binary) << bytes;
+  std::string e = load_error(hostile);
+  EXPECT_EQ(e.rfind(hostile + ": archive/data.pkl: pickle not written by LibTorch's Pickler: byte ", 0), 0u) << e;
+  EXPECT_NE(e.find(": BINUNICODE of 2147483647 bytes, "), std::string::npos) << e;
+
+  const std::string empty = (dir / "empty.pt").string();
+  std::ofstream(empty, std::ios::binary) << std::string("PK\x05\x06", 4) + std::string(18, '\0');
+  e = load_error(empty);
+  EXPECT_EQ(e, empty + ": zip: no entries (not a LibTorch archive)");
+}
+
 TEST(FrozenEncoders, WeightsOfAnotherShapeThanTheOptionsNameTheTensor) {
   const auto dir = test::scratch_dir("frozen_shape");
   // Save conv4 weights of width 8 under options that claim width 4: every tensor's shape differs.
