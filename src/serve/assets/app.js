@@ -152,14 +152,16 @@ function drawMap(ep, others) {
     const title = svg('title'); title.textContent = o.name; r.append(title); g.append(r);
   }
   s.append(g);
+  // Reference blue, agent red, start green, goal orange: the colours of `rvinav show`'s pictures and of the
+  // videos (task/episode_figure.cpp), so a page and a video of one episode read alike.
   if (ep.goals.length) {
-    s.append(svg('circle', { cx: ep.goals[0][0], cy: -ep.goals[0][1], r: ep.success_radius, fill: 'rgba(44,160,44,0.12)', stroke: '#2ca02c', 'stroke-width': 0.03 }));
-    s.append(svg('circle', { id: 'goal', cx: ep.goals[0][0], cy: -ep.goals[0][1], r: 0.15, fill: '#2ca02c' }));
+    s.append(svg('circle', { cx: ep.goals[0][0], cy: -ep.goals[0][1], r: ep.success_radius, fill: 'rgba(242,153,13,0.12)', stroke: '#f2990d', 'stroke-width': 0.03 }));
+    s.append(svg('circle', { id: 'goal', cx: ep.goals[0][0], cy: -ep.goals[0][1], r: 0.15, fill: '#f2990d' }));
   }
-  s.append(svg('polyline', { id: 'reference', points: ep.reference.map(P).join(' '), fill: 'none', stroke: '#2ca02c', 'stroke-width': 0.06, 'stroke-dasharray': '0.15 0.1' }));
+  s.append(svg('polyline', { id: 'reference', points: ep.reference.map(P).join(' '), fill: 'none', stroke: '#2659d9', 'stroke-width': 0.06, 'stroke-dasharray': '0.15 0.1' }));
   for (const [i, o] of others.entries())
-    s.append(svg('polyline', { class: 'other-path', points: o.path.map(q => P([q.x, q.y])).join(' '), fill: 'none', stroke: ['#9467bd', '#ff7f0e'][i % 2], 'stroke-width': 0.05 }));
-  s.append(svg('circle', { cx: ep.start[0], cy: -ep.start[1], r: 0.12, fill: '#1f77b4' }));
+    s.append(svg('polyline', { class: 'other-path', points: o.path.map(q => P([q.x, q.y])).join(' '), fill: 'none', stroke: ['#9467bd', '#8c564b'][i % 2], 'stroke-width': 0.05 }));
+  s.append(svg('circle', { cx: ep.start[0], cy: -ep.start[1], r: 0.12, fill: '#1aa633' }));
   s.append(svg('polyline', { id: 'agent-path', fill: 'none', stroke: '#d62728', 'stroke-width': 0.06 }));
   s.append(svg('g', { id: 'candidates' }));
   s.append(svg('polygon', { id: 'agent', fill: '#d62728' }));
@@ -275,10 +277,11 @@ async function pageEpisode(p) {
     depth.src = 'api/view?' + q + '&kind=depth';
   }
   const legend = el('p', { class: 'legend' },
-    el('span', {}, el('span', { class: 'sw', style: 'background:#1f77b4' }), 'start'),
-    el('span', {}, el('span', { class: 'sw', style: 'background:#2ca02c' }), 'reference path, goal and success radius'),
+    el('span', {}, el('span', { class: 'sw', style: 'background:#1aa633' }), 'start'),
+    el('span', {}, el('span', { class: 'sw', style: 'background:#2659d9' }), 'reference path'),
+    el('span', {}, el('span', { class: 'sw', style: 'background:#f2990d' }), 'goal and success radius'),
     el('span', {}, el('span', { class: 'sw', style: 'background:#d62728' }), ep.dir + ' (this run)'),
-    ...others.map((o, i) => el('span', {}, el('span', { class: 'sw', style: `background:${['#9467bd', '#ff7f0e'][i % 2]}` }), o.dir)),
+    ...others.map((o, i) => el('span', {}, el('span', { class: 'sw', style: `background:${['#9467bd', '#8c564b'][i % 2]}` }), o.dir)),
     ep.decisions ? el('span', {}, el('span', { class: 'sw', style: 'background:#888' }), 'candidates (chosen: black ring)') : '');
   function show(t) {
     const pts = ep.path.slice(0, t + 1).map(q => `${q.x},${-q.y}`).join(' ');
