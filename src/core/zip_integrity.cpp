@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <fstream>
 #include <vector>
 
@@ -114,6 +115,8 @@ void scan_zip(const std::string& path, bool torch_code) {
   if (torch_code && entries == 0) fail(path, "zip", "", "no entries (not a LibTorch archive)");
   std::string folder;
   bool version_seen = false, data_seen = false;
+  std::map<std::string, uint64_t> entry_bytes;  // uncompressed size by name
+  std::vector<TorchStorageRef> storages;        // what the pickles will make LibTorch read
   size_t at = 0;
   for (uint64_t n = 0; n < entries; ++n) {
     if (at + 46 > cd.size() || u32(&cd[at]) != 0x02014b50) fail(path, "zip", "", "corrupt central directory");
@@ -144,6 +147,7 @@ void scan_zip(const std::string& path, bool torch_code) {
     const bool version = torch_code && name == folder + "version";
     version_seen = version_seen || version;
     data_seen = data_seen || (torch_code && name == folder + "data.pkl");
+    entry_bytes[name] = uncomp;
     const auto lh = f.read(local, 30, name);
     if (u32(lh.data()) != 0x04034b50) fail(path, name, "", "local header missing (corrupt archive)");
     const uint64_t data_at = local + 30 + u16(lh.data() + 26) + u16(lh.data() + 28);
@@ -173,7 +177,7 @@ void scan_zip(const std::string& path, bool torch_code) {
       if (!why.empty()) fail(path, name, "", "TorchScript source not written by rvinav: " + why);
     }
     if (pickle) {
-      const std::string why = torch_archive_pickle_problem(text);
+      const std::string why = torch_archive_pickle_problem(text, &storages);
       if (!why.empty()) fail(path, name, "", "pickle not written by LibTorch's Pickler: " + why);
     }
     // LibTorch 1.13 reads file format versions 1 to 10 (it writes 3); one to three digits and a newline.
@@ -185,6 +189,16 @@ void scan_zip(const std::string& path, bool torch_code) {
     }
   }
   if (torch_code && !version_seen) fail(path, folder + "version", "", "missing (not a LibTorch archive)");
+  // LibTorch gives a storage the byte size its persistent id claims over whatever its record holds.
+  for (const auto& s : storages) {
+    if (s.numel == 0) continue;
+    const std::string record = folder + "data/" + s.key;
+    const auto it = entry_bytes.find(record);
+    if (it == entry_bytes.end()) fail(path, record, "", "missing, though a tensor's storage names it");
+    if (s.numel > it->second / static_cast<uint64_t>(s.element_bytes) || s.numel * static_cast<uint64_t>(s.element_bytes) != it->second)
+      fail(path, record, "", std::to_string(it->second) + " bytes, but a tensor's storage claims " + std::to_string(s.numel) + " elements of " +
+                                 std::to_string(s.element_bytes) + " bytes");
+  }
   if (torch_code && !data_seen) fail(path, folder + "data.pkl", "", "missing (not a LibTorch archive)");
 }
 

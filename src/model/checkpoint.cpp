@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/zip_integrity.h"
+#include "model/module_io.h"
 
 namespace rvinav::model {
 namespace {
@@ -47,6 +48,31 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!a.try_read("format", fmt) || !fmt.isInt()) fail(path, "checkpoint", "format", "missing");
   if (fmt.toInt() != kFormat) fail(path, "checkpoint", "format", "version " + std::to_string(fmt.toInt()) + " not supported");
   return a;
+}
+
+// AdamW's moments are read by the unpickler like the weights (sizes, strides and offset unchecked against
+// their storage) and then updated in place at every step: each must have its parameter's shape and lie within
+// its stored data, or the next update reads and writes past it.
+void check_optimizer_state(torch::optim::Optimizer& optimizer, const std::string& path) {
+  auto& state = optimizer.state();
+  int index = 0;
+  for (auto& group : optimizer.param_groups()) {
+    for (auto& p : group.params()) {
+      const auto it = state.find(c10::guts::to_string(p.unsafeGetTensorImpl()));
+      const std::string name = "param " + std::to_string(index++);
+      if (it == state.end()) continue;
+      const auto* adamw = dynamic_cast<const torch::optim::AdamWParamState*>(it->second.get());
+      if (!adamw) fail(path, "optimizer", name, "state of another optimizer than AdamW");
+      for (const auto& [moment, t] : {std::pair<const char*, const torch::Tensor&>{"exp_avg", adamw->exp_avg()},
+                                      {"exp_avg_sq", adamw->exp_avg_sq()},
+                                      {"max_exp_avg_sq", adamw->max_exp_avg_sq()}}) {
+        if (!t.defined()) continue;
+        if (t.sizes() != p.sizes()) fail(path, "optimizer", name + " " + moment, "shape differs from its parameter's");
+        if (!lies_within_storage(t))
+          fail(path, "optimizer", name + " " + moment, "sizes, strides or offset reach past the tensor's stored data: the file is corrupt");
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -126,16 +152,13 @@ LoadedCheckpoint load_checkpoint(const std::string& path, const Json& expected, 
   // Module::load would silently adopt a stored tensor of another shape: check names and shapes first.
   torch::serialize::InputArchive weights;
   if (!a.try_read("model", weights)) fail(path, "checkpoint", "model", "missing");
+  const auto want = tensor_shapes(*r.policy);
   try {
-    std::map<std::string, std::vector<int64_t>> want;
-    for (const auto& p : r.policy->named_parameters()) want[p.key()] = p.value().sizes().vec();
-    for (const auto& p : r.policy->named_buffers()) want[p.key()] = p.value().sizes().vec();
     r.policy->load(weights);
-    for (const auto& p : r.policy->named_parameters())
-      if (p.value().sizes().vec() != want[p.key()]) fail(path, "model", p.key(), "shape differs from the options");
   } catch (const c10::Error& e) {
     fail(path, "checkpoint", "model", std::string("weights do not match the stored options: ") + e.what_without_backtrace());
   }
+  check_loaded_tensors(*r.policy, want, path, "model");
   r.policy->set_device(parse_device(r.options.device));
   r.optimizer = make_optimizer(*r.policy);
   c10::IValue has_opt;
@@ -147,6 +170,7 @@ LoadedCheckpoint load_checkpoint(const std::string& path, const Json& expected, 
     } catch (const c10::Error& e) {
       fail(path, "checkpoint", "optimizer", e.what_without_backtrace());
     }
+    check_optimizer_state(*r.optimizer, path);
     r.optimizer_restored = true;
   }
   return r;

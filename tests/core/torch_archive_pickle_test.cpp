@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "core/torch_archive_pickle.h"
 
@@ -28,9 +29,25 @@ TEST(TorchArchivePickle, WhatLibTorchsPicklerWritesIsAccepted) {
       "\x00\x00\xc3\xa9\x71\x0c\x5d\x71\x0d\x28\x68\x07\x68\x07\x65\x74\x71\x0e\x2e",
       159);
   EXPECT_EQ(torch_archive_pickle_problem(python), "");
-  // The rest of what LibTorch writes for tensors and modules: LONG_BINPUT / LONG_BINGET, BINPERSID, NEWOBJ,
-  // BUILD, TUPLE3 (the walk checks arguments and ids, not the stack).
-  EXPECT_EQ(torch_archive_pickle_problem(p(std::string(")q\x00)r\x01\x00\x00\x00j\x00\x00\x00\x00Q\x81" "b\x87", 18))), "");
+  // A tensor as LibTorch writes it, in a dict, beside a module object: _rebuild_tensor_v2 over the persistent
+  // id ("storage", torch.FloatStorage, "0", "cpu", 4), then LONG_BINPUT / LONG_BINGET, NEWOBJ, BUILD, TUPLE3
+  // (made with Python's pickletools-checked opcodes).
+  const std::string tensor(
+      "\x80\x02\x63\x74\x6f\x72\x63\x68\x2e\x5f\x75\x74\x69\x6c\x73\x0a\x5f\x72\x65\x62\x75\x69\x6c\x64\x5f\x74\x65\x6e"
+      "\x73\x6f\x72\x5f\x76\x32\x0a\x71\x00\x28\x28\x58\x07\x00\x00\x00\x73\x74\x6f\x72\x61\x67\x65\x71\x01\x63\x74\x6f"
+      "\x72\x63\x68\x0a\x46\x6c\x6f\x61\x74\x53\x74\x6f\x72\x61\x67\x65\x0a\x71\x02\x58\x01\x00\x00\x00\x30\x71\x03\x58"
+      "\x03\x00\x00\x00\x63\x70\x75\x71\x04\x4b\x04\x74\x71\x05\x51\x71\x06\x4b\x00\x4b\x02\x4b\x02\x86\x71\x07\x4b\x02"
+      "\x4b\x01\x86\x71\x08\x89\x63\x63\x6f\x6c\x6c\x65\x63\x74\x69\x6f\x6e\x73\x0a\x4f\x72\x64\x65\x72\x65\x64\x44\x69"
+      "\x63\x74\x0a\x71\x09\x29\x52\x71\x0a\x74\x71\x0b\x52\x71\x0c\x7d\x72\x0d\x00\x00\x00\x28\x58\x01\x00\x00\x00\x77"
+      "\x71\x0e\x6a\x0c\x00\x00\x00\x75\x63\x5f\x5f\x74\x6f\x72\x63\x68\x5f\x5f\x0a\x4d\x6f\x64\x75\x6c\x65\x0a\x71\x0f"
+      "\x29\x81\x71\x10\x68\x0d\x62\x87\x2e",
+      205);
+  std::vector<TorchStorageRef> storages;
+  EXPECT_EQ(torch_archive_pickle_problem(tensor, &storages), "");
+  ASSERT_EQ(storages.size(), 1u);
+  EXPECT_EQ(storages[0].key, "0");
+  EXPECT_EQ(storages[0].numel, 4u);
+  EXPECT_EQ(storages[0].element_bytes, 4);
   // BINUNICODE content is bytes: LibTorch writes non-UTF-8 strings (e.g. RNG states) this way.
   EXPECT_EQ(torch_archive_pickle_problem(p(std::string("X\x02\x00\x00\x00\xff\xfe", 7))), "");
 }
@@ -54,6 +71,12 @@ TEST(TorchArchivePickle, LengthsIdsAndOpcodesTheEntryCannotBackAreRefusedNamingT
   EXPECT_EQ(torch_archive_pickle_problem(p("cos\nsystem")), "byte 2: GLOBAL name unterminated or too long");
   EXPECT_EQ(torch_archive_pickle_problem(p("cos \nsystem\n")), "byte 2: GLOBAL name with a non-printable byte");
   EXPECT_EQ(torch_archive_pickle_problem(p("c" + std::string(300, 'a') + "\nb\n")), "byte 2: GLOBAL name unterminated or too long");
+  // What the stack cannot hold: an object built from nothing, a persistent id that names no storage.
+  EXPECT_EQ(torch_archive_pickle_problem(p(")R")), "byte 3: 0x52 with too few values");
+  EXPECT_EQ(torch_archive_pickle_problem(std::string("\x80\x02.", 3)), "byte 2: STOP with nothing to return");
+  EXPECT_EQ(torch_archive_pickle_problem(p("(K\x01K\x02tQ")), "byte 8: persistent id that is not (\"storage\", type, key, location, numel)");
+  EXPECT_EQ(torch_archive_pickle_problem(p(std::string("(X\x07\x00\x00\x00storagecos\nsystem\nX\x01\x00\x00\x00" "0X\x03\x00\x00\x00" "cpuK\x04tQ", 42))),
+            "byte 43: storage of unknown type os.system");
   // Opcodes LibTorch's Pickler never writes: string INST / OBJ / PERSID forms, protocol 4 framing.
   EXPECT_EQ(torch_archive_pickle_problem(p("S'a'\n")), "byte 2: opcode 0x53 that LibTorch's Pickler does not write");
   EXPECT_EQ(torch_archive_pickle_problem(p(std::string("\x95\x00\x00\x00\x00\x00\x00\x00\x00", 9))),

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <fstream>
 
 #include "core/error.h"
@@ -301,6 +302,53 @@ TEST(FrozenEncoders, PickleLengthsTheFileCannotHoldAndEmptyArchivesAreRefusedBef
   std::ofstream(empty, std::ios::binary) << std::string("PK\x05\x06", 4) + std::string(18, '\0');
   e = load_error(empty);
   EXPECT_EQ(e, empty + ": zip: no entries (not a LibTorch archive)");
+}
+
+// fuzz/encoders_fuzz.cpp's heap overflow: one tensor's storage key in data.pkl changed (in the fuzz seed,
+// "31" → "62"), CRCs matching. LibTorch's unpickler gave the weight its stored sizes over the other, smaller
+// record, and hashing it (or any forward) read past the end of that record. Here: the largest record's key
+// pointed at the smallest record with a key of as many digits; the archive check (core/zip_integrity.h)
+// holds every storage's claimed size against its record before LibTorch reads the file.
+TEST(FrozenEncoders, AWeightPointedAtASmallerStorageRecordNamesTheFileAndTheTensor) {
+  const auto dir = test::scratch_dir("frozen_storage");
+  torch::manual_seed(0);
+  const std::string good = (dir / "good.pt").string();
+  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "resnet"}),
+                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "resnet"}))
+      .save(good);
+  std::string bytes = read_file(good);
+  // The storage records' sizes, from the central directory (LibTorch's local headers leave them 0).
+  std::map<std::string, uint32_t> record_bytes;
+  const std::string records = "archive/data/";
+  for (size_t at = bytes.find("PK\x01\x02"); at != std::string::npos; at = bytes.find("PK\x01\x02", at + 4)) {
+    auto u = [&](size_t o, int n) {
+      uint32_t v = 0;
+      for (int i = n - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + o + static_cast<size_t>(i)]);
+      return v;
+    };
+    const std::string name = bytes.substr(at + 46, u(28, 2));
+    if (name.rfind(records, 0) == 0) record_bytes[name.substr(records.size())] = u(24, 4);
+  }
+  std::string big, small;
+  for (const auto& [key, size] : record_bytes)
+    if (big.empty() || size > record_bytes[big]) big = key;
+  for (const auto& [key, size] : record_bytes)
+    if (key.size() == big.size() && (small.empty() || size < record_bytes[small])) small = key;
+  ASSERT_FALSE(big.empty());
+  ASSERT_LT(record_bytes[small], record_bytes[big]);
+  // The key as data.pkl writes it in the storage's persistent id: BINUNICODE, then BINPUT.
+  auto binunicode = [](const std::string& text) {
+    return std::string("X") + static_cast<char>(text.size()) + std::string(3, '\0') + text;
+  };
+  const size_t at = bytes.find(binunicode(big) + "q");
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, binunicode(big).size(), binunicode(small));
+  fuzz::fix_zip_crcs(bytes);
+  const std::string hostile = (dir / "hostile.pt").string();
+  std::ofstream(hostile, std::ios::binary) << bytes;
+  const std::string e = load_error(hostile);
+  EXPECT_EQ(e, hostile + ": archive/data/" + small + ": " + std::to_string(record_bytes[small]) +
+                   " bytes, but a tensor's storage claims " + std::to_string(record_bytes[big] / 4) + " elements of 4 bytes");
 }
 
 TEST(FrozenEncoders, WeightsOfAnotherShapeThanTheOptionsNameTheTensor) {
