@@ -17,7 +17,8 @@
 
 namespace rvinav {
 
-// Recast build parameters (habitat-sim's NavMeshSettings names and defaults, DESIGN §4 agent size).
+// Recast build parameters: habitat-sim's NavMeshSettings names and defaults (DESIGN §4 agent size) except
+// cell_height and walkable_categories (DECISIONS "Recast settings against habitat's defaults" measures both).
 // Stored inside the .navmesh file and compared on load.
 struct NavMeshSettings {
   double agent_radius = 0.1;         // metres
@@ -25,7 +26,7 @@ struct NavMeshSettings {
   double agent_max_climb = 0.2;      // metres, highest step the agent walks up
   double agent_max_slope_deg = 45;   // degrees
   double cell_size = 0.05;           // metres, horizontal voxel size
-  double cell_height = 0.05;         // metres, vertical voxel size
+  double cell_height = 0.05;         // metres, vertical voxel size (habitat's 0.2 needs 1.8 m headroom)
   double region_min_size = 20;       // cells, side of the smallest isolated region kept (area = size^2)
   double region_merge_size = 20;     // cells, side of regions merged into neighbours (area = size^2)
   double edge_max_len = 12;          // metres, longest polygon edge along the mesh border
