@@ -5,6 +5,8 @@
 // libgomp reads OMP_WAIT_POLICY when it is loaded, before main, so the only way to set it from inside
 // the program is to re-exec it with the variable set.
 
+#include <string>
+
 namespace rvinav::cli {
 
 // When OMP_WAIT_POLICY is unset: sets it to PASSIVE and re-executes this binary with the same
@@ -12,5 +14,9 @@ namespace rvinav::cli {
 // set by the user (their choice is kept), after the re-exec, or when exec fails (rvinav then runs with
 // libgomp's default).
 void ensure_passive_wait_policy(char** argv);
+
+// The wait policy this process runs with and where it came from, for `rvinav version`: "PASSIVE (set by
+// rvinav)", "<value> (from the environment)", or "libgomp's default (...)" when the re-exec was turned off.
+std::string wait_policy_description();
 
 }  // namespace rvinav::cli

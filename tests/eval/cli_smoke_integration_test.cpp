@@ -51,6 +51,23 @@ std::string newest_checkpoint(const fs::path& dir) {
 
 }  // namespace
 
+// Issue 23 item 14: without OMP_WAIT_POLICY the binary re-executes itself with PASSIVE (libgomp reads the
+// variable when it is loaded, so setting it in main would be too late); a user's own value is kept, and
+// RVINAV_WAIT_POLICY_SET turns the re-exec off. `rvinav version` reports what the process runs with.
+TEST(CliSmoke, TheBinarySetsThePassiveWaitPolicyUnlessTheUserChoseOne) {
+  const fs::path dir = test::scratch_dir("wait_policy");
+  auto version = [&](const std::string& env) {
+    const fs::path log = dir / "version.txt";
+    const std::string cmd = "env -u OMP_WAIT_POLICY -u RVINAV_WAIT_POLICY_SET " + env + " " + test::rvinav_binary() +
+                            " version > " + log.string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return test::read_text(log);
+  };
+  EXPECT_NE(version("").find("OpenMP wait policy: PASSIVE (set by rvinav)"), std::string::npos) << version("");
+  EXPECT_NE(version("OMP_WAIT_POLICY=ACTIVE").find("OpenMP wait policy: ACTIVE (from the environment)"), std::string::npos);
+  EXPECT_NE(version("RVINAV_WAIT_POLICY_SET=1").find("OpenMP wait policy: libgomp's default"), std::string::npos);
+}
+
 TEST(CliSmoke, BenchSubcommandsWriteFiniteFiguresWithTheirDocumentedFields) {
   fs::path root = test::scratch_dir("cli_smoke_bench");
   fs::path log = root / "log.txt";
