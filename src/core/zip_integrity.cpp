@@ -79,7 +79,71 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-void scan_zip(const std::string& path, bool torch_code) {
+// What verify_torch_archive adds to the CRC walk, entry by entry and once at the end: LibTorch's archive
+// layout, and the checks of what LibTorch parses when it opens the archive (TorchScript source, pickles).
+class TorchArchiveCheck {
+ public:
+  explicit TorchArchiveCheck(const std::string& path) : path_(path) {}
+
+  // Called for every entry in directory order, before its bytes are read: how many of them `entry` needs
+  // (0: none). One byte past a check's limit is enough for it to refuse an overlong entry.
+  std::size_t wants(const std::string& name, uint64_t index, uint64_t bytes) {
+    // LibTorch names its records "<first entry's folder>/<record>" and refuses, in a constructor whose throw
+    // leaks its zip reader (found by fuzz/checkpoint_fuzz.cpp), archives without entries, a first entry
+    // outside a folder, or a missing or unreadable version record: checked here instead.
+    if (index == 0) {
+      const size_t slash = name.find('/');
+      if (slash == std::string::npos || slash == 0) fail(path_, name, "", "first entry is not inside a folder (not a LibTorch archive)");
+      folder_ = name.substr(0, slash + 1);
+    }
+    entry_bytes_[name] = bytes;
+    if (ends_with(name, ".py")) return kTorchArchiveCodeMaxBytes + 1;
+    if (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl")) return kTorchArchivePickleMaxBytes + 1;
+    if (name == folder_ + "version") return 16;
+    return 0;
+  }
+
+  // The first `wants` bytes of an entry whose CRC matched.
+  void entry(const std::string& name, const std::string& text) {
+    if (ends_with(name, ".py")) {
+      const std::string why = torch_archive_code_problem(text);
+      if (!why.empty()) fail(path_, name, "", "TorchScript source not written by rvinav: " + why);
+    } else if (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl")) {
+      const std::string why = torch_archive_pickle_problem(text, &storages_);
+      if (!why.empty()) fail(path_, name, "", "pickle not written by LibTorch's Pickler: " + why);
+    } else if (name == folder_ + "version") {
+      // LibTorch 1.13 reads file format versions 1 to 10 (it writes 3): one or two digits and a newline.
+      const bool digits = !text.empty() && text.size() <= 3 && text[0] != '\n' &&
+                          text.find_first_not_of("0123456789\n") == std::string::npos && text.find('\n') >= text.size() - 1;
+      const int v = digits ? std::stoi(text) : 0;
+      if (v < 1 || v > 10) fail(path_, name, "", "not a LibTorch file format version from 1 to 10");
+    }
+  }
+
+  void finish() const {
+    if (folder_.empty()) fail(path_, "zip", "", "no entries (not a LibTorch archive)");
+    if (!entry_bytes_.count(folder_ + "version")) fail(path_, folder_ + "version", "", "missing (not a LibTorch archive)");
+    if (!entry_bytes_.count(folder_ + "data.pkl")) fail(path_, folder_ + "data.pkl", "", "missing (not a LibTorch archive)");
+    // LibTorch gives a storage the byte size its persistent id claims over whatever its record holds.
+    for (const auto& s : storages_) {
+      if (s.numel == 0) continue;
+      const std::string record = folder_ + "data/" + s.key;
+      const auto it = entry_bytes_.find(record);
+      if (it == entry_bytes_.end()) fail(path_, record, "", "missing, though a tensor's storage names it");
+      const auto element = static_cast<uint64_t>(s.element_bytes);
+      if (s.numel > it->second / element || s.numel * element != it->second)
+        fail(path_, record, "", std::to_string(it->second) + " bytes, but a tensor's storage claims " + std::to_string(s.numel) +
+                                    " elements of " + std::to_string(s.element_bytes) + " bytes");
+    }
+  }
+
+ private:
+  std::string path_, folder_;
+  std::map<std::string, uint64_t> entry_bytes_;  // uncompressed size by name
+  std::vector<TorchStorageRef> storages_;        // what the pickles will make LibTorch read
+};
+
+void scan_zip(const std::string& path, TorchArchiveCheck* torch) {
   File f(path);
   const uint64_t size = f.size();
   if (size < 22) fail(path, "zip", "", "too short to be a zip archive (truncated?)");
@@ -109,14 +173,6 @@ void scan_zip(const std::string& path, bool torch_code) {
     cd_offset = u64(z.data() + 48);
   }
   const auto cd = f.read(cd_offset, cd_size, "zip central directory");
-  // LibTorch names its records "<first entry's folder>/<record>" and refuses, in a constructor whose throw
-  // leaks its zip reader (found by fuzz/checkpoint_fuzz.cpp), archives without entries, a first entry
-  // outside a folder, or a missing or unreadable version record: checked here instead.
-  if (torch_code && entries == 0) fail(path, "zip", "", "no entries (not a LibTorch archive)");
-  std::string folder;
-  bool version_seen = false, data_seen = false;
-  std::map<std::string, uint64_t> entry_bytes;  // uncompressed size by name
-  std::vector<TorchStorageRef> storages;        // what the pickles will make LibTorch read
   size_t at = 0;
   for (uint64_t n = 0; n < entries; ++n) {
     if (at + 46 > cd.size() || u32(&cd[at]) != 0x02014b50) fail(path, "zip", "", "corrupt central directory");
@@ -139,73 +195,38 @@ void scan_zip(const std::string& path, bool torch_code) {
       x += 4 + len;
     }
     at += 46 + name_n + extra_n + comment_n;
-    if (torch_code && n == 0) {
-      const size_t slash = name.find('/');
-      if (slash == std::string::npos || slash == 0) fail(path, name, "", "first entry is not inside a folder (not a LibTorch archive)");
-      folder = name.substr(0, slash + 1);
-    }
-    const bool version = torch_code && name == folder + "version";
-    version_seen = version_seen || version;
-    data_seen = data_seen || (torch_code && name == folder + "data.pkl");
-    entry_bytes[name] = uncomp;
+    const std::size_t keep = torch ? torch->wants(name, n, uncomp) : 0;
     const auto lh = f.read(local, 30, name);
     if (u32(lh.data()) != 0x04034b50) fail(path, name, "", "local header missing (corrupt archive)");
     const uint64_t data_at = local + 30 + u16(lh.data() + 26) + u16(lh.data() + 28);
     const auto data = f.read(data_at, comp, name);
-    // What LibTorch parses when it opens the archive: TorchScript source and pickles.
-    const bool code = torch_code && ends_with(name, ".py");
-    const bool pickle = torch_code && (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl"));
-    const std::size_t keep = code ? kTorchArchiveCodeMaxBytes + 1 : version ? 16 : kTorchArchivePickleMaxBytes + 1;
     std::string text;
     uint32_t actual;
     if (method == 0) {
       if (comp != uncomp) fail(path, name, "size", "stored entry with differing sizes");
       actual = crc32(data.data(), data.size());
-      if (code || pickle || version) text.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(std::min<uint64_t>(data.size(), keep)));
+      text.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(std::min<uint64_t>(data.size(), keep)));
     } else if (method == 8) {
-      // One byte past a check's limit is enough for it to refuse an overlong entry.
-      actual = crc_of_inflated(data, path, name, code || pickle || version ? &text : nullptr, keep);
+      actual = crc_of_inflated(data, path, name, keep ? &text : nullptr, keep);
     } else {
-      if (code || pickle || version) fail(path, name, "", "stored with an unknown zip method");
+      if (keep) fail(path, name, "", "stored with an unknown zip method");
       continue;  // a method this reader does not know: the loader will say so
     }
     if (actual != crc) {
       fail(path, name, "crc", "mismatch (stored " + crc32_hex(crc) + ", data " + crc32_hex(actual) + "): the file is corrupt");
     }
-    if (code) {
-      const std::string why = torch_archive_code_problem(text);
-      if (!why.empty()) fail(path, name, "", "TorchScript source not written by rvinav: " + why);
-    }
-    if (pickle) {
-      const std::string why = torch_archive_pickle_problem(text, &storages);
-      if (!why.empty()) fail(path, name, "", "pickle not written by LibTorch's Pickler: " + why);
-    }
-    // LibTorch 1.13 reads file format versions 1 to 10 (it writes 3); one to three digits and a newline.
-    if (version) {
-      const bool digits = !text.empty() && text.size() <= 4 && text.find_first_not_of("0123456789\n") == std::string::npos &&
-                          text.find('\n') >= text.size() - 1 && text[0] != '\n';
-      const int v = digits ? std::stoi(text) : 0;
-      if (v < 1 || v > 10) fail(path, name, "", "not a LibTorch file format version from 1 to 10");
-    }
+    if (torch) torch->entry(name, text);
   }
-  if (torch_code && !version_seen) fail(path, folder + "version", "", "missing (not a LibTorch archive)");
-  // LibTorch gives a storage the byte size its persistent id claims over whatever its record holds.
-  for (const auto& s : storages) {
-    if (s.numel == 0) continue;
-    const std::string record = folder + "data/" + s.key;
-    const auto it = entry_bytes.find(record);
-    if (it == entry_bytes.end()) fail(path, record, "", "missing, though a tensor's storage names it");
-    if (s.numel > it->second / static_cast<uint64_t>(s.element_bytes) || s.numel * static_cast<uint64_t>(s.element_bytes) != it->second)
-      fail(path, record, "", std::to_string(it->second) + " bytes, but a tensor's storage claims " + std::to_string(s.numel) + " elements of " +
-                                 std::to_string(s.element_bytes) + " bytes");
-  }
-  if (torch_code && !data_seen) fail(path, folder + "data.pkl", "", "missing (not a LibTorch archive)");
+  if (torch) torch->finish();
 }
 
 }  // namespace
 
-void verify_zip_crcs(const std::string& path) { scan_zip(path, false); }
+void verify_zip_crcs(const std::string& path) { scan_zip(path, nullptr); }
 
-void verify_torch_archive(const std::string& path) { scan_zip(path, true); }
+void verify_torch_archive(const std::string& path) {
+  TorchArchiveCheck check(path);
+  scan_zip(path, &check);
+}
 
 }  // namespace rvinav
