@@ -37,6 +37,15 @@ rvinav_fuzz_target(config DEPS rvinav_synth)
 rvinav_fuzz_target(parse DEPS rvinav_lang)
 # The one torch-free file of the train layer, compiled in directly (the layer itself needs LibTorch).
 rvinav_fuzz_target(trajectory_record DEPS rvinav_lang SOURCES ${CMAKE_SOURCE_DIR}/src/train/trajectory_record.cpp)
+# `rvinav serve`'s request handling without the socket (serve/viewer_app.h). The serve layer links eval and
+# so LibTorch, but the request handling does not need it: viewer_app.cpp and viewer_data.cpp read through the
+# task layer and eval/training_plot.cpp (torch-free; it draws with eval/figure_canvas.cpp), and the page is the
+# generated viewer_assets_data.cpp (written by the top-level CMakeLists.txt in every configuration). Those
+# files are compiled in directly, so this harness links no LibTorch; http_server.cpp (cpp-httplib) is left out.
+rvinav_fuzz_target(http_request DEPS rvinav_task SOURCES
+  ${CMAKE_SOURCE_DIR}/src/serve/viewer_app.cpp ${CMAKE_SOURCE_DIR}/src/serve/viewer_data.cpp
+  ${CMAKE_SOURCE_DIR}/src/eval/training_plot.cpp ${CMAKE_SOURCE_DIR}/src/eval/figure_canvas.cpp
+  ${CMAKE_BINARY_DIR}/generated/viewer_assets_data.cpp)
 
 # The readers of LibTorch's file formats: checkpoints (model/checkpoint.h) and encoder files
 # (train/frozen_encoders.h). LibTorch is Debian's build and is not instrumented; rvinav's model layer and

@@ -9,7 +9,8 @@
 # -fsanitize=fuzzer,address,undefined; no LibTorch except in the `checkpoint` and `encoders` harnesses, no
 # tests), writes build-fuzz/seeds/<target>/ once from real files (the shared VLN-CE split under
 # $RVINAV_SHARED, default ../shared; two generated houses with their navmesh and navigation graph; a tiny
-# checkpoint and tiny encoders written by rvinav's own writers), copies them into build-fuzz/corpus/<target>/
+# checkpoint and tiny encoders written by rvinav's own writers; for `http_request`, the requests the viewer's
+# page makes of the small run in build-fuzz/serve_data/ and traversal attempts), copies them into build-fuzz/corpus/<target>/
 # when that is empty, and runs each harness for the given seconds, one after another on one core. A finding
 # leaves its input in build-fuzz/artifacts/<target>/ and makes the script exit 1.
 # Environment: JOBS (build jobs, default 1), NICE (default 19), FUZZ_ARGS (extra libFuzzer flags).
@@ -19,7 +20,7 @@ root=$(pwd)
 
 TARGETS=(vln_episodes vln_episodes_gz ground_truth objectnav_episodes scene_json glb navmesh navgraph
          external_labels config parse trajectory_record scan_glb hm3d_semantic_txt habitat_navmesh mp3d_house
-         semantic_ply checkpoint encoders)
+         semantic_ply checkpoint encoders http_request)
 # The harnesses that link LibTorch; torch_seeds (fuzz/torch_seeds.cpp) writes their seeds.
 TORCH_TARGETS=(checkpoint encoders)
 
@@ -39,7 +40,7 @@ ci_runs() {
   case $1 in
     trajectory_record) echo 20000 ;;                                      # ~20,000 inputs/s
     glb|scan_glb|objectnav_episodes|semantic_ply|checkpoint|encoders) echo 200 ;;  # 20-70 inputs/s
-    *) echo 2000 ;;                                                       # 150-700 inputs/s
+    *) echo 2000 ;;                                          # 150-700 inputs/s (http_request ~3,000)
   esac
 }
 
@@ -64,6 +65,11 @@ if [ "$mode" = ci ]; then
   fi
   house=$(find "$build/houses" -name '*.glb' 2>/dev/null | sort | head -1)
   export RVINAV_FUZZ_HOUSE=$house
+  export RVINAV_FUZZ_SERVE_DATA=$build/serve_data
+  if [ "$t" = http_request ] && [ ! -f "$build/serve_data/.done" ]; then
+    echo "fuzz.sh --ci: $build/serve_data/ missing: run scripts/setup.sh (it runs scripts/fuzz.sh --build-only)" >&2
+    exit 1
+  fi
   art=$build/artifacts/ci/$t
   mkdir -p "$art" "$build/logs"
   log=$build/logs/ci_$t.log
@@ -128,6 +134,76 @@ if [ ! -f "$houses/.done" ]; then
 fi
 house=$(find "$houses" -name '*.glb' | sort | head -1)
 export RVINAV_FUZZ_HOUSE=$house
+
+# The data folder `http_request` serves (fuzz/http_request_fuzz.cpp): a small run made the way the viewer's
+# tests make theirs (tests/serve/viewer_fixture.cpp, without the LibTorch checkpoint's evaluation), plus what a
+# hostile tree holds: files outside data/ holding the harness's marker, and links in data/ and reports/ to them.
+serve=$build/serve_data
+export RVINAV_FUZZ_SERVE_DATA=$serve
+make_serve_data() {
+  rm -rf "$serve"
+  local d=$serve/data
+  "$build/rvinav" scenes generate --out "$d/scene_datasets/synth" --count 3 --seed 0 >/dev/null
+  "$build/rvinav" --set episodes.min_geodesic=4 --set episodes.max_geodesic=8 episodes generate \
+    --scenes "$d/scene_datasets/synth" --out "$d/datasets/r2r_synth" --per-scene 4 >/dev/null
+  # The video's captions go through cairo's fonts: fontconfig's process-lifetime cache is no rvinav leak.
+  LSAN_OPTIONS=suppressions=$root/scripts/lsan.supp:print_suppressions=0 \
+    "$build/rvinav" --set sim.num_views=4 eval --data "$d" --agent oracle-graph --split train --episodes 4 \
+    --record-steps --video "$d/results/oracle-graph/videos" --video-ids 2 >/dev/null
+  python3 - "$serve" <<'EOF2'
+import json, os, shutil, sys
+serve = sys.argv[1]
+data, reports, outside = (os.path.join(serve, x) for x in ('data', 'reports', 'outside'))
+def put(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    open(path, 'w').write(text)
+def link(target, path):  # relative links, so that the folder reads the same wherever build-fuzz/ is
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    os.symlink(os.path.relpath(target, os.path.dirname(path)), path)
+# The copy of the evaluation whose step records carry ego maps (train/trajectory_recording.h's shape).
+ev = os.path.join(data, 'results', 'oracle-graph')
+ego = os.path.join(data, 'results', 'ego-maps')
+shutil.copytree(ev, ego, ignore=shutil.ignore_patterns('videos'))
+steps = json.load(open(os.path.join(ego, 'steps_train.json')))
+for records in steps.values():
+    for k, s in enumerate(records):
+        s['ego_map'] = {'size': 3, 'true': [(k + i) % 42 - 1 for i in range(9)], 'predicted': [i % 41 for i in range(9)]}
+json.dump(steps, open(os.path.join(ego, 'steps_train.json'), 'w'))
+# A training log in the trainer's format, a figure, a type the viewer does not serve, a report.
+put(os.path.join(data, 'checkpoints', 'tiny', 'train_log.jsonl'), ''.join(
+    json.dumps({'type': 'train', 'step': s, 'epoch': 0, 'stage': 1, 'lr': 0.0005, 'grad_norm': 1.5,
+                'loss': {'total': 3.0 / s, 'action': 2.0 / s}}) + '\n' for s in range(1, 31)) +
+    json.dumps({'type': 'val', 'step': 30, 'epoch': 0, 'stage': 1, 'split': 'val_unseen', 'episodes': 4,
+                'metrics': {'success': 0.25, 'spl': 0.2}}) + '\n')
+put(os.path.join(data, 'figures', 'plot.png'), '\x89PNG inside the data folder')
+put(os.path.join(data, 'notes.sh'), '#!/bin/sh\n')
+put(os.path.join(reports, 'ablation.md'), '# ablation\n\n| run | SR |\n|---|---|\n| full | 11.4 |\n')
+# Outside data/: the marker of fuzz/http_request_fuzz.cpp (kOutside, kOutsideSuccess) in every shape a route reads.
+marker = 'outside the data folder\nrvinav-fuzz-secret'
+for name in ('secret.txt', 'secret.png', 'secret.md', 'secret.json'):
+    put(os.path.join(outside, name), marker + '\n')
+put(os.path.join(outside, 'train_log.jsonl'), json.dumps({'type': 'train', 'step': 1, 'epoch': 0, 'stage': 1, 'loss': {marker: 1.0}}) + '\n')
+put(os.path.join(outside, 'stats_ckpt_0_train.json'), json.dumps({'num_episodes': 4, 'success': 0.918273645, 'spl': 0.5}))
+put(os.path.join(outside, 'steps_train.json'), json.dumps({'x': [marker]}))
+# Links out: a file, a folder, a training log, a report, and an evaluation whose aggregate and steps are links.
+link(os.path.join(outside, 'secret.png'), os.path.join(data, 'figures', 'link_out.png'))
+link(outside, os.path.join(data, 'sibling'))
+link(outside, os.path.join(data, 'checkpoints', 'linked'))
+link(os.path.join(outside, 'train_log.jsonl'), os.path.join(data, 'checkpoints', 'link_log', 'train_log.jsonl'))
+link(os.path.join(outside, 'secret.md'), os.path.join(reports, 'link_out.md'))
+linked = os.path.join(data, 'results', 'linked-stats')
+os.makedirs(linked)
+shutil.copy(os.path.join(ev, 'stats_ep_ckpt_0_train.json'), linked)
+shutil.copy(os.path.join(ev, 'config_eval_train.json'), linked)
+shutil.copy(os.path.join(ev, 'predictions_train.json'), linked)
+link(os.path.join(outside, 'stats_ckpt_0_train.json'), os.path.join(linked, 'stats_ckpt_0_train.json'))
+link(os.path.join(outside, 'steps_train.json'), os.path.join(linked, 'steps_train.json'))
+EOF2
+  touch "$serve/.done"
+}
+for t in "${run[@]}"; do
+  [ "$t" = http_request ] && [ ! -f "$serve/.done" ] && make_serve_data
+done
 
 corpus=$build/seeds
 seed_dir() { [ -d "$corpus/$1" ] && [ -n "$(ls -A "$corpus/$1")" ] && return 1; mkdir -p "$corpus/$1"; }
@@ -230,6 +306,71 @@ EOF2
     config) cp fuzz/seeds/config/* "$corpus/$t/" ;;
     trajectory_record) cp fuzz/seeds/trajectory_record/* "$corpus/$t/" ;;
     checkpoint|encoders) "$build/fuzz/torch_seeds" "$t" "$corpus/$t" ;;
+    http_request)
+      # One request a file, in the harness's encoding (method, path, then key=value, separated by '\n').
+      python3 - "$corpus/$t" "$serve" <<'EOF2'
+import json, os, sys
+out, serve = sys.argv[1], sys.argv[2]
+data = os.path.join(serve, 'data')
+n = [0]
+def put(route, method='GET', **query):
+    fields = [method, route] + ['%s=%s' % (k, v) for k, v in query.items()]
+    n[0] += 1
+    open(os.path.join(out, 'req_%03d' % n[0]), 'wb').write('\n'.join(fields).encode('latin-1'))
+ev = {'dir': 'results/oracle-graph', 'split': 'train', 'tag': '0'}
+ids = list(json.load(open(os.path.join(data, ev['dir'], 'stats_ep_ckpt_0_train.json'))))
+cfg = json.load(open(os.path.join(data, ev['dir'], 'config_eval_train.json')))
+video = cfg['videos']['dir_in_data'] + '/' + next(iter(cfg['videos']['files'].values()))
+# What the page asks (src/serve/assets/app.js): the page, its files, the index, curves, an evaluation, its
+# episodes (with other runs beside), the views at a step, a report, a video, the result files.
+for p in ('/', '/index.html', '/app.js', '/app.css', '/api/index'):
+    put(p)
+put('/api/index', 'HEAD')
+put('/api/curves', dir='checkpoints/tiny')
+put('/api/evaluation', **ev)
+put('/api/evaluation', **dict(ev, dir='results/ego-maps'))
+for i in ids[:2]:
+    put('/api/episode', **ev, id=i)
+    put('/api/episode', **dict(ev, dir='results/ego-maps'), id=i)
+put('/api/view', **ev, id=ids[0], step='0')
+put('/api/view', **ev, id=ids[0], step='3', kind='depth')
+put('/api/report', path='ablation.md')
+put('/files/' + video)
+for f in ('stats_ckpt_0_train.json', 'predictions_train.json', 'steps_train.json'):
+    put('/files/' + ev['dir'] + '/' + f)
+put('/files/figures/plot.png')
+put('/files/checkpoints/tiny/train_log.jsonl')
+# Wrong methods, missing and malformed parameters, names that are not plain.
+put('/api/index', 'POST')
+put('/api/index', '')
+put('/api/curves')
+put('/api/evaluation', **dict(ev, split='../x'))
+put('/api/episode', **ev, id='99')
+put('/api/episode', **ev, id=ids[0] + '\0')
+put('/api/view', **ev, id=ids[0], step='999999')
+put('/api/view', **ev, id=ids[0], step='-1')
+put('/files/notes.sh')
+put('/nothing')
+# Traversal attempts, as they arrive decoded: dot segments (%2e%2e is already ..), backslashes, absolute
+# paths, links out, NUL, what stays encoded after one decoding, very long paths.
+secret = os.path.join(serve, 'outside', 'secret.txt')
+for p in ('../outside/secret.txt', '../../outside/secret.txt', 'figures/../../outside/secret.txt', './../outside/secret.txt',
+          '/' + secret, secret, '..\\outside\\secret.txt', 'figures/link_out.png', 'sibling/secret.png',
+          'sibling/secret.json', 'figures/plot.png\0.txt', '%2e%2e/outside/secret.txt', '.../outside/secret.txt',
+          'figures/plot.png/', 'figures', '', '/etc/passwd', 'a' * 5000, '/' * 3000 + 'etc/passwd'):
+    put('/files/' + p)
+put('/files/../outside/secret.txt' + '\0')
+put('/../outside/secret.txt')
+for d in ('../outside', 'checkpoints/linked', 'checkpoints/link_log', 'sibling', os.path.join(serve, 'outside'), '/etc', '.'):
+    put('/api/curves', dir=d)
+for p in ('../outside/secret.md', 'link_out.md', '/' + os.path.join(serve, 'outside', 'secret.md'), '../data/notes.md'):
+    put('/api/report', path=p)
+put('/api/evaluation', **dict(ev, dir='results/linked-stats'))
+put('/api/episode', **dict(ev, dir='results/linked-stats'), id=ids[0])
+put('/api/episode', **dict(ev, dir='sibling'), id=ids[0])
+put('/api/view', **dict(ev, dir='results/../results/oracle-graph'), id=ids[0], step='0')
+EOF2
+      ;;
   esac
 done
 [ "$mode" = build ] && { echo "fuzz.sh: built $build/fuzz/ and the seeds in $corpus/"; exit 0; }

@@ -182,12 +182,14 @@ Json ViewerData::index() const {
     const std::string tag = rest.substr(0, us), split = rest.substr(us + 1);
     if (safe_file_name(tag) != tag || safe_file_name(split) != split) return;
     Json e = {{"dir", dir}, {"split", split}, {"tag", tag}};
+    // The aggregate, step and decision files beside it through existing_path_under, like every other read: a
+    // link out of the tree counts as no file (the scan follows no link into a folder, but these are opened by name).
+    e["steps"] = existing_path_under(root_, dir + "/steps_" + split + ".json").has_value();
+    e["decisions"] = existing_path_under(root_, dir + "/decisions_" + split + ".json").has_value();
+    const std::optional<std::string> stats = existing_path_under(root_, dir + "/stats_ckpt_" + tag + "_" + split + ".json");
     std::error_code ec;
-    e["steps"] = fs::exists(p.parent_path() / ("steps_" + split + ".json"), ec);
-    e["decisions"] = fs::exists(p.parent_path() / ("decisions_" + split + ".json"), ec);
-    const fs::path stats = p.parent_path() / ("stats_ckpt_" + tag + "_" + split + ".json");
-    if (fs::is_regular_file(stats, ec) && fs::file_size(stats, ec) < (1u << 20)) {
-      Json s = Json::parse(read_file(stats.string()), nullptr, false);
+    if (stats && fs::is_regular_file(*stats, ec) && fs::file_size(*stats, ec) < (1u << 20)) {
+      Json s = Json::parse(read_file(*stats), nullptr, false);
       if (s.is_object())
         for (const char* k : {"num_episodes", "success", "spl", "ndtw"})
           if (s.contains(k) && s[k].is_number()) e[k] = s[k];

@@ -150,3 +150,32 @@ TEST(ViewerApp, AMalformedDataFileIsA500NamingIt) {
   EXPECT_NE(r.body.find("checkpoints/bc/train_log.jsonl: line 1: step"), std::string::npos) << r.body;
   EXPECT_NE(test::error_of([&] { ViewerData(( t.root / "nope").string()); }).find("--data"), std::string::npos);
 }
+
+// Found by the http_request fuzz harness's seed /api/index over build-fuzz/serve_data/: the index read an
+// evaluation's aggregate (stats_ckpt_<tag>_<split>.json) through a link out of the data folder and showed its
+// numbers; whether steps / decisions files existed was asked through links too.
+TEST(ViewerApp, TheIndexReadsNothingThroughALinkOutOfTheDataFolder) {
+  Tree t;
+  const fs::path run = t.data / "results" / "run_b";
+  fs::create_directories(run);
+  fs::copy_file(t.data / "results" / "run_a" / "stats_ep_ckpt_3_val_unseen.json", run / "stats_ep_ckpt_3_val_unseen.json");
+  write_text(t.root / "outside" / "stats.json", R"({"num_episodes": 4, "success": 0.918273645, "spl": 0.5})");
+  write_text(t.root / "outside" / "steps.json", "{}");
+  fs::create_symlink(t.root / "outside" / "stats.json", run / "stats_ckpt_3_val_unseen.json");
+  fs::create_symlink(t.root / "outside" / "steps.json", run / "steps_val_unseen.json");
+  fs::create_symlink(t.root / "outside" / "steps.json", run / "decisions_val_unseen.json");
+  ViewerApp app(ViewerData(t.data.string()));
+  HttpResponse idx = get(app, "/api/index");
+  ASSERT_EQ(idx.status, 200) << idx.body;
+  EXPECT_EQ(idx.body.find("0.918273645"), std::string::npos) << idx.body;
+  const Json j = Json::parse(idx.body);
+  ASSERT_EQ(j["evaluations"].size(), 2u) << j.dump();
+  const Json& b = j["evaluations"][1];
+  EXPECT_EQ(b["dir"], "results/run_b");
+  EXPECT_FALSE(b.contains("success")) << b.dump();
+  EXPECT_FALSE(b.contains("num_episodes")) << b.dump();
+  EXPECT_EQ(b["steps"], false);
+  EXPECT_EQ(b["decisions"], false);
+  // The evaluation inside the folder still shows its aggregate.
+  EXPECT_DOUBLE_EQ(j["evaluations"][0]["success"].get<double>(), 0.5);
+}
