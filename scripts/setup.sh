@@ -27,6 +27,7 @@ PACKAGES=(
   libcpp-httplib-dev  # `rvinav serve` (src/serve/http_server.cpp)
   libavcodec-dev libavformat-dev libswscale-dev  # `rvinav eval --video`: H.264 (libx264) in MP4
   ffmpeg chromium  # tests: ffprobe reads the videos back; headless Chromium loads the viewer's pages
+  python3  # scripts/fuzz.sh writes its seeds and the viewer's fuzz data folder with it
 )
 
 if [ "$install" = 1 ]; then
