@@ -3,11 +3,10 @@
 #include <zlib.h>
 
 #include <algorithm>
-
 #include <cstdint>
 #include <cstring>
-#include <map>
 #include <fstream>
+#include <map>
 #include <vector>
 
 #include "core/checksum.h"
@@ -97,21 +96,25 @@ class TorchArchiveCheck {
       folder_ = name.substr(0, slash + 1);
     }
     entry_bytes_[name] = bytes;
-    if (ends_with(name, ".py")) return kTorchArchiveCodeMaxBytes + 1;
-    if (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl")) return kTorchArchivePickleMaxBytes + 1;
-    if (name == folder_ + "version") return 16;
+    switch (kind_of(name)) {
+      case Kind::kCode: return kTorchArchiveCodeMaxBytes + 1;
+      case Kind::kPickle: return kTorchArchivePickleMaxBytes + 1;
+      case Kind::kVersion: return 16;
+      case Kind::kOther: break;
+    }
     return 0;
   }
 
   // The first `wants` bytes of an entry whose CRC matched.
   void entry(const std::string& name, const std::string& text) {
-    if (ends_with(name, ".py")) {
+    const Kind kind = kind_of(name);
+    if (kind == Kind::kCode) {
       const std::string why = torch_archive_code_problem(text);
       if (!why.empty()) fail(path_, name, "", "TorchScript source not written by rvinav: " + why);
-    } else if (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl")) {
+    } else if (kind == Kind::kPickle) {
       const std::string why = torch_archive_pickle_problem(text, &storages_);
       if (!why.empty()) fail(path_, name, "", "pickle not written by LibTorch's Pickler: " + why);
-    } else if (name == folder_ + "version") {
+    } else if (kind == Kind::kVersion) {
       // LibTorch 1.13 reads file format versions 1 to 10 (it writes 3): one or two digits and a newline.
       const bool digits = !text.empty() && text.size() <= 3 && text[0] != '\n' &&
                           text.find_first_not_of("0123456789\n") == std::string::npos && text.find('\n') >= text.size() - 1;
@@ -138,6 +141,15 @@ class TorchArchiveCheck {
   }
 
  private:
+  // What LibTorch parses of an entry when it opens the archive.
+  enum class Kind { kCode, kPickle, kVersion, kOther };
+  Kind kind_of(const std::string& name) const {
+    if (ends_with(name, ".py")) return Kind::kCode;
+    if (ends_with(name, ".pkl") || ends_with(name, ".debug_pkl")) return Kind::kPickle;
+    if (name == folder_ + "version") return Kind::kVersion;
+    return Kind::kOther;
+  }
+
   std::string path_, folder_;
   std::map<std::string, uint64_t> entry_bytes_;  // uncompressed size by name
   std::vector<TorchStorageRef> storages_;        // what the pickles will make LibTorch read

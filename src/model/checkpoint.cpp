@@ -30,7 +30,8 @@ Json parse_json(const std::string& path, const char* key, const std::string& tex
 
 torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!std::filesystem::exists(path)) fail(path, "", "", "no such checkpoint");
-  // LibTorch's reader ignores the zip entries' CRC-32: check them first so a flipped bit is an error.
+  // LibTorch's reader checks neither the zip entries' CRC-32 nor what it parses: a flipped bit or a crafted
+  // file is an error here, before it (core/zip_integrity.h).
   verify_torch_archive(path);
   torch::serialize::InputArchive a;
   try {
@@ -149,16 +150,10 @@ LoadedCheckpoint load_checkpoint(const std::string& path, const Json& expected, 
   auto options_cpu = r.options;
   options_cpu.device = "cpu";
   r.policy = make_policy(options_cpu);
-  // Module::load would silently adopt a stored tensor of another shape: check names and shapes first.
+  // Module::load would silently adopt a stored tensor of another shape or geometry: load_module_checked checks them.
   torch::serialize::InputArchive weights;
   if (!a.try_read("model", weights)) fail(path, "checkpoint", "model", "missing");
-  const auto want = tensor_shapes(*r.policy);
-  try {
-    r.policy->load(weights);
-  } catch (const c10::Error& e) {
-    fail(path, "checkpoint", "model", std::string("weights do not match the stored options: ") + e.what_without_backtrace());
-  }
-  check_loaded_tensors(*r.policy, want, path, "model");
+  load_module_checked(*r.policy, weights, path, "model");
   r.policy->set_device(parse_device(r.options.device));
   r.optimizer = make_optimizer(*r.policy);
   c10::IValue has_opt;

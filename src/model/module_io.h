@@ -16,9 +16,9 @@ namespace rvinav::model {
 // Every parameter's and buffer's shape, by name: what a module expects before it loads an archive.
 std::map<std::string, std::vector<int64_t>> tensor_shapes(const torch::nn::Module& m);
 // True when every element of `t` lies inside its storage (non-negative offset and strides). LibTorch's
-// unpickler builds a tensor from an archive's sizes, strides and offset without checking them against the
-// storage record it names, so a crafted file can point a large weight at a small record (found by
-// fuzz/encoders_fuzz.cpp: hashing the weight overran the heap, and so would any forward).
+// unpickler sets a tensor's sizes, strides and offset from the archive without checking them against its
+// storage (whose size core/zip_integrity.h holds against the record), so a crafted file could make every
+// read of a weight — its checksum, any forward — run past its data.
 bool lies_within_storage(const torch::Tensor& t);
 // After Module::load: Error naming `path`, `key` and the tensor when a parameter or buffer of `m` has
 // another shape than `want` (Module::load silently adopts a stored tensor of another shape) or does not
@@ -26,7 +26,8 @@ bool lies_within_storage(const torch::Tensor& t);
 void check_loaded_tensors(const torch::nn::Module& m, const std::map<std::string, std::vector<int64_t>>& want,
                           const std::string& path, const std::string& key);
 
-// Loads `m` from `a`; Error naming `path`, `key` (the archive entry) and the tensor when names or shapes differ.
+// Loads `m` from `a`; Error naming `path`, `key` (the archive entry) and the tensor when names or shapes
+// differ or a tensor does not lie within its storage (check_loaded_tensors).
 void load_module_checked(torch::nn::Module& m, torch::serialize::InputArchive& a, const std::string& path,
                          const std::string& key);
 // FNV-1a of a tensor's shape and bytes (16 hex digits).

@@ -112,10 +112,9 @@ void FrozenEncoders::save(const std::string& path) const {
 
 FrozenEncoders FrozenEncoders::load(const std::string& path, const std::string& device) {
   if (!std::filesystem::exists(path)) fail(path, "", "", "no such encoder file");
-  // LibTorch's reader ignores the zip entries' CRC-32 and parses the archive's TorchScript source
-  // (archive/code/*.py) before anything else; damaged source crashed its parser (a SEGV in
-  // ScriptTypeParser::parseClassConstant, found by fuzz/encoders_fuzz.cpp). Check every entry first, as
-  // checkpoints do, so that a damaged file is an error naming the entry.
+  // LibTorch's reader ignores the zip entries' CRC-32 and trusts what it parses (TorchScript source,
+  // pickles, storage sizes); crafted files crashed it (fuzz/encoders_fuzz.cpp). Check the archive first, as
+  // checkpoints do, so that a damaged or crafted file is an error naming the entry.
   verify_torch_archive(path);
   torch::serialize::InputArchive a;
   try {

@@ -171,6 +171,26 @@ std::string load_error(const std::string& path) {
   return "";
 }
 
+// A small native pair (RGB width 8 → 4 features, depth width 4 → 4) of `arch`, saved under `dir` after
+// torch::manual_seed(seed): the file the hostile-file tests below change.
+std::string save_small_encoders(const std::filesystem::path& dir, const std::string& arch, uint64_t seed) {
+  torch::manual_seed(seed);
+  const std::string path = (dir / "good.pt").string();
+  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, arch}),
+                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, arch}))
+      .save(path);
+  return path;
+}
+
+// `bytes` with every zip entry's CRC rewritten to match (a hostile file carries correct CRCs), written as
+// dir/name; its path.
+std::string write_with_matching_crcs(const std::filesystem::path& dir, const std::string& name, std::string bytes) {
+  fuzz::fix_zip_crcs(bytes);
+  const std::string path = (dir / name).string();
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
 TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
   const auto dir = test::scratch_dir("frozen_flip");
   auto rgb = std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 16, 8, "resnet"});
@@ -199,9 +219,7 @@ TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
   EXPECT_NE(e.find("crc: mismatch"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   // ... and with the CRC rewritten to match, the per-tensor checksum names the tensor.
-  fuzz::fix_zip_crcs(bytes);
-  const std::string flipped = (dir / "flipped.pt").string();
-  std::ofstream(flipped, std::ios::binary) << bytes;
+  const std::string flipped = write_with_matching_crcs(dir, "flipped.pt", bytes);
   e = load_error(flipped);
   EXPECT_NE(e.find(flipped), std::string::npos) << e;
   EXPECT_NE(e.find("proj.bias"), std::string::npos) << e;
@@ -229,11 +247,7 @@ TEST(FrozenEncoders, AFlippedBitOrAWrongShapeNamesTheFileAndTheTensor) {
 // rvinav writes is refused at the shape check (core/torch_archive_code.h), before LibTorch sees it.
 TEST(FrozenEncoders, DamagedOrCraftedTorchScriptSourceIsRefusedBeforeLibTorchParsesIt) {
   const auto dir = test::scratch_dir("frozen_code");
-  torch::manual_seed(1);
-  const std::string good = (dir / "good.pt").string();
-  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "conv4"}),
-                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "conv4"}))
-      .save(good);
+  const std::string good = save_small_encoders(dir, "conv4", 1);
   const std::string original = read_file(good);
   std::string bytes = original;
   const std::string decl = "class Module(Module):";
@@ -247,9 +261,7 @@ TEST(FrozenEncoders, DamagedOrCraftedTorchScriptSourceIsRefusedBeforeLibTorchPar
   EXPECT_NE(e.find("crc: mismatch"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 
-  fuzz::fix_zip_crcs(bytes);
-  const std::string bad = (dir / "bad.pt").string();
-  std::ofstream(bad, std::ios::binary) << bytes;
+  const std::string bad = write_with_matching_crcs(dir, "bad.pt", bytes);
   e = load_error(bad);
   EXPECT_EQ(e.rfind(bad + ": archive/code/", 0), 0u) << e;
   EXPECT_NE(e.find(": TorchScript source not written by rvinav: line 1: not 'class Module(Module):'"), std::string::npos)
@@ -265,9 +277,7 @@ TEST(FrozenEncoders, DamagedOrCraftedTorchScriptSourceIsRefusedBeforeLibTorchPar
   const size_t m = crafted.find(attr);
   ASSERT_NE(m, std::string::npos);
   crafted.replace(m, attr.size(), "  __parametersA_ = [\"weight\", \"bias\", ]\n");
-  fuzz::fix_zip_crcs(crafted);
-  const std::string hostile = (dir / "hostile.pt").string();
-  std::ofstream(hostile, std::ios::binary) << crafted;
+  const std::string hostile = write_with_matching_crcs(dir, "hostile.pt", crafted);
   e = load_error(hostile);
   EXPECT_EQ(e.rfind(hostile + ": archive/code/__torch__/___torch_mangle_", 0), 0u) << e;
   EXPECT_NE(e.find(".py: TorchScript source not written by rvinav: line 2: not '__parameters__ = [\"name\", ...]'"),
@@ -281,19 +291,13 @@ TEST(FrozenEncoders, DamagedOrCraftedTorchScriptSourceIsRefusedBeforeLibTorchPar
 // only after leaking its zip reader (fuzz/checkpoint_fuzz.cpp), is refused too.
 TEST(FrozenEncoders, PickleLengthsTheFileCannotHoldAndEmptyArchivesAreRefusedBeforeLibTorchReadsThem) {
   const auto dir = test::scratch_dir("frozen_pickle");
-  torch::manual_seed(1);
-  const std::string good = (dir / "good.pt").string();
-  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "conv4"}),
-                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "conv4"}))
-      .save(good);
+  const std::string good = save_small_encoders(dir, "conv4", 1);
   std::string bytes = read_file(good);
   const size_t meta = bytes.find("{\"");  // the meta JSON, a BINUNICODE string of data.pkl
   ASSERT_NE(meta, std::string::npos);
   ASSERT_EQ(bytes[meta - 5], 'X');
   bytes.replace(meta - 4, 4, std::string("\xff\xff\xff\x7f", 4));
-  fuzz::fix_zip_crcs(bytes);
-  const std::string hostile = (dir / "hostile.pt").string();
-  std::ofstream(hostile, std::ios::binary) << bytes;
+  const std::string hostile = write_with_matching_crcs(dir, "hostile.pt", bytes);
   std::string e = load_error(hostile);
   EXPECT_EQ(e.rfind(hostile + ": archive/data.pkl: pickle not written by LibTorch's Pickler: byte ", 0), 0u) << e;
   EXPECT_NE(e.find(": BINUNICODE of 2147483647 bytes, "), std::string::npos) << e;
@@ -311,11 +315,7 @@ TEST(FrozenEncoders, PickleLengthsTheFileCannotHoldAndEmptyArchivesAreRefusedBef
 // holds every storage's claimed size against its record before LibTorch reads the file.
 TEST(FrozenEncoders, AWeightPointedAtASmallerStorageRecordNamesTheFileAndTheTensor) {
   const auto dir = test::scratch_dir("frozen_storage");
-  torch::manual_seed(0);
-  const std::string good = (dir / "good.pt").string();
-  FrozenEncoders(std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{3, 8, 4, "resnet"}),
-                 std::make_unique<model::CnnImageEncoder>(model::CnnEncoderOptions{1, 4, 4, "resnet"}))
-      .save(good);
+  const std::string good = save_small_encoders(dir, "resnet", 0);
   std::string bytes = read_file(good);
   // The storage records' sizes, from the central directory (LibTorch's local headers leave them 0).
   std::map<std::string, uint32_t> record_bytes;
@@ -343,9 +343,7 @@ TEST(FrozenEncoders, AWeightPointedAtASmallerStorageRecordNamesTheFileAndTheTens
   const size_t at = bytes.find(binunicode(big) + "q");
   ASSERT_NE(at, std::string::npos);
   bytes.replace(at, binunicode(big).size(), binunicode(small));
-  fuzz::fix_zip_crcs(bytes);
-  const std::string hostile = (dir / "hostile.pt").string();
-  std::ofstream(hostile, std::ios::binary) << bytes;
+  const std::string hostile = write_with_matching_crcs(dir, "hostile.pt", bytes);
   const std::string e = load_error(hostile);
   EXPECT_EQ(e, hostile + ": archive/data/" + small + ": " + std::to_string(record_bytes[small]) +
                    " bytes, but a tensor's storage claims " + std::to_string(record_bytes[big] / 4) + " elements of 4 bytes");
