@@ -1,6 +1,7 @@
 // Issue 20's grounding switches, each on the property it exists for: the straight-through selection keeps
 // the paper's argmax value and passes a gradient to the affinity; sinusoidal positions tell two copies of
-// a word apart where the v2 table (std 0.02) does not; the progress head reads μ_t; the class-weighted map
+// a word apart where the v2 table (std 0.02) does not; the progress head reads μ_t (the monotone one moves
+// W_t forward); the class-weighted map
 // loss is the weighted BCE summed over classes; `grounding: v3` sets every switch and the v2 options keep
 // their JSON (so the records' run keys do not move). The class weights: tests/train/map_class_weights_test.cpp.
 #include <gtest/gtest.h>
@@ -79,6 +80,39 @@ TEST(GroundingSwitches, ProgressHeadReadsTheWeightedWordPosition) {
   EXPECT_GT((with->forward(fused, pad).second - with->forward(flipped, pad).second).abs().item<double>(), 1e-6);
 }
 
+// The monotone head's point: L_Pro alone, on steps whose fused words mark the word being executed, must move
+// W_t's centre forward with progress (p̂ decreases in μ_t, so the only way to predict a falling distance to
+// go is weight further along the instruction). An MLP over μ_t may pick either direction.
+TEST(GroundingSwitches, MonotoneProgressHeadMovesTheWordWeightsForwardAlongTheInstruction) {
+  torch::manual_seed(5);
+  const int64_t L = 8, d = 16;
+  ProgressTracker tracker(ProgressTrackerOptions{d, true, "monotone"});
+  EXPECT_FALSE(tracker->progress_) << "the monotone head has no MLP to solve L_Pro without W_t";
+  auto words = torch::randn({1, L, d});
+  auto marker = torch::randn({d});
+  auto fused = words.repeat({L, 1, 1});  // step k: word k carries the marker
+  for (int64_t k = 0; k < L; ++k) fused[k][k] += 2.0 * marker;
+  auto target = 1.0 - torch::arange(L, torch::kFloat32) / (L - 1);  // distance to go
+  auto pad = torch::zeros({L, L}, torch::kBool);
+  torch::optim::Adam opt(tracker->parameters(), torch::optim::AdamOptions(1e-2));
+  for (int it = 0; it < 300; ++it) {
+    opt.zero_grad();
+    auto loss = (tracker->forward(fused, pad).second - target).pow(2).mean();
+    loss.backward();
+    opt.step();
+  }
+  torch::NoGradGuard g;
+  auto [w, p] = tracker->forward(fused, pad);
+  auto share = w / w.sum(1, true);
+  auto centre = (share * torch::arange(L, torch::kFloat32)).sum(1);
+  auto steps = torch::arange(L, torch::kFloat32);
+  auto cc = centre - centre.mean(), sc = steps - steps.mean();
+  const double corr = ((cc * sc).sum() / (cc.norm() * sc.norm())).item<double>();
+  EXPECT_GT(corr, 0.9) << "W_t's centre must move forward as the distance to go falls";
+  EXPECT_GT(share.diagonal().mean().item<double>(), 2.0 / L) << "the executed word holds > 2x the uniform share";
+  EXPECT_LT((p - target).abs().max().item<double>(), 0.2);
+}
+
 TEST(GroundingSwitches, ClassWeightedMapLossIsTheWeightedBceSummedOverClasses) {
   torch::manual_seed(3);
   const int64_t B = 2, T = 3, C = 5, H = 4;
@@ -102,7 +136,8 @@ TEST(GroundingSwitches, ClassWeightedMapLossIsTheWeightedBceSummedOverClasses) {
 TEST(GroundingSwitches, V3SetsEverySwitchAndV2OptionsKeepTheirJson) {
   const PolicyOptions v2 = resolve_policy_options(Json{{"preset", "cpu"}});
   Json j2 = v2;
-  for (const char* k : {"fusion", "word_position", "alg_select", "progress_position", "map_decoder", "grid_pos_scale"})
+  for (const char* k : {"fusion", "word_position", "alg_select", "progress_position", "progress_head", "map_decoder",
+                        "grid_pos_scale"})
     EXPECT_FALSE(j2.contains(k)) << k << ": a v2 options hash (experiment run key) would change";
   EXPECT_FALSE(j2["loss"].contains("map_weighting"));
   const PolicyOptions v3 = resolve_policy_options(Json{{"grounding", "v3"}});
@@ -122,6 +157,8 @@ TEST(GroundingSwitches, V3SetsEverySwitchAndV2OptionsKeepTheirJson) {
   EXPECT_EQ(j3.get<PolicyOptions>().fusion, "both_ways");
   EXPECT_THROW(resolve_policy_options(Json{{"grounding", "v4"}}), rvinav::Error);
   EXPECT_THROW(resolve_policy_options(Json{{"fusion", "sideways"}}), rvinav::Error);
+  EXPECT_THROW(resolve_policy_options(Json{{"progress_head", "linear"}}), rvinav::Error);
+  EXPECT_EQ(resolve_policy_options(Json{{"grounding", "v3"}, {"progress_head", "monotone"}}).progress_head, "monotone");
   Json bad = Json{{"loss", Json{{"map_class_weights", {1.0, 2.0}}}}};
   EXPECT_THROW(resolve_policy_options(bad), rvinav::Error) << "one weight per map class";
 }
