@@ -19,6 +19,7 @@
 #include "core/rng.h"
 #include "core/threads.h"
 #include "eval/grounding_figure.h"
+#include "eval/run_sittings.h"
 #include "lang/vocab.h"
 #include "model/checkpoint.h"
 #include "model/policy.h"
@@ -427,6 +428,8 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
   Json phases = Json::object();
   EvalResult result;
   auto t_all = Clock::now();
+  // A resumed (run, seed) counts its earlier sittings too (run_sittings.h), not only the one that finishes it.
+  const double earlier_s = begin_sitting(dir.string(), epoch_seconds());
   if (!r.agent.empty()) {
     auto t0 = Clock::now();
     result = evaluate_row(c, r, "", c.eval_episodes);
@@ -473,7 +476,7 @@ Json run_one(Context& c, const ExperimentRun& r, uint64_t seed) {
   if (!r.agent.empty() && p.action_space == "low_level") fingerprint.erase("encoders");
   Json done{{"run", r.name},       {"seed", seed}, {"key", run_key(c.spec, r, seed)},
             {"metrics", stats_json(result.aggregate)},
-            {"seconds", since(t_all)}, {"phases", phases},
+            {"seconds", earlier_s + since(t_all)}, {"phases", phases},
             {"threads", num_threads()}, {"fingerprint", fingerprint},
             {"episodes", episode_stats_json(result.episodes)}};
   fs::create_directories(c.records);
