@@ -5,11 +5,9 @@
 
 #include <string>
 
-namespace rvinav {
+#include "core/rgb.h"
 
-struct Rgb {
-  double r, g, b;
-};
+namespace rvinav {
 
 class Figure {
  public:

@@ -17,6 +17,7 @@
 #include "core/png_bytes.h"
 #include "task/evaluator.h"
 #include "task/metrics.h"
+#include "task/path_colours.h"
 #include "task/waypoint_agent.h"
 
 namespace rvinav {
@@ -278,6 +279,7 @@ Json ViewerData::episode(const std::string& dir, const std::string& split, const
   out["start"] = planar(ep.start_position);
   out["start_heading"] = ep.start_heading;
   out["success_radius"] = ep.success_distance;
+  out["colours"] = path_colours_json();  // the page draws the paths as the videos and `show` do
   Json goals = Json::array(), reference = Json::array();
   for (const Vec3& g : ep.goals) goals.push_back(planar(g));
   for (const Vec3& r : ep.reference) reference.push_back(planar(r));

@@ -12,13 +12,10 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "scene/mpcat40.h"
+#include "task/path_colours.h"
 
 namespace rvinav {
 namespace {
-
-struct Rgb {
-  double r, g, b;
-};
 
 // Pale floor colours per room type so that a reader tells rooms apart at a glance.
 Rgb room_colour(const std::string& type) {
@@ -225,10 +222,10 @@ void draw_legend_and_scale(Canvas& c, const std::string& title, bool has_agent, 
   cairo_set_font_size(cr, 10);
   cairo_move_to(cr, 14 + c.ppm(), y + 4);
   cairo_show_text(cr, "1 m");
-  std::vector<std::pair<Rgb, std::string>> keys = {{{0.15, 0.35, 0.85}, "reference"}};
-  if (has_agent) keys.push_back({{0.85, 0.15, 0.15}, agent_label});
-  keys.push_back({{0.10, 0.65, 0.20}, "start"});
-  keys.push_back({{0.95, 0.60, 0.05}, "goal"});
+  std::vector<std::pair<Rgb, std::string>> keys = {{path_colour::reference, "reference"}};
+  if (has_agent) keys.push_back({path_colour::agent, agent_label});
+  keys.push_back({path_colour::start, "start"});
+  keys.push_back({path_colour::goal, "goal"});
   // Each entry is a 14 px swatch, a 4 px gap, its label and 12 px before the next. Measured at 10 px; on a
   // map too narrow for them (a small house, a long agent label) the whole key is set smaller rather than
   // cut off at the image's edge.
@@ -279,7 +276,7 @@ void draw_decisions(Canvas& c, const std::vector<FigureDecision>& decisions) {
     for (size_t i = 0; i < d.candidates.size(); ++i) {
       const bool chosen = static_cast<int>(i) == d.choice;
       const Vec2 p = habitat_to_planar(d.candidates[i]);
-      c.colour(chosen ? Rgb{0.85, 0.15, 0.15} : Rgb{0.45, 0.45, 0.45}, chosen ? 0.9 : 0.5);
+      c.colour(chosen ? path_colour::agent : Rgb{0.45, 0.45, 0.45}, chosen ? 0.9 : 0.5);
       cairo_set_line_width(cr, chosen ? 1.6 : 0.8);
       c.move(at);
       c.line(p);
@@ -327,7 +324,7 @@ void draw_goals(Canvas& c, const EpisodeFigure& fig) {
   const double ppm = c.ppm();
   if (fig.goals.empty()) return;
   if (fig.goals_are_view_points) {
-    c.colour({0.95, 0.60, 0.05}, 0.6);
+    c.colour(path_colour::goal, 0.6);
     for (const auto& g : fig.goals) {
       Vec2 p = habitat_to_planar(g);
       cairo_new_sub_path(cr);
@@ -339,9 +336,9 @@ void draw_goals(Canvas& c, const EpisodeFigure& fig) {
   Vec2 g = habitat_to_planar(fig.goals[0]);
   cairo_new_sub_path(cr);
   cairo_arc(cr, c.u(g.x), c.v(g.y), fig.success_radius * ppm, 0, 2 * kPi);
-  c.colour({0.95, 0.60, 0.05}, 0.12);
+  c.colour(path_colour::goal, 0.12);
   cairo_fill_preserve(cr);
-  c.colour({0.95, 0.60, 0.05}, 0.9);
+  c.colour(path_colour::goal, 0.9);
   double d[] = {5, 4};
   cairo_set_dash(cr, d, 2, 0);
   cairo_set_line_width(cr, 1.5);
@@ -356,7 +353,7 @@ void draw_goals(Canvas& c, const EpisodeFigure& fig) {
 void draw_start(Canvas& c, const EpisodeFigure& fig) {
   cairo_t* cr = c.cr();
   Vec2 s = habitat_to_planar(fig.start);
-  c.colour({0.10, 0.65, 0.20});
+  c.colour(path_colour::start);
   cairo_new_sub_path(cr);
   cairo_arc(cr, c.u(s.x), c.v(s.y), 6, 0, 2 * kPi);
   cairo_fill(cr);
@@ -385,8 +382,8 @@ void draw_episode_figure(const Scene& scene, const EpisodeFigure& fig, const std
   cairo_t* cr = c.cr();
   draw_plan(c, scene);
   draw_goals(c, fig);
-  draw_path(c, fig.reference, {0.15, 0.35, 0.85}, 3.0, false);
-  draw_path(c, fig.agent_path, {0.85, 0.15, 0.15}, 2.0, true);
+  draw_path(c, fig.reference, path_colour::reference, 3.0, false);
+  draw_path(c, fig.agent_path, path_colour::agent, 2.0, true);
   draw_decisions(c, fig.decisions);
   draw_start(c, fig);
   draw_legend_and_scale(c, fig.title, !fig.agent_path.empty(), fig.agent_label);
@@ -415,7 +412,7 @@ EpisodeFigureFrames::EpisodeFigureFrames(const Scene& scene, const EpisodeFigure
   Canvas& c = *impl_->background;
   draw_plan(c, scene);
   draw_goals(c, fig);
-  draw_path(c, fig.reference, {0.15, 0.35, 0.85}, 3.0, false);
+  draw_path(c, fig.reference, path_colour::reference, 3.0, false);
   draw_start(c, fig);
   draw_legend_and_scale(c, fig.title, true, fig.agent_label);
   cairo_surface_flush(c.surface());
@@ -432,12 +429,12 @@ ImageU8 EpisodeFigureFrames::frame(const std::vector<Vec3>& agent_path, const Ve
   cairo_t* cr = c.cr();
   cairo_set_source_surface(cr, impl_->background->surface(), 0, 0);
   cairo_paint(cr);
-  draw_path(c, agent_path, {0.85, 0.15, 0.15}, 2.0, true);
+  draw_path(c, agent_path, path_colour::agent, 2.0, true);
   if (decision) draw_decisions(c, {*decision});
   // The agent: a red arrow head along its heading.
   const Vec2 p = habitat_to_planar(position);
   const Vec2 f{std::cos(heading), std::sin(heading)}, l{-f.y, f.x};
-  c.colour({0.85, 0.15, 0.15});
+  c.colour(path_colour::agent);
   c.move(p + f * 0.35);
   c.line(p - f * 0.2 + l * 0.2);
   c.line(p - f * 0.2 - l * 0.2);

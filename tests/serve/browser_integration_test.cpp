@@ -11,6 +11,7 @@
 #include <set>
 
 #include "core/image.h"
+#include "task/path_colours.h"
 #include "test_support.h"
 #include "viewer_fixture.h"
 
@@ -57,6 +58,22 @@ std::vector<std::string> console_errors(const std::string& log) {
 
 }  // namespace
 
+namespace {
+
+// The value of `attribute` on the element with id `id` in a DOM dump ("" when either is missing).
+std::string attribute_of(const std::string& dom, const std::string& id, const std::string& attribute) {
+  const size_t at = dom.find("id=\"" + id + "\"");
+  if (at == std::string::npos) return "";
+  const size_t open = dom.rfind('<', at), close = dom.find('>', at);
+  const std::string element = dom.substr(open, close - open);
+  const size_t a = element.find(" " + attribute + "=\"");
+  if (a == std::string::npos) return "";
+  const size_t from = a + attribute.size() + 3;
+  return element.substr(from, element.find('"', from) - from);
+}
+
+}  // namespace
+
 TEST(ViewerBrowser, EpisodePageDrawsMapAndSliderWithoutScriptErrors) {
   ASSERT_EQ(std::system("command -v chromium > /dev/null"), 0) << "chromium is not installed (scripts/setup.sh installs it)";
   test::ServedViewer v(test::viewer_run());
@@ -79,6 +96,10 @@ TEST(ViewerBrowser, EpisodePageDrawsMapAndSliderWithoutScriptErrors) {
   const size_t pts = element.find("points=\"");
   ASSERT_NE(pts, std::string::npos) << element;
   EXPECT_GT(std::count(element.begin() + pts, element.end(), ','), 1) << element;  // more than one point
+  // Drawn in the colours of the videos and `rvinav show` (task/path_colours.h), which the episode JSON carries.
+  EXPECT_EQ(attribute_of(r.dom, "agent-path", "stroke"), hex(path_colour::agent));
+  EXPECT_EQ(attribute_of(r.dom, "reference", "stroke"), hex(path_colour::reference));
+  EXPECT_EQ(attribute_of(r.dom, "goal", "fill"), hex(path_colour::goal));
   EXPECT_NE(r.dom.find("class=\"candidate\""), std::string::npos);  // the waypoint decision at the last step
   EXPECT_NE(r.dom.find("action STOP"), std::string::npos);            // the per-step record of the last action
   // The panorama and depth at the step, rendered by the server (a failed image load would be a console error).
@@ -128,21 +149,6 @@ TEST(ViewerBrowser, EpisodePageDrawsMapAndSliderWithoutScriptErrors) {
   EXPECT_GT(colours[0xf4f1e8], 10000u);
 }
 
-namespace {
-
-// The value of `attribute` on the element with id `id` in a DOM dump ("" when either is missing).
-std::string attribute_of(const std::string& dom, const std::string& id, const std::string& attribute) {
-  const size_t at = dom.find("id=\"" + id + "\"");
-  if (at == std::string::npos) return "";
-  const size_t open = dom.rfind('<', at), close = dom.find('>', at);
-  const std::string element = dom.substr(open, close - open);
-  const size_t a = element.find(" " + attribute + "=\"");
-  if (a == std::string::npos) return "";
-  const size_t from = a + attribute.size() + 3;
-  return element.substr(from, element.find('"', from) - from);
-}
-
-}  // namespace
 
 // Issue 25: an ISR checkpoint's step records carry the true and predicted ego maps, and the episode page
 // draws both side by side at the slider's step (canvases whose pixels hold the cells' colours) with a

@@ -10,6 +10,7 @@
 #include "core/json_io.h"
 #include "sim/scene_model.h"
 #include "task/metrics.h"
+#include "task/path_colours.h"
 #include "test_support.h"
 #include "viewer_fixture.h"
 
@@ -27,6 +28,10 @@ TEST(ViewerLoopback, AnEpisodeCarriesItsMapPathsDecisionsAndSteps) {
   EXPECT_GE(ep["map"]["objects"].size(), 1u);
   EXPECT_GE(ep["reference"].size(), 2u);
   ASSERT_EQ(ep["goals"].size(), 1u);
+  // The paths' colours are those `rvinav show` and the videos draw with (one source: task/path_colours.h).
+  EXPECT_EQ(ep["colours"], path_colours_json());
+  EXPECT_EQ(ep["colours"]["reference"], "#2659d9");
+  EXPECT_EQ(ep["colours"]["start"], "#1aa633");
   // One step record per action; the decisions they name are those of the decisions file, in order.
   const size_t actions = ep["path"].size() - 1;
   ASSERT_GE(actions, 1u);

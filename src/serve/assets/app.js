@@ -152,19 +152,20 @@ function drawMap(ep, others) {
     const title = svg('title'); title.textContent = o.name; r.append(title); g.append(r);
   }
   s.append(g);
-  // Reference blue, agent red, start green, goal orange: the colours of `rvinav show`'s pictures and of the
-  // videos (task/episode_figure.cpp), so a page and a video of one episode read alike.
+  // Reference, agent, start and goal in the colours of `rvinav show`'s pictures and of the videos, which the
+  // episode JSON carries (task/path_colours.h), so a page and a video of one episode read alike.
+  const col = ep.colours;
   if (ep.goals.length) {
-    s.append(svg('circle', { cx: ep.goals[0][0], cy: -ep.goals[0][1], r: ep.success_radius, fill: 'rgba(242,153,13,0.12)', stroke: '#f2990d', 'stroke-width': 0.03 }));
-    s.append(svg('circle', { id: 'goal', cx: ep.goals[0][0], cy: -ep.goals[0][1], r: 0.15, fill: '#f2990d' }));
+    s.append(svg('circle', { cx: ep.goals[0][0], cy: -ep.goals[0][1], r: ep.success_radius, fill: col.goal, 'fill-opacity': 0.12, stroke: col.goal, 'stroke-width': 0.03 }));
+    s.append(svg('circle', { id: 'goal', cx: ep.goals[0][0], cy: -ep.goals[0][1], r: 0.15, fill: col.goal }));
   }
-  s.append(svg('polyline', { id: 'reference', points: ep.reference.map(P).join(' '), fill: 'none', stroke: '#2659d9', 'stroke-width': 0.06, 'stroke-dasharray': '0.15 0.1' }));
+  s.append(svg('polyline', { id: 'reference', points: ep.reference.map(P).join(' '), fill: 'none', stroke: col.reference, 'stroke-width': 0.06, 'stroke-dasharray': '0.15 0.1' }));
   for (const [i, o] of others.entries())
     s.append(svg('polyline', { class: 'other-path', points: o.path.map(q => P([q.x, q.y])).join(' '), fill: 'none', stroke: ['#9467bd', '#8c564b'][i % 2], 'stroke-width': 0.05 }));
-  s.append(svg('circle', { cx: ep.start[0], cy: -ep.start[1], r: 0.12, fill: '#1aa633' }));
-  s.append(svg('polyline', { id: 'agent-path', fill: 'none', stroke: '#d62728', 'stroke-width': 0.06 }));
+  s.append(svg('circle', { cx: ep.start[0], cy: -ep.start[1], r: 0.12, fill: col.start }));
+  s.append(svg('polyline', { id: 'agent-path', fill: 'none', stroke: col.agent, 'stroke-width': 0.06 }));
   s.append(svg('g', { id: 'candidates' }));
-  s.append(svg('polygon', { id: 'agent', fill: '#d62728' }));
+  s.append(svg('polygon', { id: 'agent', fill: col.agent }));
   return s;
 }
 
@@ -277,10 +278,10 @@ async function pageEpisode(p) {
     depth.src = 'api/view?' + q + '&kind=depth';
   }
   const legend = el('p', { class: 'legend' },
-    el('span', {}, el('span', { class: 'sw', style: 'background:#1aa633' }), 'start'),
-    el('span', {}, el('span', { class: 'sw', style: 'background:#2659d9' }), 'reference path'),
-    el('span', {}, el('span', { class: 'sw', style: 'background:#f2990d' }), 'goal and success radius'),
-    el('span', {}, el('span', { class: 'sw', style: 'background:#d62728' }), ep.dir + ' (this run)'),
+    el('span', {}, el('span', { class: 'sw', style: `background:${ep.colours.start}` }), 'start'),
+    el('span', {}, el('span', { class: 'sw', style: `background:${ep.colours.reference}` }), 'reference path'),
+    el('span', {}, el('span', { class: 'sw', style: `background:${ep.colours.goal}` }), 'goal and success radius'),
+    el('span', {}, el('span', { class: 'sw', style: `background:${ep.colours.agent}` }), ep.dir + ' (this run)'),
     ...others.map((o, i) => el('span', {}, el('span', { class: 'sw', style: `background:${['#9467bd', '#8c564b'][i % 2]}` }), o.dir)),
     ep.decisions ? el('span', {}, el('span', { class: 'sw', style: 'background:#888' }), 'candidates (chosen: black ring)') : '');
   function show(t) {
