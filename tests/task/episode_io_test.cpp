@@ -156,6 +156,12 @@ TEST(EpisodeIo, MalformedEpisodesNameFileEpisodeAndField) {
        {"episode 13", "start_position[1]", "finite number"}},
       {"position_2", [](Json& j) { j["episodes"][1]["start_position"] = {1.0, 2.0}; },
        {"episode 13", "start_position", "got 2 values"}},
+      {"position_far", [](Json& j) { j["episodes"][1]["start_position"][0] = -2147483648.0; },
+       {"episode 13", "start_position[0]", "more than 10000 m"}},
+      {"goal_far", [](Json& j) { j["episodes"][0]["goals"][0]["position"][2] = 1e300; },
+       {"episode 12", "goals[0].position[2]", "more than 10000 m"}},
+      {"reference_far", [](Json& j) { j["episodes"][0]["reference_path"][1][1] = 10000.5; },
+       {"episode 12", "reference_path[1][1]", "more than 10000 m"}},
       {"radius_zero", [](Json& j) { j["episodes"][0]["goals"][0]["radius"] = 0.0; },
        {"episode 12", "goals[0].radius", "> 0"}},
       {"radius_negative", [](Json& j) { j["episodes"][0]["goals"][0]["radius"] = -3.0; },
@@ -199,10 +205,10 @@ TEST(EpisodeIo, MalformedEpisodesNameFileEpisodeAndField) {
 TEST(EpisodeIo, PythonNonFiniteLiteralsAreRejectedByField) {
   // Python's json.dump writes NaN / Infinity bare; the message must still name the episode and field.
   Json j = vln_episodes_to_json(sample_set());
-  j["episodes"][1]["start_position"][2] = 123456.5;
-  j["episodes"][0]["goals"][0]["position"][0] = 654321.5;
+  j["episodes"][1]["start_position"][2] = 4321.25;
+  j["episodes"][0]["goals"][0]["position"][0] = 8765.75;
   for (const std::string& literal : {std::string("NaN"), std::string("Infinity"), std::string("-Infinity")}) {
-    for (const std::string& which : {std::string("123456.5"), std::string("654321.5")}) {
+    for (const std::string& which : {std::string("4321.25"), std::string("8765.75")}) {
       std::string text = j.dump();
       text.replace(text.find(which), which.size(), literal);
       auto dir = test::scratch_dir("episode_io_nan");
@@ -215,7 +221,7 @@ TEST(EpisodeIo, PythonNonFiniteLiteralsAreRejectedByField) {
         std::string msg = e.what();
         EXPECT_NE(msg.find(path), std::string::npos) << msg;
         EXPECT_NE(msg.find(literal + " is not a finite number"), std::string::npos) << msg;
-        if (which == "123456.5") {
+        if (which == "4321.25") {
           EXPECT_NE(msg.find("episode 13: start_position[2]"), std::string::npos) << msg;
         } else {
           EXPECT_NE(msg.find("episode 12: goals[0].position[0]"), std::string::npos) << msg;
@@ -299,6 +305,8 @@ TEST(GroundTruthIo, MalformedEntriesNameFileEpisodeAndField) {
        {"episode 12", "forward_steps", "expected an integer"}},
       {"missing_actions", [](Json& j) { j["13"].erase("actions"); }, {"episode 13", "actions", "missing"}},
       {"location_nan", [](Json& j) { j["12"]["locations"][1][0] = nullptr; }, {"episode 12", "locations[1][0]"}},
+      {"location_far", [](Json& j) { j["12"]["locations"][1][1] = -2147483648.0; },
+       {"episode 12", "locations[1][1]", "more than 10000 m"}},
   };
   for (const auto& c : cases) {
     Json j = good;

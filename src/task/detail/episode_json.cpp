@@ -153,7 +153,17 @@ Vec3 JsonChecker::vec3(const Json& v, const std::string& field) const {
   if (!v.is_array() || v.size() != 3)
     fail(field, "expected 3 numbers [x, y, z], got " +
                     (v.is_array() ? std::to_string(v.size()) + " values" : json_type_name(v)));
-  return {number(v[0], field + "[0]"), number(v[1], field + "[1]"), number(v[2], field + "[2]")};
+  const Vec3 p{number(v[0], field + "[0]"), number(v[1], field + "[1]"), number(v[2], field + "[2]")};
+  // Positions inside a building: scans span metres to a few hundred metres. Beyond 10 km a float32 pose
+  // resolves no better than a millimetre and a hostile 2^31 would only move the point far off the navmesh,
+  // so refuse it here, naming the coordinate.
+  constexpr double kMaxCoordinate = 1e4;
+  const double c[3] = {p.x, p.y, p.z};
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(c[k]) > kMaxCoordinate)
+      fail(field + "[" + std::to_string(k) + "]",
+           "|" + std::to_string(c[k]) + "| is more than 10000 m from the origin: not a position in a scene");
+  return p;
 }
 
 Quat JsonChecker::quat(const Json& v, const std::string& field) const {
