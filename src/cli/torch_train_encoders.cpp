@@ -37,6 +37,8 @@ void run(const Args& a) {
   apply_encoder_preset(cfg, a.preset);
   if (c.has("encoders")) {
     Json merged = cfg;
+    // Unknown keys and wrong types name the key (as the sim and episodes sections do), not a JSON exception.
+    check_against_defaults(merged, c.at("encoders"), "config encoders");
     merged.merge_patch(c.at("encoders"));
     try {
       cfg = merged.get<EncoderPretrainConfig>();

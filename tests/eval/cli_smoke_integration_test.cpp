@@ -3,6 +3,8 @@
 // that hold what they should), not merely exist.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -66,6 +68,26 @@ TEST(CliSmoke, TheBinarySetsThePassiveWaitPolicyUnlessTheUserChoseOne) {
   EXPECT_NE(version("").find("OpenMP wait policy: PASSIVE (set by rvinav)"), std::string::npos) << version("");
   EXPECT_NE(version("OMP_WAIT_POLICY=ACTIVE").find("OpenMP wait policy: ACTIVE (from the environment)"), std::string::npos);
   EXPECT_NE(version("RVINAV_WAIT_POLICY_SET=1").find("OpenMP wait policy: libgomp's default"), std::string::npos);
+}
+
+// Issue 23: the `encoders` section of a config is checked like `sim` and `episodes` — an unknown key or a
+// wrong type is one line naming the key, before anything is rendered or written.
+TEST(CliSmoke, TrainEncodersRefusesAnUnknownOrMistypedEncodersKeyNamingIt) {
+  const fs::path dir = test::scratch_dir("encoders_section");
+  auto refused = [&](const std::string& set) {
+    const fs::path log = dir / "log.txt";
+    const std::string cmd = test::rvinav_binary() + " --set " + set + " train encoders --data " + (dir / "data").string() +
+                            " --out " + (dir / "e.pt").string() + " > " + log.string() + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 2) << cmd;
+    EXPECT_FALSE(fs::exists(dir / "e.pt"));
+    return test::read_text(log);
+  };
+  const std::string unknown = refused("encoders.epoch=3");
+  EXPECT_NE(unknown.find("error: config encoders: epoch: unknown key"), std::string::npos) << unknown;
+  EXPECT_EQ(unknown.find('\n'), unknown.size() - 1) << unknown;
+  const std::string mistyped = refused("encoders.epochs=many");
+  EXPECT_NE(mistyped.find("config encoders: epochs: expected an integer"), std::string::npos) << mistyped;
 }
 
 TEST(CliSmoke, BenchSubcommandsWriteFiniteFiguresWithTheirDocumentedFields) {
