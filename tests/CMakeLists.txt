@@ -35,7 +35,7 @@ endfunction()
 
 rvinav_tests(core DEPS rvinav_core)
 rvinav_tests(scene DEPS rvinav_scene)
-rvinav_tests(nav DEPS rvinav_nav)
+rvinav_tests(nav DEPS rvinav_nav Detour)  # Detour: the multi-tile navmesh test writes tiles with it
 rvinav_tests(render DEPS rvinav_render)
 rvinav_tests(sim DEPS rvinav_sim EXTRA ${CMAKE_CURRENT_SOURCE_DIR}/test_scenes.cpp)
 rvinav_tests(lang DEPS rvinav_lang)

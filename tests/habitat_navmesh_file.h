@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "nav/nav_mesh.h"
 #include "test_support.h"
@@ -47,6 +48,28 @@ inline std::string habitat_file(const std::string& tile, uint32_t magic = 'M' <<
   put32(b, 1);                                                      // tileRef
   put32(b, static_cast<uint32_t>(static_cast<int64_t>(tile.size()) + size_delta));
   return b + tile;
+}
+
+// A file of several tiles on the given dtNavMeshParams (as RecastDemo's tiled meshes and habitat write them).
+struct HabitatParams {
+  float orig[3] = {0, 0, 0};
+  float tile_width = 2, tile_height = 2;
+  uint32_t max_tiles = 4, max_polys = 4;
+};
+inline std::string habitat_tiles_file(const std::vector<std::string>& tiles, const HabitatParams& p = {}) {
+  std::string b;
+  put32(b, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T');
+  put32(b, 1);
+  put32(b, static_cast<uint32_t>(tiles.size()));
+  for (float f : {p.orig[0], p.orig[1], p.orig[2], p.tile_width, p.tile_height}) putf(b, f);
+  put32(b, p.max_tiles);
+  put32(b, p.max_polys);
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    put32(b, static_cast<uint32_t>(i + 1));  // habitat writes dtNavMesh::getTileRef; readers renumber
+    put32(b, static_cast<uint32_t>(tiles[i].size()));
+    b += tiles[i];
+  }
+  return b;
 }
 
 }  // namespace rvinav::test

@@ -28,6 +28,7 @@
 #include "task/evaluator.h"
 #include "task/instruction_swap.h"
 #include "task/paired_bootstrap.h"
+#include "task/split_fingerprint.h"
 #include "task/waypoint_agent.h"
 #include "train/trajectory_record.h"
 #include "train/collector.h"
@@ -194,25 +195,13 @@ struct Context {
 
 // The data every record is measured on. Scenes, episodes and encoders are regenerated from their seeds in
 // every fresh checkout, so a record kept from an earlier session is valid only when they came out the same;
-// a generator change would otherwise mix rows measured on different benchmarks into one table. Episode
-// files are hashed decompressed (gzip framing is not content); the encoders by their weights
-// (run_experiment adds them).
+// a generator change would otherwise mix rows measured on different benchmarks into one table
+// (task/split_fingerprint.h); the encoders by their weights (run_experiment adds them).
 Json data_fingerprint(const ExperimentOptions& opt, const ExperimentProtocol& p, bool trains) {
   Json f = Json::object();
   std::vector<std::string> splits{p.eval_split};
   if (trains && p.eval_split != "train") splits.push_back("train");
-  for (const auto& split : splits) {
-    fs::path dir = fs::path(opt.dataset_dir) / split;
-    if (!fs::is_directory(dir)) fail(dir.string(), "", "", "no such split folder");
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_regular_file()) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    uint64_t h = hash_string(split);
-    for (const auto& file : files)
-      h = hash_combine(hash_combine(h, hash_string(file.filename().string())), hash_string(read_file(file.string())));
-    f["episodes_" + split] = hash_hex(h);
-  }
+  for (const auto& split : splits) f["episodes_" + split] = split_fingerprint(opt.dataset_dir, split);
   return f;
 }
 

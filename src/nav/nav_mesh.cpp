@@ -1,4 +1,4 @@
-// NavMesh queries over the single Detour tile, and the .navmesh file format.
+// NavMesh queries over the Detour tiles, and the .navmesh file formats (rvinav's, habitat's).
 #include "nav/nav_mesh.h"
 
 #include <algorithm>
@@ -193,33 +193,88 @@ std::string tile_problem(const std::vector<unsigned char>& data) {
 
 }  // namespace
 
-std::string NavMesh::Impl::init(std::vector<unsigned char> data) {
-  if (data.empty()) return "empty Detour tile";
-  if (std::string problem = tile_problem(data); !problem.empty()) return problem;
-  tile_data = std::move(data);
-  // Detour takes ownership of (and may patch) the buffer it is given, so it gets its own copy.
-  auto* owned = static_cast<unsigned char*>(dtAlloc(tile_data.size(), DT_ALLOC_PERM));
-  if (!owned) return "out of memory";
-  std::memcpy(owned, tile_data.data(), tile_data.size());
+std::string NavMesh::Impl::init(std::vector<std::vector<unsigned char>> tiles, const dtNavMeshParams* params) {
+  if (tiles.empty()) return "no Detour tile";
+  const bool several = tiles.size() > 1;
+  auto named = [several](size_t i, const std::string& why) {
+    return several ? "tile " + std::to_string(i) + ": " + why : why;
+  };
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    if (tiles[i].empty()) return named(i, "empty Detour tile");
+    if (std::string problem = tile_problem(tiles[i]); !problem.empty()) return named(i, problem);
+  }
+  dtNavMeshParams p{};
+  if (params) {
+    p = *params;
+  } else {
+    if (several) return "several Detour tiles need the navmesh params they were built on";
+    // As dtNavMesh::init(data, ...) lays out a single tile.
+    dtMeshHeader h;
+    std::memcpy(&h, tiles[0].data(), sizeof(h));
+    std::memcpy(p.orig, h.bmin, sizeof(p.orig));
+    p.tileWidth = h.bmax[0] - h.bmin[0];
+    p.tileHeight = h.bmax[2] - h.bmin[2];
+    p.maxTiles = 1;
+    p.maxPolys = h.polyCount;
+  }
+  // Detour sizes its tile table and its polygon refs from these without checking them against the tiles.
+  for (float f : {p.orig[0], p.orig[1], p.orig[2], p.tileWidth, p.tileHeight})
+    if (!std::isfinite(f)) return "navmesh params not finite";
+  if (!(p.tileWidth > 0) || !(p.tileHeight > 0)) return "navmesh params: tile size not positive";
+  if (p.maxTiles < static_cast<int>(tiles.size()) || p.maxTiles > (1 << 16))
+    return "navmesh params: maxTiles " + std::to_string(p.maxTiles) + " for " + std::to_string(tiles.size()) +
+           " tiles";
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    dtMeshHeader h;
+    std::memcpy(&h, tiles[i].data(), sizeof(h));
+    if (h.polyCount > p.maxPolys)
+      return named(i, std::to_string(h.polyCount) + " polygons, more than the params' maxPolys " +
+                          std::to_string(p.maxPolys));
+  }
   mesh.reset(dtAllocNavMesh());
-  if (!mesh) {
-    dtFree(owned);
-    return "out of memory";
-  }
-  dtStatus st = mesh->init(owned, static_cast<int>(tile_data.size()), DT_TILE_FREE_DATA);
-  if (dtStatusFailed(st)) {
-    dtFree(owned);
+  if (!mesh) return "out of memory";
+  if (dtStatusFailed(mesh->init(&p))) {
     mesh.reset();
-    return "Detour rejected the tile data (corrupt or from another Detour version)";
+    return "navmesh params: maxTiles x maxPolys need more polygon-ref bits than Detour has";
   }
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    // Detour takes ownership of (and patches) the buffer it is given, so it gets its own copy. Tile refs
+    // are Detour's own (in order, salt 1), not a file's: they only name tiles inside this process.
+    auto* owned = static_cast<unsigned char*>(dtAlloc(tiles[i].size(), DT_ALLOC_PERM));
+    if (!owned) {
+      mesh.reset();
+      return "out of memory";
+    }
+    std::memcpy(owned, tiles[i].data(), tiles[i].size());
+    const dtStatus st = mesh->addTile(owned, static_cast<int>(tiles[i].size()), DT_TILE_FREE_DATA, 0, nullptr);
+    if (dtStatusFailed(st)) {
+      dtFree(owned);
+      mesh.reset();
+      if (dtStatusDetail(st, DT_ALREADY_OCCUPIED)) return named(i, "a second tile at the same grid cell and layer");
+      return named(i, "Detour rejected the tile data (corrupt or from another Detour version)");
+    }
+  }
+  tile_data = std::move(tiles);
   filter.setIncludeFlags(nav_detail::kWalkFlag);
   filter.setExcludeFlags(0);
 
   const dtNavMesh& m = *mesh;
-  const dtMeshTile* tile = m.getTile(0);
-  if (!tile || !tile->header) return "navmesh has no tile";
-  poly_base = m.getPolyRefBase(tile);
-  num_polys = tile->header->polyCount;
+  tile_first_poly.assign(static_cast<size_t>(m.getMaxTiles()), 0);
+  num_polys = 0;
+  std::vector<const dtMeshTile*> tile_of;  // per flat polygon index
+  std::vector<int> local;                  // polygon index inside its tile
+  for (int t = 0; t < m.getMaxTiles(); ++t) {
+    const dtMeshTile* tile = m.getTile(t);
+    tile_first_poly[static_cast<size_t>(t)] = num_polys;
+    if (!tile || !tile->header) continue;
+    for (int i = 0; i < tile->header->polyCount; ++i) {
+      tile_of.push_back(tile);
+      local.push_back(i);
+    }
+    num_polys += tile->header->polyCount;
+  }
+  if (num_polys == 0) return "navmesh has no polygon";
+  auto poly_of = [&](int i) -> const dtPoly& { return tile_of[i]->polys[local[i]]; };
 
   // Islands: union-find over polygon links.
   std::vector<int> parent(num_polys);
@@ -229,13 +284,14 @@ std::string NavMesh::Impl::init(std::vector<unsigned char> data) {
     return x;
   };
   auto walkable = [&](int i) {
-    const dtPoly& p = tile->polys[i];
+    const dtPoly& p = poly_of(i);
     return p.getType() == DT_POLYTYPE_GROUND && (p.flags & nav_detail::kWalkFlag);
   };
   for (int i = 0; i < num_polys; ++i) {
     if (!walkable(i)) continue;
-    for (unsigned int l = tile->polys[i].firstLink; l != DT_NULL_LINK; l = tile->links[l].next) {
-      int j = static_cast<int>(m.decodePolyIdPoly(tile->links[l].ref));
+    const dtMeshTile* tile = tile_of[i];
+    for (unsigned int l = poly_of(i).firstLink; l != DT_NULL_LINK; l = tile->links[l].next) {
+      const int j = poly_index(tile->links[l].ref);
       if (j < 0 || j >= num_polys || !walkable(j)) continue;
       int a = find(i), b = find(j);
       if (a != b) parent[a] = b;
@@ -258,8 +314,9 @@ std::string NavMesh::Impl::init(std::vector<unsigned char> data) {
   bounds = Aabb{};
   for (int i = 0; i < num_polys; ++i) {
     if (!walkable(i)) continue;
-    const dtPoly& p = tile->polys[i];
-    const dtPolyDetail& pd = tile->detailMeshes[i];
+    const dtMeshTile* tile = tile_of[i];
+    const dtPoly& p = poly_of(i);
+    const dtPolyDetail& pd = tile->detailMeshes[local[i]];
     for (int j = 0; j < pd.triCount; ++j) {
       const unsigned char* t = &tile->detailTris[(pd.triBase + j) * 4];
       SampleTriangle st_;
@@ -506,6 +563,9 @@ bool NavMesh::same_island(const Vec3& a, const Vec3& b) const {
 
 void NavMesh::save(const std::string& path) const {
   const Impl& m = *impl_;
+  if (m.tile_data.size() != 1)
+    fail(path, "", "", "a navmesh of " + std::to_string(m.tile_data.size()) +
+                           " tiles (read from a habitat file) has no place in rvinav's one-tile format");
   Json header{{"format", "rvinav.navmesh"},
               {"format_version", kFormatVersion},
               {"scene_id", m.scene_id},
@@ -515,8 +575,9 @@ void NavMesh::save(const std::string& path) const {
   std::string bytes(kMagic, sizeof(kMagic));
   put_u64(bytes, h.size());
   bytes += h;
-  put_u64(bytes, m.tile_data.size());
-  bytes.append(reinterpret_cast<const char*>(m.tile_data.data()), m.tile_data.size());
+  const std::vector<unsigned char>& tile = m.tile_data.front();
+  put_u64(bytes, tile.size());
+  bytes.append(reinterpret_cast<const char*>(tile.data()), tile.size());
   put_u64(bytes, fnv1a(bytes.data(), bytes.size()));
   write_file_atomic(path, bytes);
 }
@@ -588,6 +649,7 @@ constexpr uint32_t kHabitatMagic = 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T';
 constexpr uint32_t kHabitatVersion = 1;
 constexpr size_t kHabitatHeaderBytes = 12 + 7 * 4;  // magic, version, tiles; dtNavMeshParams
 constexpr size_t kHabitatTileHeaderBytes = 8;       // 32-bit dtTileRef, int32 byte count
+constexpr uint32_t kHabitatMaxTiles = 1 << 16;      // a house has one; RecastDemo's tiled meshes a few hundred
 
 uint32_t get_u32(const std::string& b, size_t at) {
   uint32_t v = 0;
@@ -611,19 +673,38 @@ NavMesh NavMesh::load_habitat(const std::string& path, const std::string& scene_
   if (get_u32(bytes, 4) != kHabitatVersion)
     fail(path, "header", "version", std::to_string(get_u32(bytes, 4)) + " (this build reads version 1)");
   const uint32_t tiles = get_u32(bytes, 8);
-  if (tiles != 1) fail(path, "header", "numTiles", std::to_string(tiles) + " tiles; habitat's scenes have one and so does rvinav's loader");
+  if (tiles == 0 || tiles > kHabitatMaxTiles)
+    fail(path, "header", "numTiles", std::to_string(tiles) + " (this build reads 1 to " + std::to_string(kHabitatMaxTiles) + ")");
+  dtNavMeshParams params;
+  std::memcpy(&params, bytes.data() + 12, sizeof(params));
+  static_assert(sizeof(dtNavMeshParams) == kHabitatHeaderBytes - 12, "dtNavMeshParams as habitat writes it");
+  // Per tile: a 32-bit tile ref (unused: Detour numbers the tiles again) and a byte count.
+  std::vector<std::vector<unsigned char>> data;
   size_t at = kHabitatHeaderBytes;
-  if (bytes.size() - at < kHabitatTileHeaderBytes) fail(path, "tile 0", "", "truncated tile header");
-  const uint32_t size = get_u32(bytes, at + 4);
-  at += kHabitatTileHeaderBytes;
-  if (size == 0 || size > bytes.size() - at)
-    fail(path, "tile 0", "dataSize", std::to_string(size) + " bytes, but " + std::to_string(bytes.size() - at) + " follow (truncated?)");
-  if (size != bytes.size() - at) fail(path, "tile 0", "dataSize", "bytes follow the last tile");
+  for (uint32_t t = 0; t < tiles; ++t) {
+    const std::string tile = "tile " + std::to_string(t);
+    if (bytes.size() - at < kHabitatTileHeaderBytes) fail(path, tile, "", "truncated tile header");
+    const uint32_t size = get_u32(bytes, at + 4);
+    at += kHabitatTileHeaderBytes;
+    if (size == 0 || size > bytes.size() - at)
+      fail(path, tile, "dataSize", std::to_string(size) + " bytes, but " + std::to_string(bytes.size() - at) + " follow (truncated?)");
+    data.emplace_back(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + size));
+    at += size;
+  }
+  if (at != bytes.size()) fail(path, "tile " + std::to_string(tiles - 1), "dataSize", "bytes follow the last tile");
   auto impl = std::make_shared<Impl>();
   impl->scene_id = scene_id;
-  std::vector<unsigned char> tile(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.end());
-  const std::string problem = impl->init(std::move(tile));
-  if (!problem.empty()) fail(path, "tile 0", "", "corrupt navmesh: " + problem);
+  // One tile is laid out on its own bounds, as before tiles were read (habitat writes exactly those as its
+  // params); several need the grid the file says they were cut on.
+  const bool one = data.size() == 1;
+  const std::string problem = impl->init(std::move(data), one ? nullptr : &params);
+  if (!problem.empty()) {
+    // A problem of one tile among several starts with its name; a single tile's is "tile 0"'s.
+    if (problem.rfind("navmesh params", 0) == 0) fail(path, "header", "", problem);
+    const size_t colon = problem.rfind("tile ", 0) == 0 ? problem.find(": ") : std::string::npos;
+    if (colon == std::string::npos) fail(path, "tile 0", "", "corrupt navmesh: " + problem);
+    fail(path, problem.substr(0, colon), "", "corrupt navmesh: " + problem.substr(colon + 2));
+  }
   return NavMesh(std::move(impl));
 }
 

@@ -63,8 +63,12 @@ class NavMesh {
   // habitat-sim's saved navmesh (PathFinder::saveNavMesh): the header {int32 magic 'MSET', int32 version 1,
   // int32 tile count, dtNavMeshParams (float origin[3], tile width, tile height; int32 max tiles, max
   // polygons)} then per tile {uint32 tile ref, int32 byte count, the Detour tile}, little-endian. Habitat
-  // builds one tile per scene; more tiles, another version, a truncated or corrupt tile are an Error
-  // naming the file and the field. Its build settings are not in the file: settings() are the defaults.
+  // builds one tile per scene, laid out on its own bounds (as Detour's single-tile init does); files of
+  // several tiles (RecastDemo's tiled meshes, same layout) load on the file's params, connected across
+  // tile borders as Detour connects them. Another version, params that do
+  // not fit the tiles, two tiles in one grid cell, a truncated or corrupt tile are an Error naming the
+  // file and the tile or field. Its build settings are not in the file: settings() are the defaults. Such
+  // a mesh of several tiles cannot be save()d (rvinav's format holds one).
   static NavMesh load_habitat(const std::string& path, const std::string& scene_id = "");
   // True when the file starts with habitat's 'MSET' magic (as opposed to rvinav's own format).
   static bool is_habitat_file(const std::string& path);

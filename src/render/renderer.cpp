@@ -345,8 +345,64 @@ struct Renderer::Impl {
   mutable std::mutex table_mu;
   mutable std::vector<std::unique_ptr<RayTable>> tables;
 
+
+  // The triangles as one Embree geometry per shading record (geomID = record, primID = its triangle).
+  RTCScene build_scene(RTCDevice device_) const {
+    RTCScene rs = rtcNewScene(device_);
+    rtcSetSceneFlags(rs, RTC_SCENE_FLAG_NONE);
+    rtcSetSceneBuildQuality(rs, RTC_BUILD_QUALITY_HIGH);
+    if (scene.num_triangles() > 0) {
+      // One shared vertex buffer (Embree reads 16 bytes past the last vertex: padded by one float).
+      RTCBuffer vbuf = rtcNewBuffer(device_, (3 * scene.vertices.size() + 1) * sizeof(float));
+      auto* vb = static_cast<float*>(rtcGetBufferData(vbuf));
+      for (size_t i = 0; i < scene.vertices.size(); ++i) {
+        vb[3 * i] = static_cast<float>(scene.vertices[i].x);
+        vb[3 * i + 1] = static_cast<float>(scene.vertices[i].y);
+        vb[3 * i + 2] = static_cast<float>(scene.vertices[i].z);
+      }
+      vb[3 * scene.vertices.size()] = 0.f;
+      for (size_t sh = 0; sh < shade_triangles.size(); ++sh) {
+        const auto& tris = shade_triangles[sh];
+        RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+        rtcSetGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vbuf, 0, 3 * sizeof(float),
+                             scene.vertices.size());
+        auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                  3 * sizeof(uint32_t), tris.size()));
+        for (size_t k = 0; k < tris.size(); ++k)
+          for (int c = 0; c < 3; ++c) ib[3 * k + c] = scene.indices[3 * static_cast<size_t>(tris[k]) + c];
+        rtcCommitGeometry(geom);
+        rtcAttachGeometryByID(rs, geom, static_cast<unsigned>(sh));
+        rtcReleaseGeometry(geom);
+      }
+      rtcReleaseBuffer(vbuf);
+    }
+    rtcCommitScene(rs);
+    return rs;
+  }
+
+  // cast_ray's own device and scene, built on first use with Embree's AVX2 kernels whatever the CPU: its
+  // AVX-512 kernels return hits that differ in their last bits, and the episode generator's landmark
+  // visibility sits on some of those edges — the default train split came out different on AVX-512
+  // machines (docs/DECISIONS.md "Ray queries on Embree's AVX2 kernels"). Pixels keep the fastest kernels.
+  mutable std::once_flag query_once;
+  mutable RTCDevice query_device = nullptr;
+  mutable RTCScene query_scene = nullptr;
+  RTCScene queries() const {
+    std::call_once(query_once, [this] {
+      const std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0,max_isa=avx2";
+      query_device = rtcNewDevice(config.c_str());
+      if (!query_device) throw Error("embree: cannot create the ray-query device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+      rtcSetDeviceErrorFunction(query_device, embree_error, nullptr);
+      query_scene = build_scene(query_device);
+    });
+    return query_scene;
+  }
+
   explicit Impl(const Scene& s) : scene(s) {}
   ~Impl() {
+    if (query_scene) rtcReleaseScene(query_scene);
+    if (query_device) rtcReleaseDevice(query_device);
     if (rtc_scene) rtcReleaseScene(rtc_scene);
     if (semantic_scene) rtcReleaseScene(semantic_scene);
     if (device) rtcReleaseDevice(device);
@@ -657,7 +713,14 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
   m.shade_category.push_back(0);
   m.shade_instance.push_back(-1);
 
-  const std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0";
+  std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0";
+  // A run that must match another kind of CPU's pixels pins their kernels too (DECISIONS.md, render).
+  if (const char* isa = std::getenv("RVINAV_EMBREE_MAX_ISA"); isa && *isa) {
+    const std::string v = isa;
+    if (v.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789.") != std::string::npos)
+      fail("RVINAV_EMBREE_MAX_ISA", "", "", "'" + v + "' is not an Embree ISA name (sse2, sse4.2, avx, avx2, avx512)");
+    config += ",max_isa=" + v;
+  }
   m.device = rtcNewDevice(config.c_str());
   if (!m.device) fail(src, "", "embree", "cannot create an Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
   rtcSetDeviceErrorFunction(m.device, embree_error, nullptr);
@@ -669,36 +732,7 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
 #endif
   if (const char* e = std::getenv("RVINAV_RENDER_NO_SIMD"); e && *e && std::string(e) != "0") m.avx512 = false;
 
-  m.rtc_scene = rtcNewScene(m.device);
-  rtcSetSceneFlags(m.rtc_scene, RTC_SCENE_FLAG_NONE);
-  rtcSetSceneBuildQuality(m.rtc_scene, RTC_BUILD_QUALITY_HIGH);
-  if (ntri > 0) {
-    // One shared vertex buffer (Embree reads 16 bytes past the last vertex: padded by one float).
-    RTCBuffer vbuf = rtcNewBuffer(m.device, (3 * scene.vertices.size() + 1) * sizeof(float));
-    auto* vb = static_cast<float*>(rtcGetBufferData(vbuf));
-    for (size_t i = 0; i < scene.vertices.size(); ++i) {
-      vb[3 * i] = static_cast<float>(scene.vertices[i].x);
-      vb[3 * i + 1] = static_cast<float>(scene.vertices[i].y);
-      vb[3 * i + 2] = static_cast<float>(scene.vertices[i].z);
-    }
-    vb[3 * scene.vertices.size()] = 0.f;
-    for (size_t sh = 0; sh < m.shade_triangles.size(); ++sh) {
-      const auto& tris = m.shade_triangles[sh];
-      RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-      rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
-      rtcSetGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vbuf, 0, 3 * sizeof(float),
-                           scene.vertices.size());
-      auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                3 * sizeof(uint32_t), tris.size()));
-      for (size_t k = 0; k < tris.size(); ++k)
-        for (int c = 0; c < 3; ++c) ib[3 * k + c] = scene.indices[3 * static_cast<size_t>(tris[k]) + c];
-      rtcCommitGeometry(geom);
-      rtcAttachGeometryByID(m.rtc_scene, geom, static_cast<unsigned>(sh));
-      rtcReleaseGeometry(geom);
-    }
-    rtcReleaseBuffer(vbuf);
-  }
-  rtcCommitScene(m.rtc_scene);
+  m.rtc_scene = m.build_scene(m.device);
   const SemanticMesh& sm = scene.semantic_mesh;
   if (!sm.indices.empty()) {
     if (sm.indices.size() % 3 != 0 || sm.category.size() != sm.num_triangles() || sm.instance.size() != sm.num_triangles())
@@ -800,7 +834,7 @@ Renderer::Hit Renderer::cast_ray(const Vec3& origin, const Vec3& dir, double t_m
   rh.ray.id = 0;
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->rtc_scene, &ctx, &rh);
+  rtcIntersect1(impl_->queries(), &ctx, &rh);
   Hit hit;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
     hit.t = rh.ray.tfar;

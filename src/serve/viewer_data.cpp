@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/path_guard.h"
+#include "core/rgb.h"
 #include "eval/training_plot.h"
 #include "nav/waypoint_heatmap.h"
 #include "scene/mpcat40.h"
@@ -78,10 +78,7 @@ Json ego_map_classes() {
   Json out = Json::array();
   out.push_back({{"name", "free"}, {"color", "#e0e0e0"}});
   for (int c = 1; c <= kMpcatMisc; ++c) {
-    const auto rgb = mpcat40_color(c);
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
-    out.push_back({{"name", std::string(mpcat40_name(c))}, {"color", hex}});
+    out.push_back({{"name", std::string(mpcat40_name(c))}, {"color", hex(mpcat40_color(c))}});
   }
   return out;
 }

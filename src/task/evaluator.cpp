@@ -109,7 +109,16 @@ std::string scene_file_for(const std::string& scenes_dir, const std::string& sce
   // habitat's PointNav/VLN-CE loaders strip this prefix and join the rest to SCENES_DIR.
   static const std::string kHabitatPrefix = "data/scene_datasets/";
   const std::string id = scene_id.rfind(kHabitatPrefix, 0) == 0 ? scene_id.substr(kHabitatPrefix.size()) : scene_id;
-  return resolve_under(scenes_dir, id, scenes_dir, record, "scene_id");
+  const std::string path = resolve_under(scenes_dir, id, scenes_dir, record, "scene_id");
+  // habitat's HM3D episode files name the Basis-compressed <scan>.basis.glb, which rvinav cannot decode
+  // (Debian packages no transcoder): the plain <scan>.glb of the same scan beside it stands in for it.
+  // Without one the .basis.glb path is kept, and loading it says why it is refused.
+  static const std::string kBasis = ".basis.glb";
+  if (path.size() > kBasis.size() && path.compare(path.size() - kBasis.size(), kBasis.size(), kBasis) == 0) {
+    const std::string plain = path.substr(0, path.size() - kBasis.size()) + ".glb";
+    if (std::filesystem::is_regular_file(plain)) return plain;
+  }
+  return path;
 }
 
 void check_scenes_present(const std::vector<EvalEpisode>& episodes, const std::string& scenes_dir, size_t count) {

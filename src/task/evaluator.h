@@ -56,7 +56,8 @@ std::string episodes_file_for(const std::string& dataset, const std::string& spl
 
 // Where an episode's scene_id points, as habitat's dataset loader resolves it: under `scenes_dir`, after
 // dropping habitat's "data/scene_datasets/" prefix when the id carries it; ids that would leave the folder
-// are an Error naming `record`.
+// are an Error naming `record`. An HM3D id of <scan>.basis.glb resolves to the plain <scan>.glb beside it
+// when that exists (rvinav decodes no Basis textures).
 std::string scene_file_for(const std::string& scenes_dir, const std::string& scene_id, const std::string& record);
 
 // Error "<episodes file>: episode <id>: scene_id: scene not found (<scene path> ...)" for the first episode

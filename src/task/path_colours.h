@@ -17,8 +17,6 @@ inline constexpr Rgb start{0.10, 0.65, 0.20};      // green
 inline constexpr Rgb goal{0.95, 0.60, 0.05};       // orange
 }  // namespace path_colour
 
-std::string hex(const Rgb& c);  // "#rrggbb"
-
 // {"reference", "agent", "start", "goal"} → hex, for pages that draw an episode.
 nlohmann::json path_colours_json();
 

@@ -69,6 +69,15 @@ TEST(RealScenes, ExportedStandInsUnderTheRealScanNamesResolveEverySceneId) {
   // habitat's loaders drop the "data/scene_datasets/" prefix some episode files carry.
   EXPECT_EQ(scene_file_for(scenes.string(), "data/scene_datasets/" + eps.front().scene_id, "e"),
             scene_file_for(scenes.string(), eps.front().scene_id, "e"));
+  // HM3D's episode files name <scan>.basis.glb: the plain .glb beside it is read instead, and without one the
+  // .basis.glb path is kept (its loader refuses it, saying why).
+  const fs::path hm3d = scenes / "hm3d" / "val" / "00800-TEEsavR23oF";
+  fs::create_directories(hm3d);
+  EXPECT_EQ(scene_file_for(scenes.string(), "hm3d/val/00800-TEEsavR23oF/TEEsavR23oF.basis.glb", "e"),
+            (hm3d / "TEEsavR23oF.basis.glb").string());
+  export_gltf_scan(gen.generate(house++), (hm3d / "TEEsavR23oF.glb").string());
+  EXPECT_EQ(scene_file_for(scenes.string(), "hm3d/val/00800-TEEsavR23oF/TEEsavR23oF.basis.glb", "e"),
+            (hm3d / "TEEsavR23oF.glb").string());
   // Ids that leave the scenes folder are refused.
   EXPECT_NE(test::error_of([&] { scene_file_for(scenes.string(), "../mp3d/x/x.glb", "episode 7"); }).find("episode 7"),
             std::string::npos);

@@ -49,7 +49,7 @@ struct QueryContext {
 // A detail-mesh triangle of a navigable polygon: the unit of area sampling.
 struct SampleTriangle {
   float v[3][3];
-  int poly = 0;          // polygon index in the single tile
+  int poly = 0;          // polygon index over all tiles (NavMesh::Impl::poly_index)
   double area = 0;       // m^2 (3D)
   float min_x, max_x, min_z, max_z;  // horizontal bounds, for radius queries
 };
@@ -60,11 +60,13 @@ struct NavMesh::Impl {
   NavMeshSettings settings;
   std::string scene_id;
   uint64_t scene_hash = 0;
-  std::vector<unsigned char> tile_data;  // the Detour tile as saved (the mesh owns its own copy)
+  // The Detour tiles as read or built (the mesh owns its own copies). rvinav builds one; a habitat file
+  // may hold several (RecastDemo's tiled meshes use the same 'MSET' layout).
+  std::vector<std::vector<unsigned char>> tile_data;
   std::unique_ptr<dtNavMesh, nav_detail::NavMeshDeleter> mesh;
   dtQueryFilter filter;
-  dtPolyRef poly_base = 0;            // ref of polygon 0 of the single tile
-  int num_polys = 0;
+  std::vector<int> tile_first_poly;   // per Detour tile index: the flat index of its polygon 0
+  int num_polys = 0;                  // over all tiles
   std::vector<int> poly_island;       // island id per polygon, -1 for non-walkable
   int num_islands = 0;
   std::vector<nav_detail::SampleTriangle> triangles;
@@ -77,11 +79,24 @@ struct NavMesh::Impl {
 
   // Takes ownership of Detour tile bytes, initialises the mesh and derives islands and sampling tables.
   // Returns an empty string on success, else what went wrong (the caller names the file or scene).
-  std::string init(std::vector<unsigned char> data);
+  // One tile without params is laid out as dtNavMesh's single-tile init does (origin and size from the
+  // tile's bounds); several tiles need the params they were built on. A problem with tile i starts
+  // "tile i: " when there are several.
+  std::string init(std::vector<std::vector<unsigned char>> tiles, const dtNavMeshParams* params = nullptr);
+  std::string init(std::vector<unsigned char> tile) {
+    std::vector<std::vector<unsigned char>> one;
+    one.push_back(std::move(tile));
+    return init(std::move(one));
+  }
 
   std::unique_ptr<nav_detail::QueryContext> acquire() const;
   void release(std::unique_ptr<nav_detail::QueryContext> ctx) const;
-  int poly_index(dtPolyRef ref) const { return static_cast<int>(mesh->decodePolyIdPoly(ref)); }
+  // Flat polygon index over all tiles, for the per-polygon tables (islands, sampling triangles).
+  int poly_index(dtPolyRef ref) const {
+    unsigned int salt, tile, poly;
+    mesh->decodePolyId(ref, salt, tile, poly);
+    return tile_first_poly[tile] + static_cast<int>(poly);
+  }
 };
 
 // Borrows a query context for the duration of a call.
