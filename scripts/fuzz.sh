@@ -301,7 +301,25 @@ tile = b[24 + hlen:24 + hlen + tlen]
 head = struct.pack('<III5fII', 0x4D534554, 1, 1, 0, 0, 0, 100, 100, 1, 1024) + struct.pack('<Ii', 1, len(tile))
 open(sys.argv[2], 'wb').write(head + tile)
 EOF2
-      done ;;
+      done
+      # Several tiles (RecastDemo's tiled meshes; load_habitat lays them out on the file's params): two
+      # houses' tiles in grid cells (0, 0) and (1, 0) — the second's dtMeshHeader x, at byte 8, set to 1.
+      python3 - "$corpus/$t/two_tiles.navmesh" $(find "$houses" -name '*.navmesh' | sort | head -2) <<'EOF2'
+import struct, sys
+tiles = []
+for i, f in enumerate(sys.argv[2:4]):
+    b = open(f, 'rb').read()
+    hlen = struct.unpack_from('<Q', b, 8)[0]
+    tlen = struct.unpack_from('<Q', b, 16 + hlen)[0]
+    tile = bytearray(b[24 + hlen:24 + hlen + tlen])
+    struct.pack_into('<i', tile, 8, i)
+    tiles.append(bytes(tile))
+out = struct.pack('<III5fII', 0x4D534554, 1, len(tiles), -50, -10, -50, 100, 100, 4, 1024)
+for i, tile in enumerate(tiles):
+    out += struct.pack('<Ii', i + 1, len(tile)) + tile
+open(sys.argv[1], 'wb').write(out)
+EOF2
+      ;;
     navgraph) find "$houses" -name '*.navgraph.json' -exec cp {} "$corpus/$t/" \; ;;
     config) cp fuzz/seeds/config/* "$corpus/$t/" ;;
     trajectory_record) cp fuzz/seeds/trajectory_record/* "$corpus/$t/" ;;
