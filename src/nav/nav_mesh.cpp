@@ -193,24 +193,27 @@ std::string tile_problem(const std::vector<unsigned char>& data) {
 
 }  // namespace
 
-std::string NavMesh::Impl::init(std::vector<std::vector<unsigned char>> tiles, const dtNavMeshParams* params) {
-  if (tiles.empty()) return "no Detour tile";
-  const bool several = tiles.size() > 1;
-  auto named = [several](size_t i, const std::string& why) {
-    return several ? "tile " + std::to_string(i) + ": " + why : why;
+std::string NavMesh::Impl::init(std::vector<std::vector<unsigned char>> tiles, const dtNavMeshParams* params,
+                                std::string* where) {
+  auto at = [where](const std::string& record, const std::string& why) {
+    if (where) *where = record;
+    return why;
   };
+  auto tile_record = [](size_t i) { return "tile " + std::to_string(i); };
+  if (tiles.empty()) return "no Detour tile";
+  std::vector<dtMeshHeader> headers(tiles.size());
   for (size_t i = 0; i < tiles.size(); ++i) {
-    if (tiles[i].empty()) return named(i, "empty Detour tile");
-    if (std::string problem = tile_problem(tiles[i]); !problem.empty()) return named(i, problem);
+    if (tiles[i].empty()) return at(tile_record(i), "empty Detour tile");
+    if (std::string problem = tile_problem(tiles[i]); !problem.empty()) return at(tile_record(i), problem);
+    std::memcpy(&headers[i], tiles[i].data(), sizeof(dtMeshHeader));
   }
   dtNavMeshParams p{};
   if (params) {
     p = *params;
   } else {
-    if (several) return "several Detour tiles need the navmesh params they were built on";
+    if (tiles.size() > 1) return at("header", "several Detour tiles need the navmesh params they were built on");
     // As dtNavMesh::init(data, ...) lays out a single tile.
-    dtMeshHeader h;
-    std::memcpy(&h, tiles[0].data(), sizeof(h));
+    const dtMeshHeader& h = headers[0];
     std::memcpy(p.orig, h.bmin, sizeof(p.orig));
     p.tileWidth = h.bmax[0] - h.bmin[0];
     p.tileHeight = h.bmax[2] - h.bmin[2];
@@ -219,23 +222,20 @@ std::string NavMesh::Impl::init(std::vector<std::vector<unsigned char>> tiles, c
   }
   // Detour sizes its tile table and its polygon refs from these without checking them against the tiles.
   for (float f : {p.orig[0], p.orig[1], p.orig[2], p.tileWidth, p.tileHeight})
-    if (!std::isfinite(f)) return "navmesh params not finite";
-  if (!(p.tileWidth > 0) || !(p.tileHeight > 0)) return "navmesh params: tile size not positive";
+    if (!std::isfinite(f)) return at("header", "navmesh params not finite");
+  if (!(p.tileWidth > 0) || !(p.tileHeight > 0)) return at("header", "navmesh params: tile size not positive");
   if (p.maxTiles < static_cast<int>(tiles.size()) || p.maxTiles > (1 << 16))
-    return "navmesh params: maxTiles " + std::to_string(p.maxTiles) + " for " + std::to_string(tiles.size()) +
-           " tiles";
-  for (size_t i = 0; i < tiles.size(); ++i) {
-    dtMeshHeader h;
-    std::memcpy(&h, tiles[i].data(), sizeof(h));
-    if (h.polyCount > p.maxPolys)
-      return named(i, std::to_string(h.polyCount) + " polygons, more than the params' maxPolys " +
-                          std::to_string(p.maxPolys));
-  }
+    return at("header", "navmesh params: maxTiles " + std::to_string(p.maxTiles) + " for " +
+                            std::to_string(tiles.size()) + " tiles");
+  for (size_t i = 0; i < tiles.size(); ++i)
+    if (headers[i].polyCount > p.maxPolys)
+      return at(tile_record(i), std::to_string(headers[i].polyCount) + " polygons, more than the params' maxPolys " +
+                                    std::to_string(p.maxPolys));
   mesh.reset(dtAllocNavMesh());
   if (!mesh) return "out of memory";
   if (dtStatusFailed(mesh->init(&p))) {
     mesh.reset();
-    return "navmesh params: maxTiles x maxPolys need more polygon-ref bits than Detour has";
+    return at("header", "navmesh params: maxTiles x maxPolys need more polygon-ref bits than Detour has");
   }
   for (size_t i = 0; i < tiles.size(); ++i) {
     // Detour takes ownership of (and patches) the buffer it is given, so it gets its own copy. Tile refs
@@ -250,8 +250,8 @@ std::string NavMesh::Impl::init(std::vector<std::vector<unsigned char>> tiles, c
     if (dtStatusFailed(st)) {
       dtFree(owned);
       mesh.reset();
-      if (dtStatusDetail(st, DT_ALREADY_OCCUPIED)) return named(i, "a second tile at the same grid cell and layer");
-      return named(i, "Detour rejected the tile data (corrupt or from another Detour version)");
+      if (dtStatusDetail(st, DT_ALREADY_OCCUPIED)) return at(tile_record(i), "a second tile at the same grid cell and layer");
+      return at(tile_record(i), "Detour rejected the tile data (corrupt or from another Detour version)");
     }
   }
   tile_data = std::move(tiles);
@@ -697,14 +697,11 @@ NavMesh NavMesh::load_habitat(const std::string& path, const std::string& scene_
   // One tile is laid out on its own bounds, as before tiles were read (habitat writes exactly those as its
   // params); several need the grid the file says they were cut on.
   const bool one = data.size() == 1;
-  const std::string problem = impl->init(std::move(data), one ? nullptr : &params);
-  if (!problem.empty()) {
-    // A problem of one tile among several starts with its name; a single tile's is "tile 0"'s.
-    if (problem.rfind("navmesh params", 0) == 0) fail(path, "header", "", problem);
-    const size_t colon = problem.rfind("tile ", 0) == 0 ? problem.find(": ") : std::string::npos;
-    if (colon == std::string::npos) fail(path, "tile 0", "", "corrupt navmesh: " + problem);
-    fail(path, problem.substr(0, colon), "", "corrupt navmesh: " + problem.substr(colon + 2));
-  }
+  std::string where;
+  const std::string problem = impl->init(std::move(data), one ? nullptr : &params, &where);
+  if (where == "header") fail(path, where, "", problem);
+  // A problem of no tile in particular (nothing walkable, out of memory) is the first tile's.
+  if (!problem.empty()) fail(path, where.empty() ? "tile 0" : where, "", "corrupt navmesh: " + problem);
   return NavMesh(std::move(impl));
 }
 

@@ -190,6 +190,17 @@ void embree_error(void*, RTCError code, const char* str) {
   spdlog::error("embree error {}: {}", static_cast<int>(code), str ? str : "");
 }
 
+// An Embree device on num_threads() threads, its kernels capped at `max_isa` ("": the CPU's best), errors
+// logged; a device Embree cannot create is an Error naming `src`.
+RTCDevice new_device(const std::string& src, const std::string& max_isa) {
+  std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0";
+  if (!max_isa.empty()) config += ",max_isa=" + max_isa;
+  RTCDevice device = rtcNewDevice(config.c_str());
+  if (!device) fail(src, "", "embree", "cannot create an Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  rtcSetDeviceErrorFunction(device, embree_error, nullptr);
+  return device;
+}
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define RVINAV_HAVE_AVX512_KERNEL 1
 // GCC 12 reports its own _mm512_undefined_* placeholders inside the intrinsics headers as "maybe uninitialized".
@@ -345,7 +356,6 @@ struct Renderer::Impl {
   mutable std::mutex table_mu;
   mutable std::vector<std::unique_ptr<RayTable>> tables;
 
-
   // The triangles as one Embree geometry per shading record (geomID = record, primID = its triangle).
   RTCScene build_scene(RTCDevice device_) const {
     RTCScene rs = rtcNewScene(device_);
@@ -390,16 +400,16 @@ struct Renderer::Impl {
   mutable RTCScene query_scene = nullptr;
   RTCScene queries() const {
     std::call_once(query_once, [this] {
-      const std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0,max_isa=avx2";
-      query_device = rtcNewDevice(config.c_str());
-      if (!query_device) throw Error("embree: cannot create the ray-query device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
-      rtcSetDeviceErrorFunction(query_device, embree_error, nullptr);
+      query_device = new_device(src, "avx2");
       query_scene = build_scene(query_device);
     });
     return query_scene;
   }
 
-  explicit Impl(const Scene& s) : scene(s) {}
+  // How errors name the scene.
+  std::string src;
+
+  explicit Impl(const Scene& s) : scene(s), src(s.id.empty() ? std::string("scene") : "scene " + s.id) {}
   ~Impl() {
     if (query_scene) rtcReleaseScene(query_scene);
     if (query_device) rtcReleaseDevice(query_device);
@@ -628,7 +638,7 @@ size_t Renderer::Impl::trace_single(const RayTable& t, const CamPose& cp) const 
 
 Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
   Impl& m = *impl_;
-  const std::string src = scene.id.empty() ? std::string("scene") : "scene " + scene.id;
+  const std::string& src = m.src;
   const size_t ntri = scene.num_triangles();
   if (scene.indices.size() % 3 != 0) fail(src, "", "indices", "size is not a multiple of 3");
   if (scene.triangle_surface.size() != ntri) fail(src, "", "triangle_surface", "size differs from the triangle count");
@@ -713,17 +723,14 @@ Renderer::Renderer(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
   m.shade_category.push_back(0);
   m.shade_instance.push_back(-1);
 
-  std::string config = "threads=" + std::to_string(std::max(1, num_threads())) + ",verbose=0";
   // A run that must match another kind of CPU's pixels pins their kernels too (DECISIONS.md, render).
+  std::string pixel_isa;
   if (const char* isa = std::getenv("RVINAV_EMBREE_MAX_ISA"); isa && *isa) {
-    const std::string v = isa;
-    if (v.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789.") != std::string::npos)
-      fail("RVINAV_EMBREE_MAX_ISA", "", "", "'" + v + "' is not an Embree ISA name (sse2, sse4.2, avx, avx2, avx512)");
-    config += ",max_isa=" + v;
+    pixel_isa = isa;
+    if (pixel_isa.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789.") != std::string::npos)
+      fail("RVINAV_EMBREE_MAX_ISA", "", "", "'" + pixel_isa + "' is not an Embree ISA name (sse2, sse4.2, avx, avx2, avx512)");
   }
-  m.device = rtcNewDevice(config.c_str());
-  if (!m.device) fail(src, "", "embree", "cannot create an Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
-  rtcSetDeviceErrorFunction(m.device, embree_error, nullptr);
+  m.device = new_device(src, pixel_isa);
   if (rtcGetDeviceProperty(m.device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) m.native_packet = 16;
   else if (rtcGetDeviceProperty(m.device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) m.native_packet = 8;
   else m.native_packet = 4;

@@ -26,6 +26,15 @@ namespace fs = std::filesystem;
 
 void write(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
 
+// Writes `bytes` as dir/bad.navmesh and returns load_habitat's error, which must name the file in one line.
+std::string load_error(const fs::path& dir, const std::string& bytes) {
+  write(dir / "bad.navmesh", bytes);
+  const std::string e = test::error_of([&] { NavMesh::load_habitat((dir / "bad.navmesh").string()); });
+  EXPECT_NE(e.find("bad.navmesh"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  return e;
+}
+
 TEST(HabitatNavMesh, AHandAssembledMsetFileGivesTheSameGeodesicsAsTheTileItWraps) {
   const fs::path dir = test::scratch_dir("habitat_navmesh");
   const NavMesh native = NavMesh::build(test::two_room_house());
@@ -54,13 +63,7 @@ TEST(HabitatNavMesh, AHandAssembledMsetFileGivesTheSameGeodesicsAsTheTileItWraps
 TEST(HabitatNavMesh, CorruptOrUnsupportedFilesAreOneLineErrorsNamingTheField) {
   const fs::path dir = test::scratch_dir("habitat_navmesh_bad");
   const std::string tile = test::detour_tile(NavMesh::build(test::two_room_house()), dir);
-  auto error = [&](const std::string& bytes) {
-    write(dir / "bad.navmesh", bytes);
-    const std::string e = test::error_of([&] { NavMesh::load_habitat((dir / "bad.navmesh").string()); });
-    EXPECT_NE(e.find("bad.navmesh"), std::string::npos) << e;
-    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-    return e;
-  };
+  auto error = [&](const std::string& bytes) { return load_error(dir, bytes); };
   EXPECT_NE(error(test::habitat_file(tile, 0x12345678)).find("magic"), std::string::npos);
   EXPECT_NE(error(test::habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 2)).find("version"), std::string::npos);
   EXPECT_NE(error(test::habitat_file(tile, 'M' << 24 | 'S' << 16 | 'E' << 8 | 'T', 1, 0)).find("numTiles"), std::string::npos);
@@ -159,13 +162,7 @@ TEST(HabitatNavMesh, TilesOfAMultiTileFileAreConnectedAcrossTheirBorders) {
 
 TEST(HabitatNavMesh, MultiTileFilesWhoseParamsOrCellsDisagreeAreOneLineErrorsNamingTheTile) {
   const fs::path dir = test::scratch_dir("habitat_navmesh_tiles_bad");
-  auto error = [&](const std::string& bytes) {
-    write(dir / "bad.navmesh", bytes);
-    const std::string e = test::error_of([&] { NavMesh::load_habitat((dir / "bad.navmesh").string()); });
-    EXPECT_NE(e.find("bad.navmesh"), std::string::npos) << e;
-    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-    return e;
-  };
+  auto error = [&](const std::string& bytes) { return load_error(dir, bytes); };
   const std::vector<std::string> l = l_tiles();
   EXPECT_NE(error(test::habitat_tiles_file({l[0], l[1], l[1]})).find("tile 2"), std::string::npos);  // one cell twice
   test::HabitatParams few;

@@ -80,9 +80,10 @@ struct NavMesh::Impl {
   // Takes ownership of Detour tile bytes, initialises the mesh and derives islands and sampling tables.
   // Returns an empty string on success, else what went wrong (the caller names the file or scene).
   // One tile without params is laid out as dtNavMesh's single-tile init does (origin and size from the
-  // tile's bounds); several tiles need the params they were built on. A problem with tile i starts
-  // "tile i: " when there are several.
-  std::string init(std::vector<std::vector<unsigned char>> tiles, const dtNavMeshParams* params = nullptr);
+  // tile's bounds); several tiles need the params they were built on. `where`, when given, gets the record
+  // a problem belongs to: "tile <i>", "header" (the params), or stays empty.
+  std::string init(std::vector<std::vector<unsigned char>> tiles, const dtNavMeshParams* params = nullptr,
+                   std::string* where = nullptr);
   std::string init(std::vector<unsigned char> tile) {
     std::vector<std::vector<unsigned char>> one;
     one.push_back(std::move(tile));
