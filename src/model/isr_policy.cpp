@@ -24,7 +24,7 @@ IsrPolicy::IsrPolicy(const PolicyOptions& o) : Policy(o) {
                                                                    o.decision_context == "words"}));
   if (waypoint_space())
     candidates_ = register_module("candidates", CandidateScorer(CandidateScorerOptions{o.d, o.heads, ffn, o.dropout, true}));
-  progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d, o.progress_position, o.progress_head}));
+  progress_ = register_module("progress", ProgressTracker(ProgressTrackerOptions{o.d, o.progress_position, o.progress_head, o.progress_weights}));
   pa_ = register_module("pa", PositionAlignHead(PositionAlignHeadOptions{o.d, o.max_instruction_len}));
 }
 

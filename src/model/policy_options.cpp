@@ -100,6 +100,7 @@ void to_json(Json& j, const PolicyOptions& o) {
   if (o.alg_select != v2.alg_select) j["alg_select"] = o.alg_select;
   if (o.progress_position != v2.progress_position) j["progress_position"] = o.progress_position;
   if (o.progress_head != v2.progress_head) j["progress_head"] = o.progress_head;
+  if (o.progress_weights != v2.progress_weights) j["progress_weights"] = o.progress_weights;
   if (o.map_decoder != v2.map_decoder) j["map_decoder"] = o.map_decoder;
   if (o.grid_pos_scale != v2.grid_pos_scale) j["grid_pos_scale"] = o.grid_pos_scale;
 }
@@ -127,6 +128,7 @@ void from_json(const Json& j, PolicyOptions& o) {
   read_field(j, "alg_select", o.alg_select, s);
   read_field(j, "progress_position", o.progress_position, s);
   read_field(j, "progress_head", o.progress_head, s);
+  read_field(j, "progress_weights", o.progress_weights, s);
   read_field(j, "map_decoder", o.map_decoder, s);
   read_field(j, "grid_pos_scale", o.grid_pos_scale, s);
   read_field(j, "d", o.d, s);
@@ -259,6 +261,7 @@ void validate(const PolicyOptions& o, const std::string& source) {
   one_of("alg_select", o.alg_select, {"argmax", "straight_through"});
   one_of("map_decoder", o.map_decoder, {"linear", "conv"});
   one_of("progress_head", o.progress_head, {"mlp", "monotone"});
+  one_of("progress_weights", o.progress_weights, {"sigmoid", "softmax"});
   one_of("loss.map_weighting", o.loss.map_weighting, {"mean", "class"});
   check_range(source, "model.grid_pos_scale", o.grid_pos_scale, 0.0, 10.0);
   if (o.fusion == "both_ways" && o.decision_context == "words")
@@ -304,7 +307,7 @@ std::vector<std::string> architecture_fields() {
           "layers",     "heads",        "ffn_mult",    "rgb_dim",         "depth_dim",
           "vocab_size", "max_instruction_len",         "map_size",        "map_classes",
           "vsp_categories",             "z_dim",           "fusion",          "progress_position",
-          "progress_head",              "map_decoder"};
+          "progress_head",              "progress_weights",  "map_decoder"};
 }
 
 }  // namespace rvinav::model

@@ -55,6 +55,7 @@ struct PolicyOptions {
   std::string alg_select = "argmax";     // argmax (no gradient to A, v2) | straight_through
   bool progress_position = false;        // the progress head also reads μ_t, W_t's mean word position
   std::string progress_head = "mlp";     // mlp: p̂ = MLP(pooled [, μ_t]) | monotone: p̂ decreasing in μ_t alone
+  std::string progress_weights = "sigmoid";  // W_t per word: sigmoid (v2, v3) | softmax (one unit of mass over the words)
   std::string map_decoder = "linear";    // linear (per-grid linear + pixel shuffle, v2) | conv (+ a residual 3×3 conv)
   double grid_pos_scale = 0.02;          // init std of the grid positional embedding (1: the tokens' scale)
   int d = 128;                          // model width

@@ -15,7 +15,11 @@ ProgressTrackerImpl::ProgressTrackerImpl(const ProgressTrackerOptions& o) : opti
 
 std::pair<torch::Tensor, torch::Tensor> ProgressTrackerImpl::forward(const torch::Tensor& fused,
                                                                      const torch::Tensor& pad) {
-  auto w = torch::sigmoid(word_->forward(fused).squeeze(-1)).masked_fill(pad, 0.0);  // [N, L]
+  auto logits = word_->forward(fused).squeeze(-1);  // [N, L]
+  // A row of pads only (no instruction) gets all-zero weights under either form, as under the sigmoid.
+  auto w = options.weights == "softmax"
+               ? torch::softmax(logits.masked_fill(pad, -1e9), 1).masked_fill(pad, 0.0)
+               : torch::sigmoid(logits).masked_fill(pad, 0.0);
   auto mass = w.sum(1, true) + 1e-6;                                                   // [N, 1]
   auto mu = [&] {
     auto valid = (~pad).to(w.scalar_type());

@@ -8,6 +8,10 @@
 // solved by W_t's centre moving forward along the instruction as the distance to go falls (an MLP over
 // μ_t is free to use either direction, and the v3 model's W_t drifted backwards: correlation of its
 // centre with t −0.88, docs/RESULTS.md "Grounding v3").
+// With `weights` = softmax, W_t = softmax over the valid words of the same MLP's logits: one unit of mass, so
+// μ_t can only move by moving that mass. Sigmoid weights let μ_t move forward by words filling in behind an
+// anchor (every word near 1 by the end, the monotone head's 1.4× inside the current sub-instruction,
+// RESULTS.md "The monotone progress head"); under softmax a centre near the last words needs the weight on them.
 #include <torch/torch.h>
 
 #include <string>
@@ -21,9 +25,10 @@ namespace rvinav::model {
 struct ProgressTrackerOptions {
   int64_t d = 128;
   bool position = false;
-  std::string head = "mlp";  // mlp | monotone
+  std::string head = "mlp";        // mlp | monotone
+  std::string weights = "sigmoid";  // sigmoid | softmax
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProgressTrackerOptions, d, position, head)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProgressTrackerOptions, d, position, head, weights)
 
 struct ProgressTrackerImpl : torch::nn::Module {
   explicit ProgressTrackerImpl(const ProgressTrackerOptions& o);

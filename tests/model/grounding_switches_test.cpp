@@ -113,6 +113,42 @@ TEST(GroundingSwitches, MonotoneProgressHeadMovesTheWordWeightsForwardAlongTheIn
   EXPECT_LT((p - target).abs().max().item<double>(), 0.2);
 }
 
+TEST(GroundingSwitches, SoftmaxWordWeightsAreOneUnitOfMassThatTheMonotoneHeadMovesToTheExecutedWord) {
+  torch::manual_seed(5);
+  const int64_t L = 8, d = 16;
+  ProgressTracker tracker(ProgressTrackerOptions{d, true, "monotone", "softmax"});
+  auto words = torch::randn({1, L, d});
+  auto marker = torch::randn({d});
+  auto fused = words.repeat({L, 1, 1});  // step k: word k carries the marker
+  for (int64_t k = 0; k < L; ++k) fused[k][k] += 2.0 * marker;
+  auto pad = torch::zeros({L, L}, torch::kBool);
+  pad[0][L - 1] = true;  // one padded word: no weight, and the rest still sum to 1
+  {
+    torch::NoGradGuard g;
+    auto w = tracker->forward(fused, pad).first;
+    EXPECT_NEAR(w.sum(1).min().item<double>(), 1.0, 1e-5);
+    EXPECT_NEAR(w.sum(1).max().item<double>(), 1.0, 1e-5);
+    EXPECT_EQ(w[0][L - 1].item<double>(), 0.0);
+    auto none = tracker->forward(fused.slice(0, 0, 1), torch::ones({1, L}, torch::kBool)).first;
+    EXPECT_EQ(none.abs().sum().item<double>(), 0.0) << "no instruction, no weight (as under the sigmoid)";
+  }
+  pad[0][L - 1] = false;
+  auto target = 1.0 - torch::arange(L, torch::kFloat32) / (L - 1);  // distance to go
+  torch::optim::Adam opt(tracker->parameters(), torch::optim::AdamOptions(1e-2));
+  for (int it = 0; it < 300; ++it) {
+    opt.zero_grad();
+    auto loss = (tracker->forward(fused, pad).second - target).pow(2).mean();
+    loss.backward();
+    opt.step();
+  }
+  torch::NoGradGuard g;
+  auto [w, p] = tracker->forward(fused, pad);
+  // The centre at the last word needs the mass there: a window that travels, not words that fill in.
+  auto share = w / w.sum(1, true);  // = w under the softmax; the sigmoid's weights measured the same way
+  EXPECT_GT(share.diagonal().mean().item<double>(), 4.0 / L) << "the executed word holds > 4x the uniform share";
+  EXPECT_LT((p - target).abs().max().item<double>(), 0.2);
+}
+
 TEST(GroundingSwitches, ClassWeightedMapLossIsTheWeightedBceSummedOverClasses) {
   torch::manual_seed(3);
   const int64_t B = 2, T = 3, C = 5, H = 4;
@@ -136,8 +172,8 @@ TEST(GroundingSwitches, ClassWeightedMapLossIsTheWeightedBceSummedOverClasses) {
 TEST(GroundingSwitches, V3SetsEverySwitchAndV2OptionsKeepTheirJson) {
   const PolicyOptions v2 = resolve_policy_options(Json{{"preset", "cpu"}});
   Json j2 = v2;
-  for (const char* k : {"fusion", "word_position", "alg_select", "progress_position", "progress_head", "map_decoder",
-                        "grid_pos_scale"})
+  for (const char* k : {"fusion", "word_position", "alg_select", "progress_position", "progress_head",
+                        "progress_weights", "map_decoder", "grid_pos_scale"})
     EXPECT_FALSE(j2.contains(k)) << k << ": a v2 options hash (experiment run key) would change";
   EXPECT_FALSE(j2["loss"].contains("map_weighting"));
   const PolicyOptions v3 = resolve_policy_options(Json{{"grounding", "v3"}});
@@ -159,6 +195,8 @@ TEST(GroundingSwitches, V3SetsEverySwitchAndV2OptionsKeepTheirJson) {
   EXPECT_THROW(resolve_policy_options(Json{{"fusion", "sideways"}}), rvinav::Error);
   EXPECT_THROW(resolve_policy_options(Json{{"progress_head", "linear"}}), rvinav::Error);
   EXPECT_EQ(resolve_policy_options(Json{{"grounding", "v3"}, {"progress_head", "monotone"}}).progress_head, "monotone");
+  EXPECT_THROW(resolve_policy_options(Json{{"progress_weights", "relu"}}), rvinav::Error);
+  EXPECT_EQ(resolve_policy_options(Json{{"grounding", "v3"}}).progress_weights, "sigmoid") << "not part of v3";
   Json bad = Json{{"loss", Json{{"map_class_weights", {1.0, 2.0}}}}};
   EXPECT_THROW(resolve_policy_options(bad), rvinav::Error) << "one weight per map class";
 }
