@@ -11,6 +11,7 @@
 
 #include "core/checksum.h"
 #include "core/error.h"
+#include "core/strings.h"
 #include "core/torch_archive_code.h"
 #include "core/torch_archive_pickle.h"
 
@@ -72,10 +73,6 @@ uint32_t crc_of_inflated(const std::vector<unsigned char>& data, const std::stri
   } while (ret != Z_STREAM_END);
   inflateEnd(&zs);
   return crc;
-}
-
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 // What verify_torch_archive adds to the CRC walk, entry by entry and once at the end: LibTorch's archive

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/log.h"
+#include "core/strings.h"
 #include "scene/detail/tiny_gltf_model.h"
 
 namespace rvinav {
@@ -28,10 +29,6 @@ std::string one_line(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
   for (size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, "; ");
   return s;
-}
-
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 Vec3 json_vec3(const Json& obj, const std::string& file, const std::string& record, const char* key, const Vec3& fallback) {

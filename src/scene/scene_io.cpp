@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_io.h"
+#include "core/strings.h"
 #include "scene/gltf_import.h"
 #include "scene/hm3d_semantics.h"
 #include "scene/mp3d_semantics.h"
@@ -287,8 +288,7 @@ std::string scene_glb_path(const std::string& dir, const std::string& id) {
 std::string scene_sidecar_path(const std::string& glb_path) {
   std::string p = glb_path;
   const std::string ext = ".glb";
-  if (p.size() >= ext.size() && p.compare(p.size() - ext.size(), ext.size(), ext) == 0)
-    p.resize(p.size() - ext.size());
+  if (ends_with(p, ext)) p.resize(p.size() - ext.size());
   return p + ".scene.json";
 }
 

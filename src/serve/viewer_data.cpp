@@ -8,13 +8,14 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/path_guard.h"
+#include "core/png_bytes.h"
 #include "core/rgb.h"
+#include "core/strings.h"
 #include "eval/training_plot.h"
 #include "nav/waypoint_heatmap.h"
 #include "scene/mpcat40.h"
 #include "scene/scene_io.h"
 #include "sim/scene_model.h"
-#include "core/png_bytes.h"
 #include "task/evaluator.h"
 #include "task/metrics.h"
 #include "task/path_colours.h"
@@ -52,7 +53,7 @@ void scan(const fs::path& root, const fs::path& sub, const ViewerLimits& lim, Ma
     if (it.depth() >= lim.max_scan_depth) it.disable_recursion_pending();
     const std::string name = it->path().filename().string();
     // LMDB stores and scene folders are large and hold no results.
-    if (it->is_directory(ec) && (name.size() > 5 && name.compare(name.size() - 5, 5, ".lmdb") == 0)) {
+    if (it->is_directory(ec) && (name.size() > 5 && ends_with(name, ".lmdb"))) {
       it.disable_recursion_pending();
       continue;
     }

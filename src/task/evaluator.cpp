@@ -12,6 +12,7 @@
 #include "core/json_io.h"
 #include "core/path_guard.h"
 #include "core/progress.h"
+#include "core/strings.h"
 #include "core/threads.h"
 #include "scene/mpcat40.h"
 
@@ -114,7 +115,7 @@ std::string scene_file_for(const std::string& scenes_dir, const std::string& sce
   // (Debian packages no transcoder): the plain <scan>.glb of the same scan beside it stands in for it.
   // Without one the .basis.glb path is kept, and loading it says why it is refused.
   static const std::string kBasis = ".basis.glb";
-  if (path.size() > kBasis.size() && path.compare(path.size() - kBasis.size(), kBasis.size(), kBasis) == 0) {
+  if (path.size() > kBasis.size() && ends_with(path, kBasis)) {
     const std::string plain = path.substr(0, path.size() - kBasis.size()) + ".glb";
     if (std::filesystem::is_regular_file(plain)) return plain;
   }

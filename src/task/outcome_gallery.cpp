@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/path_guard.h"
 #include "core/number_format.h"
+#include "core/strings.h"
 #include "scene/scene_io.h"
 
 namespace rvinav {
@@ -53,8 +54,7 @@ std::string stats_file(const std::string& dir, const std::string& split) {
   std::string found;
   for (const auto& e : fs::directory_iterator(dir)) {
     std::string n = e.path().filename().string();
-    bool match = n.rfind("stats_ep_ckpt_", 0) == 0 && n.size() > suffix.size() &&
-                 n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0;
+    bool match = n.rfind("stats_ep_ckpt_", 0) == 0 && n.size() > suffix.size() && ends_with(n, suffix);
     if (!match) continue;
     if (!found.empty()) fail(dir, "", "stats_ep_ckpt_*" + suffix, "more than one per-episode stats file for this split");
     found = e.path().string();
