@@ -20,6 +20,7 @@
 #include "model/torch_threads.h"
 #include "render/vsp_labels.h"
 #include "scene/house_set.h"
+#include "scene/mpcat40.h"
 #include "scene/scene_io.h"
 #include "sim/scene_model.h"
 #include "task/episode.h"
@@ -348,9 +349,15 @@ std::vector<ProbeResult> run_probes(const EncoderPretrainConfig& cfg, const View
     ProbeResult p = base("object_presence (rgb)", "mAP", kVspCategories);
     auto ytr = float_rows(train.presence, train.n, kVspCategories, fit);
     auto yte = torch::from_blob(const_cast<float*>(probe.presence.data()), {probe.n, kVspCategories}, torch::kFloat32);
-    p.trained = probe_mean_ap(frgb, ytr, prgb, yte, cfg.probe_iters, probe_seed);
-    p.random_init = probe_mean_ap(frgb0, ytr, prgb0, yte, cfg.probe_iters, probe_seed);
+    std::vector<double> ap, ap0;
+    p.trained = probe_mean_ap(frgb, ytr, prgb, yte, cfg.probe_iters, probe_seed, &ap);
+    p.random_init = probe_mean_ap(frgb0, ytr, prgb0, yte, cfg.probe_iters, probe_seed, &ap0);
     p.baseline = prevalence_mean_ap(yte), p.baseline_name = "prevalence";
+    const auto cols = scorable_columns(yte);
+    const auto rate = yte.to(torch::kFloat64).mean(0);
+    for (size_t k = 0; k < cols.size(); ++k)  // column c is mpcat40 category c + 1 (vsp_labels.h)
+      p.per_class.push_back({std::string(mpcat40_name(static_cast<int>(cols[k]) + 1)), rate[cols[k]].item<double>(),
+                             ap[k], ap0[k]});
     out.push_back(p);
   }
   std::vector<int64_t> fit_blocked;

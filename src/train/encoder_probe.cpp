@@ -25,6 +25,12 @@ void to_json(Json& j, const ProbeResult& p) {
            {"eval_views", p.eval_views}, {"classes", p.classes},   {"trained", p.trained},
            {"random_init", p.random_init}, {"baseline", p.baseline}, {"baseline_name", p.baseline_name}};
   if (p.ceiling) j["ceiling"] = *p.ceiling;
+  if (!p.per_class.empty()) {
+    Json rows = Json::array();
+    for (const auto& c : p.per_class)
+      rows.push_back({{"class", c.name}, {"prevalence", c.prevalence}, {"trained", c.trained}, {"random_init", c.random_init}});
+    j["per_class"] = rows;
+  }
 }
 
 void from_json(const Json& j, ProbeResult& p) {
@@ -38,6 +44,10 @@ void from_json(const Json& j, ProbeResult& p) {
   p.baseline = j.value("baseline", 0.0);
   p.baseline_name = j.value("baseline_name", std::string());
   if (j.contains("ceiling")) p.ceiling = j.at("ceiling").get<double>();
+  p.per_class.clear();
+  for (const auto& r : j.value("per_class", Json::array()))
+    p.per_class.push_back({r.value("class", std::string()), r.value("prevalence", 0.0), r.value("trained", 0.0),
+                           r.value("random_init", 0.0)});
 }
 
 double probe_accuracy(const torch::Tensor& xtr, const torch::Tensor& ytr, const torch::Tensor& xte,
@@ -69,9 +79,6 @@ double average_precision(const std::vector<double>& scores, const std::vector<in
   return hits > 0 ? sum / hits : 0.0;
 }
 
-namespace {
-
-// Columns of y [n, C] with at least one positive and one negative.
 std::vector<int64_t> scorable_columns(const torch::Tensor& y) {
   auto pos = y.sum(0);
   std::vector<int64_t> cols;
@@ -82,7 +89,11 @@ std::vector<int64_t> scorable_columns(const torch::Tensor& y) {
   return cols;
 }
 
-double mean_ap_of(const torch::Tensor& scores, const torch::Tensor& y, const std::vector<int64_t>& cols) {
+namespace {
+
+double mean_ap_of(const torch::Tensor& scores, const torch::Tensor& y, const std::vector<int64_t>& cols,
+                  std::vector<double>* per_column) {
+  if (per_column) per_column->clear();
   if (cols.empty()) return 0;
   auto s = scores.to(torch::kFloat64).contiguous(), t = y.to(torch::kFloat64).contiguous();
   double sum = 0;
@@ -91,7 +102,9 @@ double mean_ap_of(const torch::Tensor& scores, const torch::Tensor& y, const std
     std::vector<double> sv(sc.data_ptr<double>(), sc.data_ptr<double>() + sc.numel());
     std::vector<int> lv(static_cast<size_t>(tc.numel()));
     for (size_t i = 0; i < lv.size(); ++i) lv[i] = tc.data_ptr<double>()[i] > 0.5 ? 1 : 0;
-    sum += average_precision(sv, lv);
+    const double ap = average_precision(sv, lv);
+    if (per_column) per_column->push_back(ap);
+    sum += ap;
   }
   return sum / static_cast<double>(cols.size());
 }
@@ -99,7 +112,7 @@ double mean_ap_of(const torch::Tensor& scores, const torch::Tensor& y, const std
 }  // namespace
 
 double probe_mean_ap(const torch::Tensor& xtr, const torch::Tensor& ytr, const torch::Tensor& xte,
-                     const torch::Tensor& yte, int iters, uint64_t seed) {
+                     const torch::Tensor& yte, int iters, uint64_t seed, std::vector<double>* per_column) {
   torch::manual_seed(seed);
   auto [a, b] = standardise(xtr, xte);
   torch::nn::Linear lin(a.size(1), ytr.size(1));
@@ -113,7 +126,7 @@ double probe_mean_ap(const torch::Tensor& xtr, const torch::Tensor& ytr, const t
     opt.step();
   }
   torch::NoGradGuard g;
-  return mean_ap_of(lin->forward(b), yte, scorable_columns(yte));
+  return mean_ap_of(lin->forward(b), yte, scorable_columns(yte), per_column);
 }
 
 double prevalence_mean_ap(const torch::Tensor& yte) {

@@ -24,6 +24,13 @@ struct ProbeResult {
   double baseline = 0;               // what no feature reaches (see baseline_name)
   std::string baseline_name;         // majority | prevalence | train mean | chance
   std::optional<double> ceiling;     // on the ground-truth category histogram; none where that is the label
+  // mAP probes: each scored column's AP (so a mean held down by a few categories says which), with its
+  // positive rate among the test rows (= the AP of a constant score).
+  struct ClassAp {
+    std::string name;
+    double prevalence = 0, trained = 0, random_init = 0;
+  };
+  std::vector<ClassAp> per_class;
 };
 void to_json(Json& j, const ProbeResult& p);
 void from_json(const Json& j, ProbeResult& p);
@@ -34,8 +41,11 @@ double probe_accuracy(const torch::Tensor& xtr, const torch::Tensor& ytr, const 
                       const torch::Tensor& yte, int64_t classes, int iters, uint64_t seed);
 // One logistic regression per label column (ytr, yte [n, C] 0/1 float); mean average precision over the
 // columns that have at least one positive and one negative among the test rows.
+// `per_column`, when given, receives each scored column's AP in the order of scorable_columns(yte).
 double probe_mean_ap(const torch::Tensor& xtr, const torch::Tensor& ytr, const torch::Tensor& xte,
-                     const torch::Tensor& yte, int iters, uint64_t seed);
+                     const torch::Tensor& yte, int iters, uint64_t seed, std::vector<double>* per_column = nullptr);
+// The columns of y [n, C] that have at least one positive and one negative (the ones an AP is defined for).
+std::vector<int64_t> scorable_columns(const torch::Tensor& y);
 // Mean over the same columns of the AP of a constant score (= the column's positive rate).
 double prevalence_mean_ap(const torch::Tensor& yte);
 // Ridge regression (closed form, standardised features, λ = 1e-2 · n) of y [n, C]; R² pooled over every

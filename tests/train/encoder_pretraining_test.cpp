@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/json_io.h"
 #include "scene/house_set.h"
+#include "scene/mpcat40.h"
 #include "sim/scene_model.h"
 #include "test_support.h"
 #include "train/frozen_encoders.h"
@@ -71,6 +72,20 @@ TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
   EXPECT_EQ(r.probes[1].metric, "mAP");
   EXPECT_EQ(r.probes[2].classes, 2);
   EXPECT_EQ(r.probes[3].metric, "R2");
+  {  // the mAP's classes one by one: their mean is the mAP, each named by its mpcat40 category
+    const auto& rows = r.probes[1].per_class;
+    ASSERT_FALSE(rows.empty());
+    double mean = 0;
+    for (const auto& c : rows) {
+      EXPECT_TRUE(mpcat40_index(c.name).has_value()) << c.name;
+      EXPECT_GT(c.prevalence, 0.0) << c.name;
+      EXPECT_LT(c.prevalence, 1.0) << c.name;
+      mean += c.trained / static_cast<double>(rows.size());
+    }
+    EXPECT_NEAR(mean, r.probes[1].trained, 1e-9);
+    for (size_t k = 0; k < r.probes.size(); ++k)
+      if (k != 1) EXPECT_TRUE(r.probes[k].per_class.empty()) << r.probes[k].task;
+  }
   for (const auto& p : r.probes) {
     EXPECT_TRUE(std::isfinite(p.trained) && std::isfinite(p.random_init) && std::isfinite(p.baseline)) << p.task;
     if (p.metric != "R2") {
@@ -91,6 +106,7 @@ TEST(EncoderPretraining, TrainsProbesSavesAndIsDeterministic) {
   EXPECT_EQ(r.report_path, (root / "a" / "encoders.report.json").string());
   Json rep = read_json(r.report_path);
   EXPECT_EQ(rep["train_views"], 48);
+  EXPECT_EQ(rep["probes"][1]["per_class"].size(), r.probes[1].per_class.size());
   EXPECT_EQ(rep["config"].get<EncoderPretrainConfig>().views_per_scene, 24);
 
   // Same seed (and the houses now already on disk): identical weights, hence identical features.

@@ -39,6 +39,16 @@ TEST(EncoderProbe, LinearProbesRecoverWhatTheFeaturesCarryAndNothingElse) {
   EXPECT_GT(probe_accuracy(xtr, cls.slice(0, 0, 300), xte, cls.slice(0, 300), 2, 200, 0), 0.95);
   auto multi = torch::stack({x.select(1, 2).gt(0.5), x.select(1, 3).lt(-0.5)}, 1).to(torch::kFloat32);
   EXPECT_GT(probe_mean_ap(xtr, multi.slice(0, 0, 300), xte, multi.slice(0, 300), 200, 0), 0.95);
+  // Per column: one AP per scorable column (a column with no positive among the test rows has none), whose
+  // mean is the mAP; the noise column's AP is near its positive rate, the linear one's near 1.
+  auto three = torch::cat({multi, torch::zeros({n, 1}), torch::randn({n, 1}).gt(0).to(torch::kFloat32)}, 1);
+  std::vector<double> ap;
+  const double map = probe_mean_ap(xtr, three.slice(0, 0, 300), xte, three.slice(0, 300), 200, 0, &ap);
+  ASSERT_EQ(scorable_columns(three.slice(0, 300)), (std::vector<int64_t>{0, 1, 3}));
+  ASSERT_EQ(ap.size(), 3u);
+  EXPECT_NEAR((ap[0] + ap[1] + ap[2]) / 3.0, map, 1e-12);
+  EXPECT_GT(ap[0], 0.95);
+  EXPECT_LT(ap[2], 0.75);
   const double prevalence = prevalence_mean_ap(multi.slice(0, 300));
   EXPECT_GT(prevalence, 0.2);
   EXPECT_LT(prevalence, 0.4);
