@@ -48,7 +48,8 @@ std::pair<torch::Tensor, int64_t> position_alignment_loss(const torch::Tensor& l
 std::pair<torch::Tensor, int64_t> semantic_alignment_loss(const torch::Tensor& m_bar, const torch::Tensor& words,
                                                           const torch::Tensor& pad, const torch::Tensor& positive,
                                                           const torch::Tensor& row_valid, double alpha_pos,
-                                                          double alpha_neg, double tau) {
+                                                          double alpha_neg, double tau, const torch::Tensor& others,
+                                                          const torch::Tensor& others_valid) {
   auto pos = (positive > 0.5) & ~pad;                                         // X+
   auto n_pos = pos.sum(1);                                                    // [N]
   auto rows = row_valid & (n_pos > 0);
@@ -57,6 +58,13 @@ std::pair<torch::Tensor, int64_t> semantic_alignment_loss(const torch::Tensor& m
   auto cos = torch::cosine_similarity(m_bar.unsqueeze(1), words, -1, 1e-8);  // [N, L]
   auto alpha = torch::where(pos, torch::full_like(cos, alpha_pos), torch::full_like(cos, alpha_neg));
   auto logits = (alpha * cos / tau).masked_fill(pad, -std::numeric_limits<float>::infinity());
+  if (others.defined()) {
+    // The same cosine, as one [N, M] product: the extra words are shared by every row.
+    auto mn = m_bar / m_bar.norm(2, -1, true).clamp_min(1e-8);
+    auto on = others / others.norm(2, -1, true).clamp_min(1e-8);
+    auto extra = (alpha_pos * mn.matmul(on.t()) / tau).masked_fill(~others_valid, -std::numeric_limits<float>::infinity());
+    logits = torch::cat({logits, extra}, 1);
+  }
   auto lse = torch::logsumexp(logits, -1, true);                              // [N, 1]
   auto nll = (lse - alpha_pos * cos / tau) * pos.to(cos.scalar_type());      // only X+ terms
   auto per_row = nll.sum(1) / n_pos.clamp_min(1).to(cos.scalar_type());

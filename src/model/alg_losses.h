@@ -41,9 +41,14 @@ std::pair<torch::Tensor, int64_t> position_alignment_loss(const torch::Tensor& l
 
 // L_SA: mean over i in X+ of −log(exp(α+ cos(m̄, x̃_i)/τ) / Σ_j exp(α_j cos(m̄, x̃_j)/τ)), j over valid words,
 // α_j = α+ on X+ and α− elsewhere; then the mean over rows with |X+| > 0. m_bar [N, d], words [N, L, d].
+// `others` [M, d] with `others_valid` [N, M] bool (optional): further words in every row's denominator,
+// scored with α+ where valid — `loss.sa_negatives: batch` passes the other records' X+ words, so that m̄
+// must point at its own instruction's landmarks rather than at landmark words in general.
 std::pair<torch::Tensor, int64_t> semantic_alignment_loss(const torch::Tensor& m_bar, const torch::Tensor& words,
                                                           const torch::Tensor& pad, const torch::Tensor& positive,
                                                           const torch::Tensor& row_valid, double alpha_pos,
-                                                          double alpha_neg, double tau);
+                                                          double alpha_neg, double tau,
+                                                          const torch::Tensor& others = {},
+                                                          const torch::Tensor& others_valid = {});
 
 }  // namespace rvinav::model

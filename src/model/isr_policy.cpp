@@ -220,6 +220,7 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
     out.m_bar = unpack_steps(m_bar, pk);
     if (pa_on) out.pa_logits = unpack_steps(pa_->forward(m_bar, L), pk);
     if (sa_on) out.fused_words = unpack_steps(fused, pk);
+    if (sa_on && lo.sa_negatives == "batch") out.text_words = words;
   }
   return out;
 }

@@ -228,9 +228,29 @@ LossResult compute_losses(const LossOptions& o, int64_t k, const TrajectoryBatch
       lambda_sum = lambda_sum + l;
     }
     if (sa) {
-      auto l = semantic_alignment_loss(out.m_bar.reshape({B * T, -1}), out.fused_words.reshape({B * T, L, -1}), pad,
-                                       pos, rows, o.alpha_pos, o.alpha_neg, o.alg_tau)
-                   .first;
+      torch::Tensor l;
+      if (o.sa_negatives == "batch") {
+        // Every word is the text encoder's (out.text_words [B, L, d]): the fused words of record b have
+        // attended to b's own grids, and would beat another record's words by carrying b's vision, not
+        // by meaning what b saw. Row (b, t)'s extra words: the X+ words of every other record.
+        if (!out.text_words.defined())
+          fail("policy output", "", "text_words", "loss.sa_negatives 'batch' needs the text encoder's words (ISR policy)");
+        const auto& words = out.text_words;
+        const int64_t d = words.size(2);
+        auto own = words.unsqueeze(1).expand({B, T, L, d}).reshape({B * T, L, d});
+        auto record = torch::arange(B, mask.options().dtype(torch::kLong));
+        auto other = record.view({B, 1}) != record.view({1, B});                       // [B, B']
+        auto keep = (positive.narrow(1, 0, L) > 0.5) & ~out.word_pad;                   // [B', L]
+        auto valid = (other.unsqueeze(-1) & keep.unsqueeze(0)).reshape({B, B * L});      // [B, B'·L]
+        valid = valid.unsqueeze(1).expand({B, T, B * L}).reshape({B * T, B * L});
+        l = semantic_alignment_loss(out.m_bar.reshape({B * T, -1}), own, pad, pos, rows, o.alpha_pos, o.alpha_neg,
+                                    o.alg_tau, words.reshape({B * L, d}), valid)
+                .first;
+      } else {
+        l = semantic_alignment_loss(out.m_bar.reshape({B * T, -1}), out.fused_words.reshape({B * T, L, -1}), pad,
+                                    pos, rows, o.alpha_pos, o.alpha_neg, o.alg_tau)
+                .first;
+      }
       add("sa", l);
       lambda_sum = lambda_sum + l;
     }

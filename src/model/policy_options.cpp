@@ -34,6 +34,7 @@ void to_json(Json& j, const LossOptions& o) {
   // Written only when not the default (run keys of the records made before the switch stay the same).
   if (o.map_weighting != "mean") j["map_weighting"] = o.map_weighting;
   if (o.span) j["span"] = true;
+  if (o.sa_negatives != "none") j["sa_negatives"] = o.sa_negatives;
   if (!o.map_class_weights.empty()) j["map_class_weights"] = o.map_class_weights;
 }
 
@@ -61,6 +62,7 @@ void from_json(const Json& j, LossOptions& o) {
   read_field(j, "alg_priority", o.alg_priority, s);
   read_field(j, "map_weighting", o.map_weighting, s);
   read_field(j, "map_class_weights", o.map_class_weights, s);
+  read_field(j, "sa_negatives", o.sa_negatives, s);
   reject_unknown(j, s, "model.loss");
 }
 
@@ -271,6 +273,7 @@ void validate(const PolicyOptions& o, const std::string& source) {
   for (double w : o.loss.map_class_weights)
     if (!std::isfinite(w) || w < 0) fail(source, "model", "loss.map_class_weights", "weights must be finite and >= 0");
   one_of("loss.alg_priority", o.loss.alg_priority, {"scene", "action"});
+  one_of("loss.sa_negatives", o.loss.sa_negatives, {"none", "batch"});
   if (o.device != "cpu" && o.device.rfind("cuda", 0) != 0)
     fail(source, "model", "device", "'" + o.device + "' is not cpu|cuda|cuda:N");
   check_range(source, "model.d", o.d, 4, 8192);

@@ -37,6 +37,10 @@ struct LossOptions {
   // trainer fills into map_class_weights at the start of a run (and the checkpoint keeps).
   std::string map_weighting = "mean";
   std::vector<double> map_class_weights;
+  // L_SA's denominator (DESIGN §6.9): none = the own instruction's words (the paper's; solvable from word
+  // identity, so the language-only control matches the full model) | batch = also the other records' X+
+  // words, all words taken from the text encoder (before fusion), so m̄ must tell its own landmarks apart.
+  std::string sa_negatives = "none";
 };
 
 struct PolicyOptions {

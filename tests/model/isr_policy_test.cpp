@@ -144,6 +144,35 @@ TEST(IsrPolicy, EveryLossTermIsAbsentWhenSwitchedOff) {
   EXPECT_EQ(r0.total.item<double>(), 0.0);
 }
 
+TEST(IsrPolicy, BatchNegativesScoreTheTextWordsAndTrainTheGridsAndTheTextEncoder) {
+  torch::manual_seed(8);
+  auto o = tiny();
+  apply_grounding_v3(o);
+  o.loss.map_class_weights.assign(static_cast<size_t>(o.map_classes), 1.0);
+  auto batch = synthetic_batch(o, {3, 6, 6, 4, 6, 10, 8});
+  auto none_policy = make_policy(o);
+  const double none = none_policy->forward_loss(batch).find("sa")->value;
+  o.loss.sa_negatives = "batch";
+  torch::manual_seed(8);
+  auto policy = make_policy(o);  // the same initial weights
+  auto r = policy->forward_loss(batch);
+  const auto* sa = r.find("sa");
+  ASSERT_NE(sa, nullptr);
+  EXPECT_TRUE(std::isfinite(sa->value));
+  EXPECT_NE(sa->value, none) << "the other records' words joined the denominator";
+  policy->zero_grad();
+  sa->tensor.backward();
+  double text = 0, isr = 0;
+  for (const auto& p : policy->named_parameters()) {
+    if (!p.value().grad().defined()) continue;
+    const double g = p.value().grad().abs().sum().item<double>();
+    if (p.key().rfind("text.", 0) == 0) text += g;
+    if (p.key().rfind("isr.", 0) == 0) isr += g;
+  }
+  EXPECT_GT(text, 0.0) << "L_SA reaches the text encoder";
+  EXPECT_GT(isr, 0.0) << "and the grids m̄ is made of";
+}
+
 TEST(IsrPolicy, UnimodalControls) {
   torch::manual_seed(4);
   for (std::string type : {"isr", "isr v3", "cma"}) {

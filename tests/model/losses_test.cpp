@@ -5,7 +5,9 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "model/alg_losses.h"
+#include "model/batch.h"
 #include "model/losses.h"
 
 using namespace rvinav::model;
@@ -66,6 +68,59 @@ TEST(Losses, SemanticAlignmentHandComputed) {
   // No positive word → no loss.
   auto none = torch::zeros({1, 3});
   EXPECT_EQ(semantic_alignment_loss(m, words, pad, none, rows, 1.0, 2.0, 0.5).second, 0);
+}
+
+TEST(Losses, SemanticAlignmentWithOtherRecordsWordsHandComputed) {
+  // The case above plus extra words scored with α+: (1, 0) valid → a second logit 2, (0, 1) not valid.
+  // L_SA = −(2 − log(e² + e⁰ + e²)) = log(2 + e⁻²).
+  auto m = torch::tensor({1.0f, 0.0f}).view({1, 2});
+  auto words = torch::tensor({1.0f, 0.0f, 0.0f, 1.0f, -1.0f, 0.0f}).view({1, 3, 2});
+  auto pad = bools({0, 0, 1}).view({1, 3});
+  auto pos = torch::tensor({1.0f, 0.0f, 1.0f}).view({1, 3});
+  auto others = torch::tensor({3.0f, 0.0f, 0.0f, 1.0f}).view({2, 2});
+  auto valid = bools({1, 0}).view({1, 2});
+  auto l = semantic_alignment_loss(m, words, pad, pos, bools({1}), 1.0, 2.0, 0.5, others, valid).first;
+  EXPECT_NEAR(l.item<double>(), std::log(2 + std::exp(-2.0)), 1e-6);
+}
+
+TEST(Losses, BatchNegativesMakeOnlyARecordSpecificMBarSolveSemanticAlignment) {
+  // Two records, one step each, 3-d text words. Each landmark word (X+) shares a "landmark" direction e3 and
+  // has its own identity: record 0's is (e1 + e3)/√2, record 1's (e2 + e3)/√2; each record's other word is
+  // −e3. Under `none` the shared m̄ = e3 (what a language-only model can reach: word identity alone) solves
+  // L_SA; under `batch` the other record's landmark joins the denominator and ties with the own one, so
+  // only an m̄ that tells the records apart (one that saw their scenes) solves it.
+  const int64_t B = 2, T = 1, L = 2, d = 3;
+  TrajectoryBatch b;
+  b.step_mask = torch::ones({B, T}, torch::kBool);
+  b.label_landmark = torch::tensor({1.0f, 0.0f, 1.0f, 0.0f}).view({B, L});
+  b.label_scene = torch::zeros({B, L});
+  b.label_action = torch::zeros({B, L});
+  b.label_orientation = torch::zeros({B, L});
+  const float r = 1 / std::sqrt(2.0f);
+  BatchOutput out;
+  out.word_pad = torch::zeros({B, L}, torch::kBool);
+  out.text_words = torch::tensor({r, 0.0f, r, 0.0f, 0.0f, -1.0f,    // record 0
+                                  0.0f, r, r, 0.0f, 0.0f, -1.0f})   // record 1
+                       .view({B, L, d});
+  out.fused_words = out.text_words.unsqueeze(1);  // [B, T, L, d]: what `none` scores
+  out.action_logits = torch::zeros({B, T, 4});    // unused (L_Action off); the losses' zero is made from it
+  LossOptions o;
+  for (bool* sw : {&o.action, &o.con, &o.kl, &o.map, &o.sem, &o.pro, &o.pa}) *sw = false;
+  auto sa = [&](const std::string& negatives, const torch::Tensor& m_bar) {
+    o.sa_negatives = negatives;
+    out.m_bar = m_bar;
+    return compute_losses(o, 0, b, out).find("sa")->value;
+  };
+  auto shared = torch::tensor({0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 1.0f}).view({B, T, d});
+  auto own = out.text_words.narrow(1, 0, 1).clone();  // each record's own landmark word
+  const double tau = o.alg_tau, c = 1 / std::sqrt(2.0);  // α+ = 1, α− = 2
+  EXPECT_NEAR(sa("none", shared), std::log1p(std::exp(-2 / tau - c / tau)), 1e-6);
+  EXPECT_NEAR(sa("batch", shared), std::log(2 + std::exp(-2 / tau - c / tau)), 1e-5);
+  EXPECT_NEAR(sa("batch", own), std::log(1 + std::exp(-2 * c / tau - 1 / tau) + std::exp(0.5 / tau - 1 / tau)), 1e-5);
+  EXPECT_LT(sa("batch", own), 1e-2);
+  // Without the text encoder's words the switch says what it needs.
+  out.text_words = torch::Tensor();
+  EXPECT_THROW(sa("batch", own), rvinav::Error);
 }
 
 TEST(Losses, PositionAlignmentHandComputed) {
