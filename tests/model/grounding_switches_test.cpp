@@ -17,6 +17,34 @@
 using namespace rvinav::model;
 using rvinav::Json;
 
+namespace {
+
+// The progress toy: L steps of one L-word instruction, at step k word k carries a marker (it is "being
+// executed"); [L, L, d].
+torch::Tensor marker_steps(int64_t L, int64_t d) {
+  auto words = torch::randn({1, L, d});
+  auto marker = torch::randn({d});
+  auto fused = words.repeat({L, 1, 1});
+  for (int64_t k = 0; k < L; ++k) fused[k][k] += 2.0 * marker;
+  return fused;
+}
+
+// Trains the tracker on L_Pro alone against the distance to go 1 → 0 over the steps; returns that target.
+torch::Tensor fit_distance_to_go(ProgressTracker& tracker, const torch::Tensor& fused, const torch::Tensor& pad) {
+  const int64_t L = fused.size(0);
+  auto target = 1.0 - torch::arange(L, torch::kFloat32) / (L - 1);
+  torch::optim::Adam opt(tracker->parameters(), torch::optim::AdamOptions(1e-2));
+  for (int it = 0; it < 300; ++it) {
+    opt.zero_grad();
+    auto loss = (tracker->forward(fused, pad).second - target).pow(2).mean();
+    loss.backward();
+    opt.step();
+  }
+  return target;
+}
+
+}  // namespace
+
 TEST(GroundingSwitches, StraightThroughKeepsTheArgmaxValueAndTrainsTheAffinity) {
   torch::manual_seed(0);
   const int64_t N = 3, L = 7, hw = 9, d = 8;
@@ -88,19 +116,9 @@ TEST(GroundingSwitches, MonotoneProgressHeadMovesTheWordWeightsForwardAlongTheIn
   const int64_t L = 8, d = 16;
   ProgressTracker tracker(ProgressTrackerOptions{d, true, "monotone"});
   EXPECT_FALSE(tracker->progress_) << "the monotone head has no MLP to solve L_Pro without W_t";
-  auto words = torch::randn({1, L, d});
-  auto marker = torch::randn({d});
-  auto fused = words.repeat({L, 1, 1});  // step k: word k carries the marker
-  for (int64_t k = 0; k < L; ++k) fused[k][k] += 2.0 * marker;
-  auto target = 1.0 - torch::arange(L, torch::kFloat32) / (L - 1);  // distance to go
+  auto fused = marker_steps(L, d);
   auto pad = torch::zeros({L, L}, torch::kBool);
-  torch::optim::Adam opt(tracker->parameters(), torch::optim::AdamOptions(1e-2));
-  for (int it = 0; it < 300; ++it) {
-    opt.zero_grad();
-    auto loss = (tracker->forward(fused, pad).second - target).pow(2).mean();
-    loss.backward();
-    opt.step();
-  }
+  auto target = fit_distance_to_go(tracker, fused, pad);
   torch::NoGradGuard g;
   auto [w, p] = tracker->forward(fused, pad);
   auto share = w / w.sum(1, true);
@@ -117,10 +135,7 @@ TEST(GroundingSwitches, SoftmaxWordWeightsAreOneUnitOfMassThatTheMonotoneHeadMov
   torch::manual_seed(5);
   const int64_t L = 8, d = 16;
   ProgressTracker tracker(ProgressTrackerOptions{d, true, "monotone", "softmax"});
-  auto words = torch::randn({1, L, d});
-  auto marker = torch::randn({d});
-  auto fused = words.repeat({L, 1, 1});  // step k: word k carries the marker
-  for (int64_t k = 0; k < L; ++k) fused[k][k] += 2.0 * marker;
+  auto fused = marker_steps(L, d);
   auto pad = torch::zeros({L, L}, torch::kBool);
   pad[0][L - 1] = true;  // one padded word: no weight, and the rest still sum to 1
   {
@@ -133,19 +148,12 @@ TEST(GroundingSwitches, SoftmaxWordWeightsAreOneUnitOfMassThatTheMonotoneHeadMov
     EXPECT_EQ(none.abs().sum().item<double>(), 0.0) << "no instruction, no weight (as under the sigmoid)";
   }
   pad[0][L - 1] = false;
-  auto target = 1.0 - torch::arange(L, torch::kFloat32) / (L - 1);  // distance to go
-  torch::optim::Adam opt(tracker->parameters(), torch::optim::AdamOptions(1e-2));
-  for (int it = 0; it < 300; ++it) {
-    opt.zero_grad();
-    auto loss = (tracker->forward(fused, pad).second - target).pow(2).mean();
-    loss.backward();
-    opt.step();
-  }
+  auto target = fit_distance_to_go(tracker, fused, pad);
   torch::NoGradGuard g;
   auto [w, p] = tracker->forward(fused, pad);
-  // The centre at the last word needs the mass there: a window that travels, not words that fill in.
-  auto share = w / w.sum(1, true);  // = w under the softmax; the sigmoid's weights measured the same way
-  EXPECT_GT(share.diagonal().mean().item<double>(), 4.0 / L) << "the executed word holds > 4x the uniform share";
+  // The toy (a marker on the executed word) is solved under either form; what the softmax adds is the unit
+  // mass checked above (the sigmoid's rows sum to 3.1-3.7 here).
+  EXPECT_GT(w.diagonal().mean().item<double>(), 4.0 / L) << "the executed word holds > 4x the uniform share";
   EXPECT_LT((p - target).abs().max().item<double>(), 0.2);
 }
 
