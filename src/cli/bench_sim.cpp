@@ -6,6 +6,7 @@
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
+#include "cli/scene_folders.h"
 #include "core/json_io.h"
 #include "scene/house_generator.h"
 #include "scene/scene_io.h"
@@ -16,6 +17,7 @@ using namespace rvinav;
 
 struct BenchArgs {
   std::string scene;  // a .glb; default: house 0 of the default generator with seed 0
+  std::string data = "data";  // a scan's derived files go to <data>/cache
   std::string json_out;
   SimBenchOptions opt;
 };
@@ -29,7 +31,8 @@ void run_bench(const BenchArgs& a) {
   SimConfig sim = cli::sim_config_for(TaskKind::kVln);
   std::shared_ptr<const SceneModel> model;
   if (!a.scene.empty()) {
-    model = SceneModel::load(a.scene, sim);
+    cli::SceneFolder one = cli::scene_file(a.data, a.scene, sim);
+    model = one.cache.get(one.ids.front());
   } else {
     model = SceneModel::from_scene(HouseGenerator(HouseGeneratorConfig{}).generate(0), sim);
   }
@@ -51,6 +54,7 @@ const cli::CommandRegistrar reg(90, [](CLI::App& app) {
   cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<BenchArgs>();
   cmd->add_option("--scene", a->scene, "scene .glb (default: generated house 0, seed 0)");
+  cmd->add_option("--data", a->data, "data root: a scan's navmesh and graph go to <data>/cache, not beside it");
   cmd->add_option("--json", a->json_out, "also write the figures as JSON");
   cmd->add_option("--seconds", a->opt.seconds_per_case, "seconds per measured case");
   cmd->add_option("--bench-threads", a->opt.threads, "the N-thread case")->check(CLI::Range(1, 256));

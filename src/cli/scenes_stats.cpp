@@ -1,40 +1,35 @@
 // `rvinav scenes stats DIR`: realism statistics of a generated scene set (sim/scene_stats.h).
 #include <cstdio>
-#include <filesystem>
-#include <set>
 
 #include "cli/cli_support.h"
 #include "cli/command_registry.h"
+#include "cli/scene_folders.h"
 #include "core/error.h"
 #include "core/json_io.h"
 #include "core/progress.h"
 #include "sim/scene_stats.h"
 
 namespace {
-namespace fs = std::filesystem;
 using namespace rvinav;
 
 struct StatsArgs {
   std::string dir = "data/scene_datasets/synth";
+  std::string data = "data";
   std::string json_out;
   int limit = -1;
   SceneStatsOptions opt;
 };
 
 void run_stats(const StatsArgs& a) {
-  if (!fs::is_directory(a.dir)) fail(a.dir, "", "", "not a folder");
-  std::set<std::string> glbs;  // sorted: stable order
-  for (const auto& entry : fs::recursive_directory_iterator(a.dir))
-    if (entry.path().extension() == ".glb") glbs.insert(entry.path().string());
-  if (glbs.empty()) fail(a.dir, "", "", "no .glb scenes found");
-  std::vector<std::string> paths(glbs.begin(), glbs.end());
-  if (a.limit >= 0 && paths.size() > static_cast<size_t>(a.limit)) paths.resize(static_cast<size_t>(a.limit));
   SimConfig sim = cli::sim_config_for(TaskKind::kVln);
+  cli::SceneFolder folder = cli::scenes_in_folder(a.data, a.dir, sim);
+  std::vector<std::string>& ids = folder.ids;
+  if (a.limit >= 0 && ids.size() > static_cast<size_t>(a.limit)) ids.resize(static_cast<size_t>(a.limit));
   std::vector<SceneStats> stats;
-  Progress progress("scenes stats", static_cast<int64_t>(paths.size()), "scene");
-  for (const auto& p : paths) {
-    auto model = SceneModel::load(p, sim);
-    stats.push_back(compute_scene_stats(*model, a.opt));
+  Progress progress("scenes stats", static_cast<int64_t>(ids.size()), "scene");
+  for (const auto& id : ids) {
+    stats.push_back(compute_scene_stats(*folder.cache.get(id), a.opt));
+    folder.cache.release(id);
     progress.tick();
   }
   progress.finish();
@@ -49,6 +44,7 @@ const cli::CommandRegistrar reg(101, [](CLI::App& app) {
   cli::reads_config(cmd, {"sim"});
   auto a = std::make_shared<StatsArgs>();
   cmd->add_option("dir", a->dir, "folder of scenes (searched recursively for .glb)");
+  cmd->add_option("--data", a->data, "data root: a scan's navmesh and graph go to <data>/cache, not beside it");
   cmd->add_option("--json", a->json_out, "also write the statistics as JSON");
   cmd->add_option("--limit", a->limit, "only the first N scenes");
   cmd->add_option("--pairs", a->opt.pairs_per_scene, "cross-room pairs per scene");

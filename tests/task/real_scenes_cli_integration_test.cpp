@@ -82,3 +82,44 @@ TEST(RealScenesCli, ExportedStandInsUnderTheRealScanNamesAreFoundAndLoaded) {
   for (const auto& e : fs::recursive_directory_iterator(root / "scenes"))
     EXPECT_TRUE(scan_files.count(e.path().string())) << e.path() << " written beside a scan";
 }
+
+// The tools pointed at a folder or file of scans (`scenes graph`, `scenes stats`, `bench sim --scene`)
+// only read it too (issue 23, item 4): the navmesh and graph they derive go to --data's cache, laid out as
+// `eval` lays it out when the folder is inside <data>/scene_datasets, so the graph built here is eval's.
+TEST(RealScenesCli, ToolsPointedAtScansKeepWhatTheyDeriveUnderTheDataFolder) {
+  const fs::path root = rvinav::test::scratch_dir("real_cli_tools");
+  ASSERT_EQ(run_rvinav("scenes generate --out " + (root / "synth").string() + " --count 2", root / "gen.log"), 0)
+      << rvinav::test::read_text(root / "gen.log");
+  const fs::path inside = root / "data" / "scene_datasets", outside = root / "scans";
+  for (const fs::path& out : {inside, outside})
+    ASSERT_EQ(run_rvinav("scenes export --scenes " + (root / "synth").string() + " --out " + out.string(),
+                         root / "export.log"),
+              0)
+        << rvinav::test::read_text(root / "export.log");
+  std::set<std::string> scan_files;
+  for (const fs::path& dir : {inside, outside})
+    for (const auto& e : fs::recursive_directory_iterator(dir)) scan_files.insert(e.path().string());
+  const std::string data = " --data " + (root / "data").string();
+  const std::string scan = "mp3d/synth_000001/synth_000001.glb";
+  for (const std::string& cmd : {"scenes graph " + (inside / "mp3d").string(), "scenes stats " + outside.string(),
+                                 "scenes stats " + inside.string() + " --pairs 2 --views 2",
+                                 "bench sim --seconds 0.05 --scene " + (outside / scan).string()}) {
+    const fs::path log = root / "tool.log";
+    ASSERT_EQ(run_rvinav(cmd + data, log), 0) << cmd << ": " << rvinav::test::read_text(log);
+  }
+  for (const fs::path& dir : {inside, outside})
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      EXPECT_TRUE(scan_files.count(e.path().string())) << e.path() << " written beside a scan";
+  // Inside the data folder: eval's layout (<data>/cache/scenes/<id's folder>/); outside: under the folder given.
+  const fs::path cache = root / "data" / "cache" / "scenes";
+  for (const char* s : {"synth_000000", "synth_000001"}) {
+    EXPECT_TRUE(fs::exists(cache / "mp3d" / s / (std::string(s) + ".navgraph.json"))) << s;
+    EXPECT_TRUE(fs::exists(cache / "mp3d" / s / (std::string(s) + ".rvinav.navmesh"))) << s;
+  }
+  EXPECT_TRUE(fs::exists(cache / "synth_000001.rvinav.navmesh")) << "bench sim --scene: under the scene's folder";
+  // A folder that is not one, or holds no scene, is one line naming it.
+  const fs::path log = root / "bad.log";
+  EXPECT_EQ(run_rvinav("scenes graph " + (root / "nowhere").string() + data, log), 2);
+  EXPECT_NE(rvinav::test::read_text(log).find((root / "nowhere").string() + ": not a folder"), std::string::npos)
+      << rvinav::test::read_text(log);
+}
