@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/json_integer.h"
 #include "core/json_io.h"
 #include "core/rng.h"
 
@@ -272,12 +273,17 @@ NavGraph NavGraph::load(const std::string& path, const NavGraphSettings& expecte
   try {
     if (!j.is_object() || j.value("format", "") != kFormat) fail(path, "", "format", "not an rvinav navigation graph");
     field = "format_version";
-    const int version = j.at("format_version").get<int>();
-    if (version != kFormatVersion)
+    const Json& version = j.at("format_version");
+    if (json_integer_in(version, kFormatVersion, kFormatVersion) != kFormatVersion)
       fail(path, "", "format_version",
-           "file has version " + std::to_string(version) + ", this build reads " + std::to_string(kFormatVersion));
+           "file has version " + version.dump() + ", this build reads " + std::to_string(kFormatVersion));
     field = "settings";
-    g.settings = j.at("settings").get<NavGraphSettings>();
+    // get<NavGraphSettings> converts its counts with get<int> / get<uint64_t>: undefined for a float beyond
+    // their range (a fuzzer's 5e11), so those are checked first.
+    const Json& settings = j.at("settings");
+    const std::string bad = first_non_integer_field(settings, Json(NavGraphSettings{}));
+    if (!bad.empty()) fail(path, "settings", bad, "expected an integer, got " + settings[bad].dump());
+    g.settings = settings.get<NavGraphSettings>();
     field = "scene_id";
     g.scene_id = j.at("scene_id").get<std::string>();
     field = "navmesh_hash";
@@ -290,15 +296,20 @@ NavGraph NavGraph::load(const std::string& path, const NavGraphSettings& expecte
       g.nodes.push_back(p);
     }
     field = "doorway";
-    for (const Json& d : j.at("doorway")) g.doorway.push_back(d.get<int>() != 0);
+    for (const Json& d : j.at("doorway")) {
+      const auto flag = json_integer_in(d, 0, 1);
+      if (!flag) fail(path, "node " + std::to_string(g.doorway.size()), "doorway", "expected 0 or 1, got " + d.dump());
+      g.doorway.push_back(*flag != 0);
+    }
     if (g.doorway.size() != g.nodes.size()) fail(path, "", "doorway", "one flag per node expected");
     field = "edges";
     const int n = static_cast<int>(g.nodes.size());
     for (const Json& e : j.at("edges")) {
-      const int a = e.at(0).get<int>(), b = e.at(1).get<int>();
-      if (a < 0 || b < 0 || a >= n || b >= n || a == b)
-        fail(path, "edge " + std::to_string(g.edges.size()), "edges", "node index out of range");
-      g.edges.emplace_back(std::min(a, b), std::max(a, b));
+      const auto a = json_integer_in(e.at(0), 0, n - 1), b = json_integer_in(e.at(1), 0, n - 1);
+      if (!a || !b || *a == *b)
+        fail(path, "edge " + std::to_string(g.edges.size()), "edges",
+             "expected two different node indices in [0, " + std::to_string(n) + "), got " + e.dump());
+      g.edges.emplace_back(static_cast<int>(std::min(*a, *b)), static_cast<int>(std::max(*a, *b)));
     }
   } catch (const nlohmann::json::exception& e) {
     fail(path, "", field, std::string("corrupt navigation graph: ") + e.what());

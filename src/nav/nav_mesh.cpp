@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_integer.h"
 #include "core/log.h"
 #include "core/threads.h"
 #include "nav/detail/nav_mesh_impl.h"
@@ -610,11 +611,16 @@ NavMesh NavMesh::load(const std::string& path, const std::optional<NavMeshSettin
   auto impl = std::make_shared<Impl>();
   try {
     if (header.value("format", "") != "rvinav.navmesh") fail(path, "header", "format", "not rvinav.navmesh");
-    uint32_t version = header.at("format_version").get<uint32_t>();
-    if (version != kFormatVersion)
+    const Json& version = header.at("format_version");
+    if (json_integer_in(version, kFormatVersion, kFormatVersion) != static_cast<int64_t>(kFormatVersion))
       fail(path, "header", "format_version",
-           "file has version " + std::to_string(version) + ", this build reads " + std::to_string(kFormatVersion));
-    impl->settings = header.at("settings").get<NavMeshSettings>();
+           "file has version " + version.dump() + ", this build reads " + std::to_string(kFormatVersion));
+    // get<NavMeshSettings> converts verts_per_poly and the categories with get<int>: undefined for a float
+    // beyond int's range, so they are checked first.
+    const Json& settings = header.at("settings");
+    const std::string bad = first_non_integer_field(settings, Json(NavMeshSettings{}));
+    if (!bad.empty()) fail(path, "header.settings", bad, "expected an integer, got " + settings[bad].dump());
+    impl->settings = settings.get<NavMeshSettings>();
     impl->scene_id = header.at("scene_id").get<std::string>();
     impl->scene_hash = std::stoull(header.at("scene_hash").get<std::string>());
   } catch (const nlohmann::json::exception& e) {

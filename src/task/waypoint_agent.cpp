@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/json_integer.h"
 #include "sim/scene_model.h"
 #include "sim/waypoint_controller.h"
 
@@ -154,9 +155,9 @@ std::vector<WaypointDecision> decisions_of_episode(const Json& file, const std::
       for (const Json& c : d.at("candidates"))
         w.candidates.push_back({c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()});
       field = "choice";
-      w.choice = d.at("choice").get<int>();
-      if (w.choice < kWaypointStop || w.choice >= static_cast<int>(w.candidates.size()))
-        fail(source, record, "choice", "not a candidate index or -1");
+      const auto choice = json_integer_in(d.at("choice"), kWaypointStop, static_cast<int64_t>(w.candidates.size()) - 1);
+      if (!choice) fail(source, record, "choice", "not a candidate index or -1: " + d.at("choice").dump());
+      w.choice = static_cast<int>(*choice);
       out.push_back(std::move(w));
     }
   } catch (const nlohmann::json::exception& e) {

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <vector>
 
 #include "core/error.h"
 #include "core/json_io.h"
@@ -113,6 +115,46 @@ TEST(NavGraph, SavedBesideTheNavmeshAndRefusedWhenItDoesNotMatch) {
   EXPECT_THROW(NavGraph::load(path, NavGraphSettings{}, &mesh), Error);
   std::ofstream(path) << "{ not json";
   EXPECT_THROW(NavGraph::load(path, NavGraphSettings{}, &mesh), Error);
+}
+
+// Numbers where the reader wants counts and indices (the navgraph fuzzer's finding, session 21: an edge
+// index of 5.08e11, which get<int> converted with undefined behaviour): each a one-line error naming the
+// file, the record and the field.
+TEST(NavGraph, AFloatOrOutOfRangeIndexFlagOrCountIsRefusedNamingTheField) {
+  const Scene scene = test::two_room_house();
+  const NavMesh mesh = NavMesh::build(scene);
+  const std::string path = (test::scratch_dir("navgraph_numbers") / "g.navgraph.json").string();
+  NavGraph::build(scene, mesh).save(path);
+  const Json good = read_json(path);
+  ASSERT_GE(good["edges"].size(), 1u);
+  struct Case {
+    const char* what;
+    std::function<void(Json&)> mutate;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {"edge index 5.08e11", [](Json& j) { j["edges"][0][1] = 5.08464e11; }, "edge 0: edges: expected two different node"},
+      {"edge index 1.5", [](Json& j) { j["edges"][0][0] = 1.5; }, "edge 0: edges"},
+      {"edge index 2^62", [](Json& j) { j["edges"][0][0] = int64_t{1} << 62; }, "edge 0: edges"},
+      {"doorway 1e12", [](Json& j) { j["doorway"][1] = 1e12; }, "node 1: doorway: expected 0 or 1"},
+      {"doorway 2", [](Json& j) { j["doorway"][0] = 2; }, "node 0: doorway"},
+      {"attempts 5e11", [](Json& j) { j["settings"]["attempts"] = 5e11; }, "settings: attempts: expected an integer"},
+      {"seed -1e30", [](Json& j) { j["settings"]["seed"] = -1e30; }, "settings: seed: expected an integer"},
+      {"format_version 1e300", [](Json& j) { j["format_version"] = 1e300; }, "format_version: file has version"},
+  };
+  for (const Case& c : cases) {
+    Json j = good;
+    c.mutate(j);
+    write_json(path, j);
+    try {
+      NavGraph::load(path, NavGraphSettings{}, &mesh);
+      ADD_FAILURE() << c.what << ": accepted";
+    } catch (const Error& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path + ": " + c.expect), std::string::npos) << c.what << ": " << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << c.what << ": " << msg;
+    }
+  }
 }
 
 TEST(WaypointHeatmap, TargetOfATwoNodeGraphLandsInTheExpectedBins) {

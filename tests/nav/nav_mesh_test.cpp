@@ -560,5 +560,51 @@ TEST(NavMesh, InconsistentDetourTileWithAValidChecksumIsAnError) {
   EXPECT_EQ(e, p3 + ": corrupt navmesh: Detour tile size disagrees with its header counts");
 }
 
+// The header's numbers are checked before nlohmann converts them (the navgraph fuzzer's finding, session 21,
+// was a float where get<int> ran; the navmesh header has the same conversions behind its checksum): a
+// hostile writer's header with a float count or version is an Error naming the file and the field.
+TEST(NavMesh, AHeaderWithAFloatWhereACountBelongsIsAnError) {
+  auto dir = test::scratch_dir("nav_hostile_header");
+  const std::string path = (dir / "house.navmesh").string();
+  house_mesh().save(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  uint64_t hlen = 0;
+  for (int i = 0; i < 8; ++i) hlen |= uint64_t(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+  const Json header = Json::parse(bytes.substr(16, hlen));
+  // The file with another header: its length field and the FNV-1a 64 trailer rewritten to match.
+  auto with_header = [&](const Json& h, const std::string& name) {
+    const std::string text = h.dump();
+    std::string b = bytes.substr(0, 8);
+    for (int i = 0; i < 8; ++i) b.push_back(static_cast<char>((uint64_t(text.size()) >> (8 * i)) & 0xff));
+    b += text + bytes.substr(16 + hlen);
+    uint64_t f = 1469598103934665603ull;
+    for (size_t i = 0; i + 8 < b.size(); ++i) f = (f ^ static_cast<unsigned char>(b[i])) * 1099511628211ull;
+    for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((f >> (8 * i)) & 0xff);
+    const std::string p = (dir / name).string();
+    std::ofstream(p, std::ios::binary) << b;
+    return p;
+  };
+  EXPECT_NO_THROW(NavMesh::load(with_header(header, "same.navmesh")));
+  Json h = header;
+  h["settings"]["verts_per_poly"] = 5.08e11;
+  const std::string p1 = with_header(h, "verts.navmesh");
+  EXPECT_EQ(error_of([&] { NavMesh::load(p1); }),
+            p1 + ": header.settings: verts_per_poly: expected an integer, got 508000000000.0");
+  h = header;
+  h["settings"]["walkable_categories"][0] = 2.5;
+  const std::string p2 = with_header(h, "categories.navmesh");
+  EXPECT_NE(error_of([&] { NavMesh::load(p2); }).find(p2 + ": header.settings: walkable_categories: expected an integer"),
+            std::string::npos);
+  h = header;
+  h["format_version"] = 1e300;
+  const std::string p3 = with_header(h, "version.navmesh");
+  EXPECT_NE(error_of([&] { NavMesh::load(p3); }).find(p3 + ": header: format_version: file has version"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace rvinav

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "sim/scene_model.h"
 #include "sim/waypoint_controller.h"
 #include "task/evaluator.h"
@@ -121,4 +122,26 @@ TEST(WaypointAgents, DecisionLimitEndsTheEpisodeAndEmptyCandidatesLeaveOnlyStop)
   EXPECT_EQ(steps, 4);  // three one-step waypoints straight ahead, then the limit's STOP
   EXPECT_EQ(fwd.decisions(0).size(), 3u);
   for (const auto& d : fwd.decisions(0)) EXPECT_EQ(d.choice, 0);
+}
+
+// A decisions file (`eval --decisions`, read by `show --decisions` and the viewer) whose choice is no
+// candidate index: a float (get<int> converted it with undefined behaviour before session 21), one past the
+// candidates, or a huge integer, each an Error naming the file, the episode and the field.
+TEST(WaypointDecisions, AChoiceThatIsNoCandidateIndexIsRefusedNamingTheField) {
+  WaypointDecision d;
+  d.position = {1, 0, 2};
+  d.candidates = {{0.0, 1.5, 1}, {kPi, 2.0, 1}};
+  d.choice = 1;
+  const Json good = decisions_to_json({{"7", {d}}});
+  ASSERT_EQ(decisions_of_episode(good, "dec.json", "7").front().choice, 1);
+  for (const Json& bad : {Json(1.5), Json(5.08e11), Json(2), Json(-2), Json(int64_t{1} << 62), Json("1")}) {
+    Json j = good;
+    j["7"][0]["choice"] = bad;
+    try {
+      decisions_of_episode(j, "dec.json", "7");
+      ADD_FAILURE() << bad.dump() << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("dec.json: episode 7: choice: ", 0), 0u) << bad.dump() << ": " << e.what();
+    }
+  }
 }
