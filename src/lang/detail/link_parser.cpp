@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/strings.h"
 
 namespace rvinav::lang_detail {
 namespace {
@@ -98,6 +99,11 @@ ParseResult LinkParser::parse(const std::vector<std::string>& words) {
     total += w.size() + 1;
   }
   if (total > kMaxSentenceBytes) return r;
+  // link-grammar's tokenizer hands the text to PCRE2 as UTF-8 without checking it: bytes that are not
+  // UTF-8 (a Latin-1 "é") read past its tables (the parse fuzzer's SEGV in pcre2_match, session 21).
+  // Such text is no parse it could use either; the lexical rules label it.
+  for (const auto& w : words)
+    if (!valid_utf8(w)) return r;
   std::string text;
   std::vector<size_t> starts;
   for (const auto& w : words) {
