@@ -215,8 +215,11 @@ BatchOutput IsrPolicy::forward_batch(const TrajectoryBatch& batch_in) {
   }
   const bool pa_on = loss_enabled(lo, "pa"), sa_on = loss_enabled(lo, "sa");
   if (pa_on || sa_on) {
-    // m̃ from the raw grids M^t (vision only, DESIGN §6.9), not the language-aware ones.
-    auto m_bar = selected_grid_mean(affinity, grids, pad_real, options_.alg_select == "straight_through");  // [N, d]
+    // m̃ from the raw grids M^t (vision only, DESIGN §6.9), not the language-aware ones; under `all` every
+    // grid, so that no word decides what m̄ holds.
+    auto m_bar = options_.alg_select == "all"
+                     ? grids.mean(1)
+                     : selected_grid_mean(affinity, grids, pad_real, options_.alg_select == "straight_through");  // [N, d]
     out.m_bar = unpack_steps(m_bar, pk);
     if (pa_on) out.pa_logits = unpack_steps(pa_->forward(m_bar, L), pk);
     if (sa_on) out.fused_words = unpack_steps(fused, pk);

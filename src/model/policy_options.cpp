@@ -260,7 +260,7 @@ void validate(const PolicyOptions& o, const std::string& source) {
     fail(source, "model", "decision_context", "'words' has no waypoint-space form (the candidates attend to the words and grids)");
   one_of("fusion", o.fusion, {"words", "both_ways"});
   one_of("word_position", o.word_position, {"learned", "sinusoidal"});
-  one_of("alg_select", o.alg_select, {"argmax", "straight_through"});
+  one_of("alg_select", o.alg_select, {"argmax", "straight_through", "all"});
   one_of("map_decoder", o.map_decoder, {"linear", "conv"});
   one_of("progress_head", o.progress_head, {"mlp", "monotone"});
   one_of("progress_weights", o.progress_weights, {"sigmoid", "softmax"});

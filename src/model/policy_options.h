@@ -56,7 +56,8 @@ struct PolicyOptions {
   std::string fusion = "words";          // words: words → grids, one learned decision token (v2);
                                          // both_ways: words ↔ [grids, o^t], the action from the state token
   std::string word_position = "learned"; // learned (std 0.02, v2) | sinusoidal (at the embeddings' scale)
-  std::string alg_select = "argmax";     // argmax (no gradient to A, v2) | straight_through
+  std::string alg_select = "argmax";     // argmax (no gradient to A, v2) | straight_through | all: m̄ is
+                                         // the mean of every raw grid (no word selects; not part of v3)
   bool progress_position = false;        // the progress head also reads μ_t, W_t's mean word position
   std::string progress_head = "mlp";     // mlp: p̂ = MLP(pooled [, μ_t]) | monotone: p̂ decreasing in μ_t alone
   std::string progress_weights = "sigmoid";  // W_t per word: sigmoid (v2, v3) | softmax (one unit of mass over the words)

@@ -173,6 +173,32 @@ TEST(IsrPolicy, BatchNegativesScoreTheTextWordsAndTrainTheGridsAndTheTextEncoder
   EXPECT_GT(isr, 0.0) << "and the grids m̄ is made of";
 }
 
+// alg_select "all" (DESIGN §6.9): m̄ is the mean of every raw grid, so no word steers it — the language-only
+// control's m̄ is then the same for every instruction, and only vision can make it match a record's words.
+// Under straight_through the words select the grids, so another instruction over the same views moves m̄.
+TEST(IsrPolicy, MBarOverAllGridsDoesNotDependOnTheInstruction) {
+  auto o = tiny();
+  apply_grounding_v3(o);
+  o.loss.map_class_weights.assign(static_cast<size_t>(o.map_classes), 1.0);
+  auto batch = synthetic_batch(o, {2, 6, 6, 4, 6, 10, 6});
+  auto other = batch;
+  other.instruction = (batch.instruction * 7 + 3) % o.vocab_size * (batch.instruction != 0).to(torch::kLong);
+  for (const std::string select : {"straight_through", "all"}) {
+    o.alg_select = select;
+    torch::manual_seed(5);
+    auto policy = make_policy(o);
+    policy->eval();
+    torch::NoGradGuard g;
+    const auto a = policy->forward_batch(batch).m_bar, b = policy->forward_batch(other).m_bar;
+    ASSERT_TRUE(a.defined() && b.defined()) << select;
+    const double diff = (a - b).abs().max().item<double>();
+    if (select == "all")
+      EXPECT_LT(diff, 1e-6) << "the words moved m̄";
+    else
+      EXPECT_GT(diff, 1e-4) << "the words select the grids";
+  }
+}
+
 TEST(IsrPolicy, UnimodalControls) {
   torch::manual_seed(4);
   for (std::string type : {"isr", "isr v3", "cma"}) {
