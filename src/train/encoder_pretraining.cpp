@@ -191,6 +191,8 @@ void EncoderPretrainConfig::validate(const std::string& source) const {
   check_range(source, "blocked_distance", blocked_distance, 0.05, 10);
   check_range(source, "height_jitter", height_jitter, 0, 0.5);
   check_range(source, "max_shift_px", max_shift_px, 0, 64);
+  check_range(source, "presence_weight", presence_weight, 0, 1000);
+  check_range(source, "blocked_weight", blocked_weight, 0, 1000);
   check_range(source, "probe_views_per_scene", probe_views_per_scene, 1, 1000000);
   check_range(source, "probe_iters", probe_iters, 1, 1000000);
   check_range(source, "probe_fit_views", static_cast<double>(probe_fit_views), 0, 1e9);
@@ -227,6 +229,8 @@ void to_json(Json& j, const EncoderPretrainConfig& c) {
            {"height_jitter", c.height_jitter},
            {"max_shift_px", c.max_shift_px},
            {"cosine_lr", c.cosine_lr},
+           {"presence_weight", c.presence_weight},
+           {"blocked_weight", c.blocked_weight},
            {"probe_scenes_dir", c.probe_scenes_dir},
            {"probe_scene_ids", c.probe_scene_ids},
            {"probe_views_per_scene", c.probe_views_per_scene},
@@ -261,6 +265,8 @@ void from_json(const Json& j, EncoderPretrainConfig& c) {
   c.height_jitter = j.value("height_jitter", d.height_jitter);
   c.max_shift_px = j.value("max_shift_px", d.max_shift_px);
   c.cosine_lr = j.value("cosine_lr", d.cosine_lr);
+  c.presence_weight = j.value("presence_weight", d.presence_weight);
+  c.blocked_weight = j.value("blocked_weight", d.blocked_weight);
   c.probe_scenes_dir = j.value("probe_scenes_dir", d.probe_scenes_dir);
   c.probe_scene_ids = j.value("probe_scene_ids", d.probe_scene_ids);
   c.probe_views_per_scene = j.value("probe_views_per_scene", d.probe_views_per_scene);
@@ -504,8 +510,9 @@ EncoderPretrainReport run_encoder_pretraining(const EncoderPretrainConfig& cfg, 
         rgb_opt.zero_grad();
         auto fr = rgb->module()->forward(rgb_in);
         auto rgb_loss =
-            F::binary_cross_entropy_with_logits(rgb_heads.first->forward(fr),
-                                                float_rows(train.presence, train.n, kVspCategories, idx)) +
+            cfg.presence_weight *
+                F::binary_cross_entropy_with_logits(rgb_heads.first->forward(fr),
+                                                    float_rows(train.presence, train.n, kVspCategories, idx)) +
             F::cross_entropy(rgb_heads.second->forward(fr), long_rows(train.room, idx));
         if (full) {
           rgb_loss = rgb_loss + F::cross_entropy(rgb_heads.third->forward(fr), long_rows(train.view_room, idx)) +
@@ -521,8 +528,8 @@ EncoderPretrainReport run_encoder_pretraining(const EncoderPretrainConfig& cfg, 
         auto depth_loss =
             F::binary_cross_entropy_with_logits(depth_heads.first->forward(fd),
                                                 float_rows(train.free_space, train.n, cfg.depth_bins, idx)) +
-            F::binary_cross_entropy_with_logits(depth_heads.second->forward(fd).squeeze(1),
-                                                long_rows(train.blocked, idx).to(torch::kFloat32));
+            cfg.blocked_weight * F::binary_cross_entropy_with_logits(depth_heads.second->forward(fd).squeeze(1),
+                                                                     long_rows(train.blocked, idx).to(torch::kFloat32));
         if (full) {
           // Occupancy: BCE over the observed cells only (-1 = unobserved carries no label).
           auto occ = float_rows(train.occupancy, train.n, kOccCells, idx);

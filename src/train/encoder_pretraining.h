@@ -47,6 +47,11 @@ struct EncoderPretrainConfig {
   double height_jitter = 0;          // metres: camera height nominal ± U(0, jitter) per rendered view
   int max_shift_px = 0;              // vertical image shift of up to this many pixels (a small pitch change)
   bool cosine_lr = false;            // lr decays from `lr` to 0 over the run (cosine); otherwise constant
+  // Scale of the object-presence BCE (a mean over the 40 categories, most of them absent: ~0.1 beside the
+  // room and layout cross-entropies' ~1, so at 1 presence gets the smallest share of the gradient) and of
+  // the blocked-ahead BCE (one term beside free space and occupancy).
+  double presence_weight = 1.0;
+  double blocked_weight = 1.0;
   std::string probe_scenes_dir = "data/scene_datasets";  // probe_scene_ids are relative to it
   std::vector<std::string> probe_scene_ids;  // e.g. "synth/synth_000001/synth_000001.glb"; empty: no probe
   int probe_views_per_scene = 150;
