@@ -507,38 +507,38 @@ TEST(NavMesh, BigHouseBuildsAsOneIsland) {
   EXPECT_LT(d, 40);
 }
 
+// A saved navmesh's bytes, and the same bytes with the FNV-1a 64 trailer recomputed, as a hostile writer would.
+std::string saved_navmesh_bytes(const std::string& path) {
+  house_mesh().save(path);
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+std::string write_with_checksum(std::string b, const std::filesystem::path& file) {
+  uint64_t f = 1469598103934665603ull;
+  for (size_t i = 0; i + 8 < b.size(); ++i) f = (f ^ static_cast<unsigned char>(b[i])) * 1099511628211ull;
+  for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((f >> (8 * i)) & 0xff);
+  std::ofstream(file, std::ios::binary) << b;
+  return file.string();
+}
+uint64_t u64_at(const std::string& bytes, size_t at) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= uint64_t(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
+  return v;
+}
+
 // Found by fuzz/navmesh_fuzz: Detour lays a tile out from its header counts and follows its indices without
 // checking them, so a file with a correct checksum but a polygon vertex out of range (or counts that
 // disagree with the data size) read out of bounds (SEGV in NavMesh::Impl::init). Each is now an Error.
 TEST(NavMesh, InconsistentDetourTileWithAValidChecksumIsAnError) {
   auto dir = test::scratch_dir("nav_hostile_tile");
-  const std::string path = (dir / "house.navmesh").string();
-  house_mesh().save(path);
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  auto u64 = [&](size_t at) {
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= uint64_t(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
-    return v;
-  };
-  const size_t tile = 8 + 8 + u64(8) + 8;  // magic, header length, header, tile length
+  const std::string bytes = saved_navmesh_bytes((dir / "house.navmesh").string());
+  const size_t tile = 8 + 8 + u64_at(bytes, 8) + 8;  // magic, header length, header, tile length
   dtMeshHeader h;
   std::memcpy(&h, &bytes[tile], sizeof(h));
   ASSERT_EQ(h.magic, DT_NAVMESH_MAGIC);
   auto align4 = [](size_t n) { return (n + 3) & ~size_t{3}; };
   const size_t polys = tile + align4(sizeof(dtMeshHeader)) + align4(12 * size_t(h.vertCount));
-  // The file's FNV-1a 64 trailer, recomputed as a hostile writer would.
-  auto with_checksum = [&](std::string b, const std::string& name) {
-    uint64_t f = 1469598103934665603ull;
-    for (size_t i = 0; i + 8 < b.size(); ++i) f = (f ^ static_cast<unsigned char>(b[i])) * 1099511628211ull;
-    for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((f >> (8 * i)) & 0xff);
-    const std::string p = (dir / name).string();
-    std::ofstream(p, std::ios::binary) << b;
-    return p;
-  };
+  auto with_checksum = [&](const std::string& b, const std::string& name) { return write_with_checksum(b, dir / name); };
   EXPECT_NO_THROW(NavMesh::load(with_checksum(bytes, "same.navmesh")));
 
   std::string bad_vertex = bytes;
@@ -565,28 +565,15 @@ TEST(NavMesh, InconsistentDetourTileWithAValidChecksumIsAnError) {
 // hostile writer's header with a float count or version is an Error naming the file and the field.
 TEST(NavMesh, AHeaderWithAFloatWhereACountBelongsIsAnError) {
   auto dir = test::scratch_dir("nav_hostile_header");
-  const std::string path = (dir / "house.navmesh").string();
-  house_mesh().save(path);
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  uint64_t hlen = 0;
-  for (int i = 0; i < 8; ++i) hlen |= uint64_t(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+  const std::string bytes = saved_navmesh_bytes((dir / "house.navmesh").string());
+  const uint64_t hlen = u64_at(bytes, 8);
   const Json header = Json::parse(bytes.substr(16, hlen));
-  // The file with another header: its length field and the FNV-1a 64 trailer rewritten to match.
+  // The file with another header: its length field and the checksum rewritten to match.
   auto with_header = [&](const Json& h, const std::string& name) {
     const std::string text = h.dump();
     std::string b = bytes.substr(0, 8);
     for (int i = 0; i < 8; ++i) b.push_back(static_cast<char>((uint64_t(text.size()) >> (8 * i)) & 0xff));
-    b += text + bytes.substr(16 + hlen);
-    uint64_t f = 1469598103934665603ull;
-    for (size_t i = 0; i + 8 < b.size(); ++i) f = (f ^ static_cast<unsigned char>(b[i])) * 1099511628211ull;
-    for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<char>((f >> (8 * i)) & 0xff);
-    const std::string p = (dir / name).string();
-    std::ofstream(p, std::ios::binary) << b;
-    return p;
+    return write_with_checksum(b + text + bytes.substr(16 + hlen), dir / name);
   };
   EXPECT_NO_THROW(NavMesh::load(with_header(header, "same.navmesh")));
   Json h = header;
