@@ -79,12 +79,13 @@ const cli::CommandRegistrar reg(200, [](CLI::App& app) {
   cmd->add_option("--dataset", a->dataset, "episode dataset holding the probe split (default <data>/datasets/r2r_synth)");
   cmd->add_option("--preset", a->preset,
                   "full (encoders v1, shipped as models/encoders-v1.pt: 150 houses x 700 views, residual networks, "
-                  "every target) | small (encoders v0: 16 houses x 150 views, 4-layer CNNs)")
+                  "every target) | v2 (models/encoders-v2.pt: full for 6 epochs, presence x5, blocked x3) | "
+                  "small (encoders v0: 16 houses x 150 views, 4-layer CNNs)")
       ->capture_default_str();
   cmd->add_option("--scenes", a->scenes, "number of encoder houses (preset: 150 | 16)")->check(CLI::Range(1, 100000));
   cmd->add_option("--views-per-scene", a->views_per_scene, "training views per encoder house (preset: 700 | 150)")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--epochs", a->epochs, "training epochs (preset: 3 | 4)")->check(CLI::Range(0, 10000));
+  cmd->add_option("--epochs", a->epochs, "training epochs (preset: 3 | 6 | 4)")->check(CLI::Range(0, 10000));
   cmd->add_option("--seed", a->seed, "seed of views, weights, batches and probe (default 0)")
       ->check(CLI::Range(int64_t{0}, int64_t{1} << 62));
   cmd->add_option("--probe-split", a->probe_split, "episode split whose scenes the probe scores on ('none': no probe)")

@@ -169,8 +169,15 @@ void apply_encoder_preset(EncoderPretrainConfig& c, const std::string& preset) {
     d.probe_fit_views = 20000;
     d.place_pairs_per_scene = 40;
     c = d;
+  } else if (preset == "v2") {
+    // encoders v2 (models/encoders-v2.pt): v1 trained twice as long, with the presence and blocked-ahead
+    // terms scaled up (DECISIONS.md "Encoders v2").
+    apply_encoder_preset(c, "full");
+    c.epochs = 6;
+    c.presence_weight = 5;
+    c.blocked_weight = 3;
   } else {
-    fail("encoders", "", "preset", "unknown preset '" + preset + "' (small or full)");
+    fail("encoders", "", "preset", "unknown preset '" + preset + "' (small, full or v2)");
   }
 }
 

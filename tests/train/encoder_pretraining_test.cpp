@@ -231,6 +231,15 @@ TEST(EncoderPretraining, PresetsAreTheV0DefaultsAndTheShippedV1) {
   EXPECT_EQ(full.scenes_dir, "x");
   EXPECT_NO_THROW(full.validate());
   EXPECT_THROW(apply_encoder_preset(full, "huge"), Error);
+  // v2: full with only the epochs and the two loss scales changed (the shipped models/encoders-v2.pt).
+  EncoderPretrainConfig v2 = d, v1 = d;
+  apply_encoder_preset(v2, "v2");
+  apply_encoder_preset(v1, "full");
+  EXPECT_EQ(v2.epochs, 6);
+  EXPECT_EQ(v2.presence_weight, 5.0);
+  EXPECT_EQ(v2.blocked_weight, 3.0);
+  v2.epochs = v1.epochs, v2.presence_weight = v1.presence_weight, v2.blocked_weight = v1.blocked_weight;
+  EXPECT_EQ(Json(v2), Json(v1));
 }
 
 TEST(EncoderPretraining, ConfigValidatesAndRoundTripsThroughJson) {
