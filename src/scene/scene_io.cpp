@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_integer.h"
 #include "core/json_io.h"
 #include "core/strings.h"
 #include "scene/gltf_import.h"
@@ -66,9 +67,9 @@ struct Reader {
     const Json& v = field(obj, record, key);
     if (!v.is_number_integer()) fail(file, record, key, "expected an integer");
     // get<int> would wrap a larger value (2^62 becomes 0) into something that passes later checks.
-    const int64_t x = v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX) ? INT64_MAX : v.get<int64_t>();
-    if (x < INT32_MIN || x > INT32_MAX) fail(file, record, key, "integer out of range: " + v.dump());
-    return static_cast<int>(x);
+    const auto x = json_integer_in(v, INT32_MIN, INT32_MAX);
+    if (!x) fail(file, record, key, "integer out of range: " + v.dump());
+    return static_cast<int>(*x);
   }
   std::string str(const Json& obj, const std::string& record, const std::string& key) const {
     const Json& v = field(obj, record, key);

@@ -95,15 +95,13 @@ ParseResult LinkParser::parse(const std::vector<std::string>& words) {
   if (words.empty() || static_cast<int>(words.size()) > impl_->opts.max_words) return r;
   size_t total = 0;
   for (const auto& w : words) {
-    if (w.size() > kMaxWordBytes) return r;
+    // link-grammar's tokenizer hands the text to PCRE2 as UTF-8 without checking it: bytes that are not
+    // UTF-8 (a Latin-1 "é") read past its tables (the parse fuzzer's SEGV in pcre2_match, session 21).
+    // Such text is no parse it could use either; the lexical rules label it, as they label over-long words.
+    if (w.size() > kMaxWordBytes || !valid_utf8(w)) return r;
     total += w.size() + 1;
   }
   if (total > kMaxSentenceBytes) return r;
-  // link-grammar's tokenizer hands the text to PCRE2 as UTF-8 without checking it: bytes that are not
-  // UTF-8 (a Latin-1 "é") read past its tables (the parse fuzzer's SEGV in pcre2_match, session 21).
-  // Such text is no parse it could use either; the lexical rules label it.
-  for (const auto& w : words)
-    if (!valid_utf8(w)) return r;
   std::string text;
   std::vector<size_t> starts;
   for (const auto& w : words) {
